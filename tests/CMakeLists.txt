@@ -16,4 +16,5 @@ target_compile_definitions(wg2_testing PUBLIC WG2_SOURCE_DIR="${PROJECT_SOURCE_D
 wg2_target_defaults(wg2_testing)
 
 add_subdirectory(observer)
+add_subdirectory(design)
 add_subdirectory(bench)

@@ -1,6 +1,7 @@
 # wg2-bench: the project's one Google Benchmark binary. Each part of the project adds its
 # benchmarks with wg2_add_benchmark() (cmake/Wg2.cmake); this file builds them all into one binary.
 wg2_add_benchmark(SOURCES bench_dynamics.cc LIBS wg2_testing wg2_io)
+wg2_add_benchmark(SOURCES bench_design.cc LIBS wg2_design_testing)
 
 get_property(bench_sources GLOBAL PROPERTY WG2_BENCH_SOURCES)
 get_property(bench_libs GLOBAL PROPERTY WG2_BENCH_LIBS)

@@ -1,0 +1,263 @@
+#include "design/branch_and_bound.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <queue>
+
+namespace wg2 {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kProgressPeriodSeconds = 0.5;
+// A box side below this fraction of its coordinate's magnitude (or 1) is not split further.
+constexpr double kMinRelativeWidth = 1e-13;
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+double Magnitude(const Interval& x) { return std::max(std::fabs(x.lower()), std::fabs(x.upper())); }
+
+struct Node {
+  Eigen::VectorXd lo, hi;
+  double upper = kInf;
+  int split_slot = 0;  // index into `split` of the coordinate to bisect next
+};
+
+struct NodeLess {
+  bool operator()(const Node& a, const Node& b) const { return a.upper < b.upper; }
+};
+
+struct CentreValue {
+  double value = -kInf;
+  int member = 0;
+  Eigen::VectorXd q;
+};
+
+// The box bound of the header comment. Fills node->upper and node->split_slot, and the real value
+// at the centre (midpoint of the point-interval enclosure: the double value up to a few ulps).
+void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, CentreValue* centre) {
+  const Eigen::VectorXd c = 0.5 * (node->lo + node->hi);
+  std::vector<IntervalMatrix> at_centre;
+  std::vector<std::vector<IntervalMatrix>> slopes;
+  family.Enclose(node->lo, node->hi, c, split, &at_centre, &slopes);
+  const int d = static_cast<int>(split.size());
+  std::vector<Interval> delta_lo(d), delta_hi(d), delta(d);
+  std::vector<double> half(d);
+  for (int s = 0; s < d; ++s) {
+    const int k = split[s];
+    delta_lo[s] = Interval(node->lo(k)) - Interval(c(k));
+    delta_hi[s] = Interval(node->hi(k)) - Interval(c(k));
+    delta[s] = Hull(delta_lo[s], delta_hi[s]);
+    half[s] = std::max(Magnitude(delta_lo[s]), Magnitude(delta_hi[s]));
+  }
+  std::vector<double> influence(d, 0.0);
+  double upper = -kInf;
+  centre->value = -kInf;
+  for (std::size_t l = 0; l < at_centre.size(); ++l) {
+    // The exact matrices are symmetric, so (i, j) and (j, i) may be intersected; it also makes the
+    // midpoint slopes, hence S(delta) and the remainder E, exactly symmetric (the vertex argument
+    // is over symmetric matrices).
+    const IntervalMatrix a = Symmetrized(at_centre[l]);
+    for (int s = 0; s < d; ++s) slopes[l][s] = Symmetrized(slopes[l][s]);
+    const Eigen::Index n = a.rows();
+    // First-order enclosure.
+    IntervalMatrix first = a;
+    for (int s = 0; s < d; ++s) first += slopes[l][s] * delta[s];
+    double bound = LambdaMaxUpper(first);
+    if (d <= kMaxVertexDims) {
+      // Second-order (mean-value) bound: vertices of S(delta) plus the radius term.
+      std::vector<IntervalMatrix> mid(d);
+      IntervalMatrix radius_sum = IntervalMatrix::Zero(n, n);
+      for (int s = 0; s < d; ++s) {
+        mid[s] = ToInterval(Mid(slopes[l][s]));
+        for (Eigen::Index i = 0; i < n; ++i) {
+          for (Eigen::Index j = 0; j < n; ++j) {
+            radius_sum(i, j) += Interval(half[s]) * Interval(slopes[l][s](i, j).rad());
+          }
+        }
+      }
+      // The remainder E as an entrywise interval [-E_ij, E_ij] (interval_linalg.h turns it into
+      // Weyl's |E|_inf and then sharpens by direct LDL^T proofs).
+      IntervalMatrix remainder(n, n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        for (Eigen::Index j = 0; j < n; ++j) {
+          const double e = radius_sum(i, j).upper();
+          remainder(i, j) = Interval(-e, e);
+        }
+      }
+      double vertex_max = -kInf;
+      for (long bits = 0; bits < (1L << d); ++bits) {
+        IntervalMatrix vertex = a + remainder;
+        for (int s = 0; s < d; ++s) vertex += mid[s] * (((bits >> s) & 1) ? delta_hi[s] : delta_lo[s]);
+        vertex_max = std::max(vertex_max, LambdaMaxUpper(vertex));
+      }
+      bound = std::min(bound, vertex_max);
+    }
+    upper = std::max(upper, bound);
+    for (int s = 0; s < d; ++s) {
+      double m = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        for (Eigen::Index j = 0; j < n; ++j) m = std::max(m, Magnitude(slopes[l][s](i, j)));
+      }
+      influence[s] = std::max(influence[s], half[s] * m);
+    }
+    const double value = LambdaMax(Mid(a));
+    if (value > centre->value) {
+      centre->value = value;
+      centre->member = static_cast<int>(l);
+    }
+  }
+  centre->q = c;
+  node->upper = upper;
+  int best = 0;
+  for (int s = 1; s < d; ++s) {
+    if (influence[s] > influence[best]) best = s;
+  }
+  if (d > 0 && !(influence[best] > 0.0)) {
+    for (int s = 1; s < d; ++s) {
+      if (half[s] > half[best]) best = s;
+    }
+  }
+  node->split_slot = best;
+}
+
+bool Splittable(const Node& node, const std::vector<int>& split) {
+  if (split.empty()) return false;
+  for (int k : split) {
+    const double scale = std::max({1.0, std::fabs(node.lo(k)), std::fabs(node.hi(k))});
+    if (node.hi(k) - node.lo(k) > kMinRelativeWidth * scale) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* ToString(BoundStop stop) {
+  switch (stop) {
+    case BoundStop::kConverged: return "converged";
+    case BoundStop::kProved: return "proved";
+    case BoundStop::kRefuted: return "refuted";
+    case BoundStop::kBudget: return "budget exhausted";
+    case BoundStop::kResolution: return "resolution limit";
+  }
+  return "?";
+}
+
+BranchAndBoundResult MaximizeLambdaMax(MatrixFamily& family, const Eigen::VectorXd& lo,
+                                       const Eigen::VectorXd& hi, const std::vector<int>& split,
+                                       const BranchAndBoundOptions& options) {
+  const Clock::time_point start = Clock::now();
+  BranchAndBoundResult result;
+  if (family.count() == 0) {  // the maximum over an empty family
+    result.upper = result.lower = -kInf;
+    result.argmax = 0.5 * (lo + hi);
+    result.stop = BoundStop::kConverged;
+    return result;
+  }
+  Node root;
+  root.lo = 0.5 * (lo + hi);
+  root.hi = root.lo;
+  for (int k : split) {
+    root.lo(k) = lo(k);
+    root.hi(k) = hi(k);
+  }
+  const LocalSearchResult local = SearchMaximum(family, root.lo, root.hi, split, options.local_starts);
+  result.lower = local.value;
+  result.argmax = local.q;
+  result.argmax_member = local.member;
+  auto update_lower = [&](const CentreValue& centre) {
+    if (centre.value > result.lower) {
+      result.lower = centre.value;
+      result.argmax = centre.q;
+      result.argmax_member = centre.member;
+    }
+  };
+  auto tolerance = [&]() { return options.rel_tol * std::max(std::fabs(result.lower), options.scale); };
+
+  std::priority_queue<Node, std::vector<Node>, NodeLess> heap;
+  double settled = -kInf;  // largest bound of the boxes taken off the search
+  bool resolution_hit = false;
+  CentreValue centre;
+  BoundNode(family, split, &root, &centre);
+  update_lower(centre);
+  result.boxes = 1;
+  heap.push(root);
+  double last_progress = 0.0;
+  auto global_upper = [&]() { return std::max(heap.empty() ? -kInf : heap.top().upper, settled); };
+  auto print = [&](const char* what) {
+    const double u = global_upper();
+    std::fprintf(stderr, "[%s] %s: boxes %ld, upper %.9g, lower %.9g, gap %.3g, %.2f s\n",
+                 options.label.c_str(), what, result.boxes, u, result.lower, u - result.lower,
+                 Seconds(start));
+  };
+  while (true) {
+    const double upper = global_upper();
+    if (upper < options.prove_below) {
+      result.stop = BoundStop::kProved;
+      break;
+    }
+    if (result.lower > options.refute_above) {
+      result.stop = BoundStop::kRefuted;
+      break;
+    }
+    if (upper - result.lower <= tolerance()) {
+      result.stop = BoundStop::kConverged;
+      break;
+    }
+    if (heap.empty()) {
+      result.stop = resolution_hit ? BoundStop::kResolution : BoundStop::kConverged;
+      break;
+    }
+    const double elapsed = Seconds(start);
+    if (elapsed > options.time_budget_seconds || result.boxes >= options.max_boxes) {
+      result.stop = BoundStop::kBudget;
+      break;
+    }
+    if (options.progress && elapsed - last_progress > kProgressPeriodSeconds) {
+      last_progress = elapsed;
+      print("running");
+    }
+    Node node = heap.top();
+    heap.pop();
+    if (!Splittable(node, split)) {
+      settled = std::max(settled, node.upper);
+      resolution_hit = true;
+      continue;
+    }
+    // Bisect the chosen coordinate (or the next one that is still wide enough).
+    int slot = node.split_slot;
+    for (std::size_t tries = 0; tries < split.size(); ++tries) {
+      const int k = split[slot];
+      const double scale = std::max({1.0, std::fabs(node.lo(k)), std::fabs(node.hi(k))});
+      if (node.hi(k) - node.lo(k) > kMinRelativeWidth * scale) break;
+      slot = (slot + 1) % static_cast<int>(split.size());
+    }
+    const int k = split[slot];
+    const double m = 0.5 * (node.lo(k) + node.hi(k));
+    Node left = node, right = node;
+    left.hi(k) = m;
+    right.lo(k) = m;
+    for (Node* child : {&left, &right}) {
+      BoundNode(family, split, child, &centre);
+      ++result.boxes;
+      update_lower(centre);
+      if (child->upper <= result.lower + tolerance() || child->upper < options.prove_below) {
+        settled = std::max(settled, child->upper);
+      } else {
+        heap.push(*child);
+      }
+    }
+  }
+  result.upper = global_upper();
+  result.seconds = Seconds(start);
+  if (options.progress) print(ToString(result.stop));
+  return result;
+}
+
+}  // namespace wg2

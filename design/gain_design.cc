@@ -1,0 +1,761 @@
+#include "design/gain_design.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "design/branch_and_bound.h"
+#include "design/interval_linalg.h"
+#include "design/mass_matrix_eval.h"
+#include "design/matrix_family.h"
+#include "observer/io/model_hash.h"
+
+namespace wg2 {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Cutting planes: a violation of the cap above this (relative to omega lambda_max(M_*)) adds the
+// worst q to the sample set; below it, the back-off absorbs it (it costs alpha about as much).
+constexpr double kCutViolation = 1e-7;
+// Back-off of Y beyond the certified violation, relative to omega lambda_max(M_*).
+constexpr double kBackoffMargin = 1e-9;
+constexpr int kBackoffAttempts = 8;
+// alpha = (1 - eps) lambda_min(2Y - zeta I, M_*) / 2: the first eps, and its growth.
+constexpr double kAlphaBackoff = 1e-6;
+constexpr int kAlphaAttempts = 8;
+// The cap search: find the worst q within a factor 2 (a cut need not be the worst point; a
+// tighter search costs many boxes in 2-D valleys), near 0 to this scale.
+constexpr double kCapSearchTol = 0.5;
+// The proof after back-off: the search must resolve the margin (~kBackoffMargin) to reach max < 0.
+constexpr double kCapProofTol = 0.1;
+constexpr double kCapSearchScale = 1e-9;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+int Tri(int i, int j) { return i * (i + 1) / 2 + j; }  // i >= j
+
+// S_ij: the symmetric basis matrix of the entry (i, j), i >= j, of Y.
+Eigen::MatrixXd Basis(int n, int i, int j) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  S(i, j) = 1.0;
+  S(j, i) = 1.0;
+  return S;
+}
+
+Eigen::MatrixXd SymmetricFrom(const Eigen::VectorXd& x, int offset, int n) {
+  Eigen::MatrixXd Y(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) Y(i, j) = Y(j, i) = x(offset + Tri(i, j));
+  }
+  return Y;
+}
+
+Eigen::MatrixXd Sym(const Eigen::MatrixXd& a) { return 0.5 * (a + a.transpose()); }
+
+Eigen::MatrixXd WeightedMass(const Eigen::MatrixXd& M, const Eigen::VectorXd& omega) {
+  const Eigen::VectorXd s = omega.cwiseSqrt();
+  return s.asDiagonal() * M * s.asDiagonal();
+}
+
+// Scales of GainSdpInput: Y / y_scale and alpha / alpha_scale are O(1).
+struct Scales {
+  double y = 1.0, alpha = 1.0, m = 1.0;
+};
+Scales ScalesOf(const GainSdpInput& in) {
+  Scales s;
+  s.m = LambdaMax(in.M_star);
+  s.alpha = in.omega.maxCoeff();
+  s.y = s.alpha * s.m;
+  return s;
+}
+
+// min over the samples of lambda_min(W M_s W) / y_scale.
+double SmallestCap(const GainSdpInput& in, const Scales& s) {
+  double gamma = kInf;
+  for (const Eigen::MatrixXd& M : in.M_samples) {
+    gamma = std::min(gamma, LambdaMin(WeightedMass(M, in.omega)) / s.y);
+  }
+  return gamma;
+}
+
+void AddCapBlocks(const GainSdpInput& in, const Scales& s, int y_offset, Sdp* sdp) {
+  const int n = static_cast<int>(in.M_star.rows());
+  for (std::size_t k = 0; k < in.M_samples.size(); ++k) {
+    LmiBlock cap;
+    cap.name = "cap" + std::to_string(k);
+    cap.F0 = WeightedMass(in.M_samples[k], in.omega) / s.y;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j <= i; ++j) cap.F.push_back({y_offset + Tri(i, j), -Basis(n, i, j)});
+    }
+    sdp->blocks.push_back(std::move(cap));
+  }
+}
+
+// Stage 1 (alpha_floor < 0) or stage 2 of the rate objective, scaled. Variables: y (n(n+1)/2),
+// alpha.
+Sdp RateSdp(const GainSdpInput& in, const Scales& s, double alpha_floor_scaled) {
+  const int n = static_cast<int>(in.M_star.rows());
+  const int p = n * (n + 1) / 2;
+  const int a = p;  // index of alpha
+  const bool stage2 = alpha_floor_scaled >= 0.0;
+  Sdp sdp;
+  sdp.c = Eigen::VectorXd::Zero(p + 1);
+  const Eigen::MatrixXd M_hat = in.M_star / s.m;
+  if (stage2) {
+    const Eigen::MatrixXd M_inv = M_hat.inverse();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j <= i; ++j) sdp.c(Tri(i, j)) = -(M_inv * Basis(n, i, j)).trace() / n;
+    }
+  } else {
+    sdp.c(a) = -1.0;
+  }
+  LmiBlock rate;
+  rate.name = "rate";
+  rate.F0 = -(in.zeta / s.y) * Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) rate.F.push_back({Tri(i, j), 2.0 * Basis(n, i, j)});
+  }
+  rate.F.push_back({a, -2.0 * M_hat});
+  sdp.blocks.push_back(std::move(rate));
+  AddCapBlocks(in, s, 0, &sdp);
+  if (stage2) {
+    LmiBlock floor;
+    floor.name = "alpha_floor";
+    floor.F0 = Eigen::MatrixXd::Constant(1, 1, -alpha_floor_scaled);
+    floor.F.push_back({a, Eigen::MatrixXd::Ones(1, 1)});
+    sdp.blocks.push_back(std::move(floor));
+  }
+  return sdp;
+}
+
+// A strictly feasible point of stage 1: Y = gamma I below every sampled cap, alpha low enough.
+Eigen::VectorXd RateInterior(const GainSdpInput& in, const Scales& s) {
+  const int n = static_cast<int>(in.M_star.rows());
+  const int p = n * (n + 1) / 2;
+  const Eigen::MatrixXd M_hat = in.M_star / s.m;
+  const double gamma = 0.5 * SmallestCap(in, s);
+  const double slack = 2.0 * gamma - in.zeta / s.y;  // lambda of 2Y - zeta I
+  const double alpha = slack > 0.0 ? slack / (4.0 * LambdaMax(M_hat)) : slack / LambdaMin(M_hat);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(p + 1);
+  for (int i = 0; i < n; ++i) x(Tri(i, i)) = gamma;
+  x(p) = alpha;
+  return x;
+}
+
+}  // namespace
+
+const char* ToString(DesignObjective objective) {
+  return objective == DesignObjective::kRate ? "rate" : "paper";
+}
+
+const char* ToString(DesignStatus status) {
+  switch (status) {
+    case DesignStatus::kCertified: return "certified";
+    case DesignStatus::kInfeasible: return "infeasible";
+    case DesignStatus::kNotCertifiable: return "not certifiable";
+  }
+  return "?";
+}
+
+void DesignOptions::Validate(int dof) const {
+  if (omega_max.size() != 1 && static_cast<int>(omega_max.size()) != dof) {
+    throw std::invalid_argument("omega_max: expected 1 or " + std::to_string(dof) +
+                                " values, got " + std::to_string(omega_max.size()));
+  }
+  for (double w : omega_max) {
+    if (!(w > 0.0) || !std::isfinite(w)) {
+      throw std::invalid_argument("omega_max: every value must be positive and finite");
+    }
+  }
+  if (!(tol > 0.0 && tol < 1.0)) throw std::invalid_argument("tol: must be in (0, 1)");
+  if (!(time_budget_seconds > 0.0) || !std::isfinite(time_budget_seconds)) {
+    throw std::invalid_argument("time_budget: must be positive and finite");
+  }
+}
+
+RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) {
+  RateStages out;
+  const Scales s = ScalesOf(in);
+  const int n = static_cast<int>(in.M_star.rows());
+  const int p = n * (n + 1) / 2;
+  Sdp stage1 = RateSdp(in, s, -1.0);
+  const Eigen::VectorXd interior = RateInterior(in, s);
+  stage1.x0 = interior;
+  out.stage1 = SolveSdpWithIpopt(stage1, options);
+  if (!out.stage1.ok) return out;
+  const double alpha_star = out.stage1.x(p);
+  out.alpha_star = alpha_star * s.alpha;
+  const double floor = kStage2AlphaFraction * alpha_star;
+  out.alpha_floor = floor * s.alpha;
+  Sdp stage2 = RateSdp(in, s, std::max(floor, 0.0));
+  // Start between the stage-1 optimum and the interior point, just above the alpha floor.
+  const double gap = alpha_star - interior(p);
+  const double theta = gap > 0.0 ? std::min(0.5, 0.5 * (alpha_star - floor) / gap) : 0.0;
+  stage2.x0 = (1.0 - theta) * out.stage1.x + theta * interior;
+  if (floor < 0.0) {
+    // alpha* <= 0: nothing to widen; stage 2 keeps stage 1's point.
+    out.stage2 = out.stage1;
+  } else {
+    out.stage2 = SolveSdpWithIpopt(stage2, options);
+  }
+  if (!out.stage2.ok) return out;
+  out.Y = Sym(SymmetricFrom(out.stage2.x, 0, n) * s.y);
+  out.alpha = out.stage2.x(p) * s.alpha;
+  out.trace = (in.M_star.inverse() * out.Y).trace();
+  out.ok = true;
+  return out;
+}
+
+PaperStage SolvePaperStage(const GainSdpInput& in, const IpoptOptions& options) {
+  PaperStage out;
+  const Scales s = ScalesOf(in);
+  const int n = static_cast<int>(in.M_star.rows());
+  const int p = n * (n + 1) / 2;
+  const int t = 2 * p;  // variables: y (p), g (p), t
+  Sdp sdp;
+  sdp.c = Eigen::VectorXd::Zero(2 * p + 1);
+  sdp.c(t) = -1.0;
+  LmiBlock lmi;
+  lmi.name = "lmi";
+  lmi.F0 = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  lmi.F0.topLeftCorner(n, n) = -(in.zeta / s.y) * Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      const Eigen::MatrixXd S = Basis(n, i, j);
+      Eigen::MatrixXd Fy = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      Fy.topLeftCorner(n, n) = 2.0 * S;
+      Fy.topRightCorner(n, n) = S;
+      Fy.bottomLeftCorner(n, n) = S;
+      lmi.F.push_back({Tri(i, j), Fy});
+      Eigen::MatrixXd Fg = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      Fg.bottomRightCorner(n, n) = S;
+      lmi.F.push_back({p + Tri(i, j), Fg});
+    }
+  }
+  lmi.F.push_back({t, -Eigen::MatrixXd::Identity(2 * n, 2 * n)});
+  sdp.blocks.push_back(std::move(lmi));
+  AddCapBlocks(in, s, 0, &sdp);
+  LmiBlock bound;
+  bound.name = "gamma_inv_bound";
+  bound.F0 = WeightedMass(in.M_star, in.omega) / s.y;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) bound.F.push_back({p + Tri(i, j), -Basis(n, i, j)});
+  }
+  sdp.blocks.push_back(std::move(bound));
+  // Interior start: Y = gamma I, Gamma^-1 = gamma_g I, t below lambda_min of the LMI.
+  const double gamma = 0.5 * SmallestCap(in, s);
+  const double gamma_g = 0.5 * LambdaMin(WeightedMass(in.M_star, in.omega)) / s.y;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * p + 1);
+  for (int i = 0; i < n; ++i) {
+    x0(Tri(i, i)) = gamma;
+    x0(p + Tri(i, i)) = gamma_g;
+  }
+  const double lmin = LambdaMin(sdp.blocks[0].Evaluate(x0));
+  x0(t) = lmin - 0.1 * (std::fabs(lmin) + 1e-6);
+  sdp.x0 = x0;
+  out.solution = SolveSdpWithIpopt(sdp, options);
+  if (!out.solution.ok) return out;
+  out.Y = Sym(SymmetricFrom(out.solution.x, 0, n) * s.y);
+  out.Gamma_inv = Sym(SymmetricFrom(out.solution.x, p, n) * s.y);
+  out.margin = out.solution.x(t) * s.y;
+  out.ok = true;
+  return out;
+}
+
+namespace {
+
+// Initial samples of the cap: 3 points (faces and centre) per coordinate M depends on, 2 when
+// there are more than 3 such coordinates, plus the centre.
+std::vector<Eigen::VectorXd> InitialSamples(const WorkspaceBounds& bounds) {
+  const Eigen::VectorXd centre = 0.5 * (bounds.q_lo + bounds.q_hi);
+  const int d = static_cast<int>(bounds.dependent.size());
+  std::vector<Eigen::VectorXd> samples;
+  if (d == 0) return {centre};
+  const int g = d <= 3 ? 3 : 2;
+  long total = 1;
+  for (int s = 0; s < d && total < 4096; ++s) total *= g;
+  for (long index = 0; index < total; ++index) {
+    Eigen::VectorXd q = centre;
+    long rest = index;
+    for (int s = 0; s < d; ++s) {
+      const int k = bounds.dependent[s];
+      const int i = static_cast<int>(rest % g);
+      rest /= g;
+      q(k) = bounds.q_lo(k) + (bounds.q_hi(k) - bounds.q_lo(k)) * i / (g - 1);
+    }
+    samples.push_back(q);
+  }
+  if (g == 2) samples.push_back(centre);
+  return samples;
+}
+
+// Certified sup_q lambda_max(Y - W M(q) W) over the q-box, and the worst q found.
+BranchAndBoundResult SearchCapViolation(const RobotModel& model, const WorkspaceBounds& bounds,
+                                        const Eigen::VectorXd& omega, const Eigen::MatrixXd& Y,
+                                        double y_scale, const DesignOptions& options,
+                                        double rel_tol) {
+  AffineMassFamily family(model, Y, -1.0, omega);
+  BranchAndBoundOptions o;
+  o.rel_tol = rel_tol;
+  o.scale = kCapSearchScale * y_scale;
+  o.prove_below = 0.0;
+  o.time_budget_seconds = options.time_budget_seconds;
+  o.progress = false;
+  o.label = "cap";
+  o.local_starts = 2;
+  return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent, o);
+}
+
+double Distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bounds,
+                           const Eigen::VectorXd& omega, const DesignOptions& options) {
+  const Clock::time_point start = Clock::now();
+  GainSdpResult result;
+  result.samples = InitialSamples(bounds);
+  MassMatrixDouble mass(model);
+  result.input.zeta = bounds.zeta.upper;
+  result.input.M_star = bounds.M_star;
+  result.input.omega = omega;
+  const double y_scale = omega.maxCoeff() * LambdaMax(bounds.M_star);
+  for (int round = 1; round <= options.max_cut_rounds; ++round) {
+    result.cut_rounds = round;
+    result.input.M_samples.clear();
+    for (const Eigen::VectorXd& q : result.samples) {
+      Eigen::MatrixXd M;
+      mass.Evaluate(q, &M, nullptr);
+      result.input.M_samples.push_back(Sym(M));
+    }
+    if (options.objective == DesignObjective::kRate) {
+      result.rate = SolveRateStages(result.input, options.ipopt);
+      result.iterations += result.rate.stage1.iterations + result.rate.stage2.iterations;
+      result.status = result.rate.stage2.ok ? result.rate.stage2.status : result.rate.stage1.status;
+      if (!result.rate.ok) {
+        result.message = "Ipopt did not solve the SDP (" + result.status + ")";
+        break;
+      }
+      result.Y = result.rate.Y;
+    } else {
+      result.paper = SolvePaperStage(result.input, options.ipopt);
+      result.iterations += result.paper.solution.iterations;
+      result.status = result.paper.solution.status;
+      if (!result.paper.ok) {
+        result.message = "Ipopt did not solve the SDP (" + result.status + ")";
+        break;
+      }
+      result.Y = result.paper.Y;
+      result.Gamma_inv = result.paper.Gamma_inv;
+    }
+    const BranchAndBoundResult cap =
+        SearchCapViolation(model, bounds, omega, result.Y, y_scale, options, kCapSearchTol);
+    result.cap_violation_upper = cap.upper;
+    if (options.progress) {
+      std::fprintf(stderr,
+                   "[sdp] round %d: %zu samples, %s, cap: max lambda(Y - W M W) in [%.3g, %.3g] "
+                   "(%s, %ld boxes)\n",
+                   round, result.samples.size(), result.status.c_str(), cap.lower, cap.upper,
+                   ToString(cap.stop), cap.boxes);
+    }
+    if (cap.stop == BoundStop::kProved || cap.lower <= kCutViolation * y_scale) {
+      result.ok = true;
+      break;
+    }
+    bool duplicate = false;
+    for (const Eigen::VectorXd& q : result.samples) {
+      if (Distance(q, cap.argmax) <= 1e-12 * (1.0 + cap.argmax.cwiseAbs().maxCoeff())) {
+        duplicate = true;
+      }
+    }
+    if (duplicate) {  // the solver's own tolerance: the back-off takes it
+      result.ok = true;
+      break;
+    }
+    result.samples.push_back(cap.argmax);
+  }
+  if (!result.ok && result.message.empty()) {
+    result.message = "the cutting planes did not converge in " +
+                     std::to_string(options.max_cut_rounds) + " rounds";
+  }
+  result.seconds = Seconds(start);
+  return result;
+}
+
+LmiCheck CertifyCardLmi(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Gamma_inv, double zeta) {
+  const Eigen::Index n = Y.rows();
+  IntervalMatrix P(2 * n, 2 * n);
+  Eigen::MatrixXd P_double(2 * n, 2 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Interval top = Interval(Y(i, j)) + Interval(Y(j, i)) -
+                           (i == j ? Interval(zeta) : Interval(0.0));
+      P(i, j) = top;
+      P(i, n + j) = Interval(Y(j, i));  // Y^T
+      P(n + i, j) = Interval(Y(i, j));
+      P(n + i, n + j) = Interval(Gamma_inv(i, j));
+      P_double(i, j) = Y(i, j) + Y(j, i) - (i == j ? zeta : 0.0);
+      P_double(i, n + j) = Y(j, i);
+      P_double(n + i, j) = Y(i, j);
+      P_double(n + i, n + j) = Gamma_inv(i, j);
+    }
+  }
+  LmiCheck check;
+  check.min_eigenvalue_lower = LambdaMinLower(P);
+  check.min_eigenvalue = LambdaMin(Sym(P_double));
+  check.certified = check.min_eigenvalue_lower > 0.0;
+  return check;
+}
+
+namespace {
+
+// Certified lambda_min of 2Y - zeta I - 2 alpha M_* (the decay-rate inequality) from the doubles.
+double RateMarginLower(const Eigen::MatrixXd& Y, double zeta, double alpha,
+                       const Eigen::MatrixXd& M_star) {
+  const Eigen::Index n = Y.rows();
+  IntervalMatrix A(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      A(i, j) = Interval(Y(i, j)) + Interval(Y(j, i)) - (i == j ? Interval(zeta) : Interval(0.0)) -
+                Interval(2.0) * Interval(alpha) * Interval(M_star(i, j));
+    }
+  }
+  return LambdaMinLower(A);
+}
+
+// Certified lambda_min of Gamma - 2 alpha X^T M_* X.
+double GammaMarginLower(const Eigen::MatrixXd& Gamma, const Eigen::MatrixXd& X, double alpha,
+                        const Eigen::MatrixXd& M_star) {
+  const IntervalMatrix Xi = ToInterval(X);
+  const IntervalMatrix XtMX = Xi.transpose().lazyProduct(ToInterval(M_star).lazyProduct(Xi));
+  const IntervalMatrix A = ToInterval(Gamma) - XtMX * (Interval(2.0) * Interval(alpha));
+  return LambdaMinLower(A);
+}
+
+// Smallest eigenvalue of the pencil (A, B), B positive definite.
+double PencilMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sym(A), Sym(B),
+                                                                Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()(0);
+}
+
+}  // namespace
+
+void LEigenvalueRange(const RobotModel& model, const WorkspaceBounds& bounds,
+                      const Eigen::MatrixXd& Y, double* min, double* max) {
+  const int d = static_cast<int>(bounds.dependent.size());
+  const Eigen::VectorXd centre = 0.5 * (bounds.q_lo + bounds.q_hi);
+  std::vector<Eigen::VectorXd> points;
+  const int g = d == 0 ? 1 : d == 1 ? 201 : d == 2 ? 51 : d == 3 ? 15 : 0;
+  if (g > 0) {
+    long total = 1;
+    for (int s = 0; s < d; ++s) total *= g;
+    for (long index = 0; index < total; ++index) {
+      Eigen::VectorXd q = centre;
+      long rest = index;
+      for (int s = 0; s < d; ++s) {
+        const int k = bounds.dependent[s];
+        q(k) = bounds.q_lo(k) + (bounds.q_hi(k) - bounds.q_lo(k)) * (rest % g) / (g - 1);
+        rest /= g;
+      }
+      points.push_back(q);
+    }
+  } else {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int p = 0; p < 4000; ++p) {
+      Eigen::VectorXd q = centre;
+      for (int k : bounds.dependent) q(k) = bounds.q_lo(k) + (bounds.q_hi(k) - bounds.q_lo(k)) * unit(rng);
+      points.push_back(q);
+    }
+  }
+  MassMatrixDouble mass(model);
+  *min = kInf;
+  *max = -kInf;
+  for (const Eigen::VectorXd& q : points) {
+    Eigen::MatrixXd M;
+    mass.Evaluate(q, &M, nullptr);
+    // eig(Y M^-1) = eig(M^-1 Y): the pencil (Y, M).
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sym(Y), Sym(M),
+                                                                  Eigen::EigenvaluesOnly);
+    *min = std::min(*min, eig.eigenvalues().minCoeff());
+    *max = std::max(*max, eig.eigenvalues().maxCoeff());
+  }
+}
+
+GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& bounds,
+                               const Eigen::VectorXd& omega, const GainSdpResult& sdp,
+                               const DesignOptions& options) {
+  const Clock::time_point start = Clock::now();
+  GainCertification cert;
+  const int n = model.dof();
+  const double zeta = bounds.zeta.upper;
+  const Eigen::MatrixXd& M_star = bounds.M_star;
+  const double y_scale = omega.maxCoeff() * LambdaMax(M_star);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+
+  // Back-off for the cap, proven on the final numbers.
+  double t = sdp.cap_violation_upper < 0.0 ? 0.0
+                                           : sdp.cap_violation_upper + kBackoffMargin * y_scale;
+  bool cap_proven = false;
+  for (int attempt = 0; attempt < kBackoffAttempts; ++attempt) {
+    cert.Y = Sym(sdp.Y - t * I);
+    const BranchAndBoundResult cap =
+        SearchCapViolation(model, bounds, omega, cert.Y, y_scale, options, kCapProofTol);
+    if (cap.stop == BoundStop::kProved) {
+      cap_proven = true;
+      cert.cap_margin = -cap.upper;
+      break;
+    }
+    t = 10.0 * std::max(t, cap.upper) + kBackoffMargin * y_scale;
+  }
+  cert.backoff = t;
+  if (!cap_proven) {
+    cert.message = "the bandwidth cap W M(q) W - Y >= 0 could not be proven on the q-box after back-off";
+    cert.seconds = Seconds(start);
+    return cert;
+  }
+  cert.X = cert.Y.inverse();
+  const double pencil = PencilMin(2.0 * cert.Y - zeta * I, M_star);
+  if (!(pencil > 0.0)) {
+    cert.message = "no alpha > 0: 2Y - zeta I - 2 alpha M_* >= 0 fails for every alpha > 0 (lambda_min of (2Y - zeta I, M_*) = " +
+                   std::to_string(pencil) + ")";
+    cert.seconds = Seconds(start);
+    return cert;
+  }
+  const bool paper = options.objective == DesignObjective::kPaper;
+  double eps = kAlphaBackoff;
+  bool done = false;
+  for (int attempt = 0; attempt < kAlphaAttempts && !done; ++attempt, eps *= 10.0) {
+    if (eps >= 1.0) break;
+    double alpha = (1.0 - eps) * pencil / 2.0;
+    if (paper) {
+      cert.Gamma_inv = Sym(sdp.Gamma_inv);
+      cert.Gamma = Sym(cert.Gamma_inv.inverse());
+      const double pencil_gamma = PencilMin(cert.Gamma, cert.X.transpose() * M_star * cert.X);
+      alpha = std::min(alpha, (1.0 - eps) * pencil_gamma / 2.0);
+      if (!(alpha > 0.0)) break;
+      cert.lmi = CertifyCardLmi(cert.Y, cert.Gamma_inv, zeta);
+      done = cert.lmi.certified && RateMarginLower(cert.Y, zeta, alpha, M_star) > 0.0 &&
+             GammaMarginLower(cert.Gamma, cert.X, alpha, M_star) > 0.0;
+    } else {
+      cert.Gamma = Sym(2.0 * alpha * cert.X.transpose() * M_star * cert.X);
+      cert.Gamma_inv = Sym(cert.Y * M_star.inverse() * cert.Y / (2.0 * alpha));
+      cert.lmi = CertifyCardLmi(cert.Y, cert.Gamma_inv, zeta);
+      done = cert.lmi.certified && RateMarginLower(cert.Y, zeta, alpha, M_star) > 0.0;
+    }
+    cert.alpha = alpha;
+  }
+  if (!done) {
+    std::ostringstream m;
+    m << "the card's LMI [[Y + Y^T - zeta I, Y^T], [Y, Gamma^-1]] >= 0 could not be certified "
+         "(certified lambda_min >= "
+      << cert.lmi.min_eigenvalue_lower << ", estimate " << cert.lmi.min_eigenvalue << ")";
+    cert.message = m.str();
+    cert.seconds = Seconds(start);
+    return cert;
+  }
+  cert.certified = true;
+  LEigenvalueRange(model, bounds, cert.Y, &cert.L_eigenvalue_min, &cert.L_eigenvalue_max);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(cert.X);
+  const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
+  cert.ultimate_bound_per_kappa =
+      std::sqrt(LambdaMax(M_star) / bounds.m_min) * cond / cert.alpha;
+  cert.seconds = Seconds(start);
+  return cert;
+}
+
+namespace {
+
+std::string Joined(const Eigen::VectorXd& v, double factor) {
+  std::ostringstream s;
+  s.precision(4);
+  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? "," : "") << v(i) * factor;
+  return s.str();
+}
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+}  // namespace
+
+DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const int n = model.dof();
+  options.Validate(n);
+  DesignResult result;
+  result.omega = options.omega_max.size() == 1
+                     ? Eigen::VectorXd(Eigen::VectorXd::Constant(n, options.omega_max[0]))
+                     : Eigen::Map<const Eigen::VectorXd>(options.omega_max.data(), n).eval();
+  const bool uniform = (result.omega.array() == result.omega(0)).all();
+
+  // Stage 1: bounds.
+  WorkspaceBoundsOptions bound_options;
+  bound_options.tol = options.tol;
+  bound_options.time_budget_seconds = options.time_budget_seconds;
+  bound_options.progress = options.progress;
+  result.bounds = CertifyWorkspaceBounds(model, bound_options);
+  const WorkspaceBounds& b = result.bounds;
+  double cap_attained = 0.0;
+  if (uniform) {
+    result.cap_mass_min = (Interval(result.omega(0)) * Interval(b.m_min)).lower();
+    cap_attained = result.omega(0) * b.lambda_min_M.upper;
+  } else {
+    const CertifiedBound cap = CertifyWeightedMassMinimum(model, result.omega, b, bound_options);
+    result.cap_mass_min = cap.lower;
+    cap_attained = cap.upper;
+  }
+  result.omega_scale_needed = b.zeta.upper / (2.0 * result.cap_mass_min);
+  result.seconds_bounds = Seconds(start);
+
+  auto needed_text = [&]() {
+    std::ostringstream m;
+    m.precision(6);
+    const double s = result.omega_scale_needed;
+    if (uniform) {
+      m << "smallest omega_max that would work: above " << s * result.omega(0)
+        << " rad/s (= zeta / (2 m_min) = " << b.zeta.upper << " / (2 * " << b.m_min
+        << ")); the exact threshold lies in [" << b.zeta.lower / (2.0 * b.lambda_min_M.upper)
+        << ", " << s * result.omega(0) << "] rad/s";
+    } else {
+      m << "smallest caps that would work: the given ones scaled by more than " << s << ", i.e. "
+        << "--omega-max " << Joined(result.omega, s * (1.0 + 1e-3))
+        << " (zeta / (2 inf lambda_min(W M W)) = " << b.zeta.upper << " / (2 * "
+        << result.cap_mass_min << "))";
+    }
+    return m.str();
+  };
+
+  if (!(b.zeta.upper < 2.0 * result.cap_mass_min)) {
+    std::ostringstream m;
+    m.precision(6);
+    m << "infeasible: no gain satisfies the design constraints of spec section 7.\n"
+      << "  blocking constraint: the bandwidth cap " << (uniform ? "omega_max M(q) - Y >= 0" : "W M(q) W - Y >= 0")
+      << " (omega_max = " << Joined(result.omega, 1.0) << " rad/s) against the card's LMI, "
+      << "which needs Y + Y^T - zeta I > 0, i.e. Y > zeta/2 I.\n"
+      << "  zeta = " << b.zeta.upper << " kg*m^2/s (certified sup |dM/dt|_2 over the workspace; "
+      << "attained " << b.zeta.lower << "), so Y needs lambda_min(Y) > " << b.zeta.upper / 2.0
+      << ", but the cap allows at most lambda_min(Y) <= inf_q lambda_min("
+      << (uniform ? "omega_max M(q)" : "W M(q) W") << ") in [" << result.cap_mass_min << ", "
+      << cap_attained << "].\n"
+      << "  " << needed_text() << "; or reduce the workspace (velocity limits) to lower zeta.";
+    result.status = DesignStatus::kInfeasible;
+    result.message = m.str();
+    result.seconds_total = Seconds(start);
+    return result;
+  }
+
+  // Stage 2: SDP with cutting planes.
+  const Clock::time_point sdp_start = Clock::now();
+  result.sdp = SolveGainSdp(model, b, result.omega, options);
+  result.seconds_sdp = Seconds(sdp_start);
+  if (!result.sdp.ok) {
+    result.status = DesignStatus::kNotCertifiable;
+    result.message = "not certifiable: " + result.sdp.message + "; " + needed_text();
+    result.seconds_total = Seconds(start);
+    return result;
+  }
+
+  // Stage 3: certification.
+  const Clock::time_point cert_start = Clock::now();
+  result.certification = CertifyGains(model, b, result.omega, result.sdp, options);
+  result.seconds_certification = Seconds(cert_start);
+  result.seconds_total = Seconds(start);
+  const GainCertification& g = result.certification;
+  if (!g.certified) {
+    result.status = DesignStatus::kNotCertifiable;
+    result.message = "not certifiable: " + g.message + "; " + needed_text();
+    return result;
+  }
+
+  Certificate& c = result.certificate;
+  c.model_name = model.name;
+  c.model_sha256 = ModelSha256(model);
+  for (const JointSpec& joint : model.joints) {
+    c.q_min.push_back(joint.q_min);
+    c.q_max.push_back(joint.q_max);
+    c.dq_max.push_back(joint.dq_max);
+  }
+  c.rate_hz = model.rate_hz;
+  c.zeta_upper = b.zeta.upper;
+  c.zeta_lower = b.zeta.lower;
+  c.M_star = b.M_star;
+  c.m_min = b.m_min;
+  c.objective = ToString(options.objective);
+  c.omega_max = ToStd(result.omega);
+  c.alpha = g.alpha;
+  c.Y = g.Y;
+  c.X = g.X;
+  c.Gamma = g.Gamma;
+  c.Gamma_inv = g.Gamma_inv;
+  c.lmi_min_eigenvalue = g.lmi.min_eigenvalue_lower;
+  c.L_eigenvalue_min = g.L_eigenvalue_min;
+  c.L_eigenvalue_max = g.L_eigenvalue_max;
+  c.ultimate_bound_per_kappa = g.ultimate_bound_per_kappa;
+  c.solver.name = IpoptVersionString();
+  c.solver.status = result.sdp.status;
+  c.solver.iterations = result.sdp.iterations;
+  c.solver.seconds = result.seconds_total;
+  result.status = DesignStatus::kCertified;
+  return result;
+}
+
+std::string DesignSummary(const DesignResult& r) {
+  std::ostringstream s;
+  s.precision(6);
+  const WorkspaceBounds& b = r.bounds;
+  s << "wg2-design-gains: " << ToString(r.status) << "\n";
+  s << "  zeta (|dM/dt|_2 bound): upper " << b.zeta.upper << ", lower " << b.zeta.lower
+    << ", ratio " << std::setprecision(8) << (b.zeta.lower > 0 ? b.zeta.upper / b.zeta.lower : 1.0)
+    << std::setprecision(6) << " [kg*m^2/s] (" << b.zeta.boxes << " boxes, " << b.zeta.stop
+    << "; lower attained at q = [" << b.zeta.q.transpose() << "], dq = [" << b.zeta.dq.transpose()
+    << "])\n";
+  s << "  m range: lambda(M(q)) in [" << b.m_min << " (certified m_min), "
+    << LambdaMax(b.M_star) << " (lambda_max(M_*))] [kg*m^2]; inf lambda_min attained "
+    << b.lambda_min_M.upper << "; M_* = M_c + " << b.rho.upper << " I\n";
+  s << "  omega_max: " << Joined(r.omega, 1.0) << " rad/s\n";
+  if (r.status != DesignStatus::kCertified) {
+    s << "  " << r.message << "\n";
+    s << "  times: bounds " << r.seconds_bounds << " s, total " << r.seconds_total << " s\n";
+    return s.str();
+  }
+  const Certificate& c = r.certificate;
+  const GainCertification& g = r.certification;
+  s << "  objective: " << c.objective << "\n";
+  s << "  alpha: " << c.alpha << " 1/s (time constant " << 1e3 / c.alpha << " ms)";
+  if (c.objective == "rate") {
+    s << "; stage-1 optimum " << r.sdp.rate.alpha_star << " 1/s on " << r.sdp.samples.size()
+      << " samples";
+  }
+  s << "\n";
+  s << "  eig(L(q)) = eig(Y M(q)^-1) over the workspace: [" << c.L_eigenvalue_min << ", "
+    << c.L_eigenvalue_max << "] rad/s\n";
+  s << "  ultimate bound per unit kappa: " << c.ultimate_bound_per_kappa
+    << " s (|e| <= this * kappa)\n";
+  s << "  lmi_min_eigenvalue (certified): " << c.lmi_min_eigenvalue << " (estimate "
+    << g.lmi.min_eigenvalue << "); cap margin " << g.cap_margin << " after back-off " << g.backoff
+    << "\n";
+  s << "  solver: " << c.solver.name << ", " << c.solver.status << ", " << c.solver.iterations
+    << " iterations, " << r.sdp.cut_rounds << " cutting-plane rounds\n";
+  s << "  times: bounds " << r.seconds_bounds << " s, SDP " << r.seconds_sdp << " s, certification "
+    << r.seconds_certification << " s, total " << r.seconds_total << " s\n";
+  return s.str();
+}
+
+}  // namespace wg2

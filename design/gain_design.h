@@ -1,0 +1,165 @@
+// The observer gain design of spec section 7 (`wg2-design-gains`): certified workspace bounds,
+// the two-stage SDP through Ipopt with cutting planes on the bandwidth cap, back-off, and the
+// certification of the result.
+//
+//   DesignResult r = wg2::DesignGains(model, options);
+//   if (r.status == wg2::DesignStatus::kCertified) wg2::WriteCertificateFile(path, r.certificate);
+//
+// Stages (each callable alone, for tests and benchmarks):
+//  1. Bounds (workspace_bounds.h): zeta >= |dM/dt|_2, M_* >= M(q), m_min <= lambda_min(M(q)).
+//     Feasibility: an alpha > 0 exists iff some Y has zeta/2 I < Y <= W M(q) W for all q, i.e. iff
+//     inf_q lambda_min(W M(q) W) > zeta / 2 (then Y = (zeta/2 + eps) I works; conversely
+//     W M W >= Y > zeta/2 I). With the certified bounds this gives the smallest omega_max that
+//     works, reported when the input is infeasible: omega_max > zeta / (2 m_min) for a single cap.
+//  2. SDP (objective "rate"), in the unknowns Y = Y^T and alpha:
+//       stage 1: maximize alpha  s.t.  2Y - zeta I - 2 alpha M_* >= 0,  W M(q_s) W - Y >= 0 (s in S);
+//       stage 2: maximize tr(M_*^-1 Y)  s.t. the same and alpha >= (1 - 1e-3) alpha*;
+//     (Y > 0 follows from the first constraint.) Objective "paper" (feasp-like): maximize t over Y,
+//     Gamma^-1 s.t. [[2Y - zeta I, Y], [Y, Gamma^-1]] - t I >= 0, the caps on S, and
+//     Gamma^-1 <= W M_* W (the bound on the decision variables that feasp's radius plays).
+//     Each stage is an Sdp (sdp.h) solved by Ipopt, scaled so that its numbers are O(1)
+//     (Y / (omega lambda_max(M_*)), alpha / omega). The sample set S starts as a grid over the
+//     coordinates M depends on; after each solve an interval branch-and-bound maximizes
+//     lambda_max(Y - W M(q) W) over the whole q-box: if it proves the maximum < 0 the cap holds
+//     everywhere; if it finds q with a violation above 1e-7 omega lambda_max(M_*), q joins S
+//     (a cutting plane) and the stages are solved again.
+//  3. Certification: back-off Y <- Y - t I with t above the certified violation bound, until the
+//     branch-and-bound proves W M(q) W - Y > 0 on the whole q-box; alpha = (1 - eps) lambda_min of
+//     the pencil (2Y - zeta I, M_*) / 2, eps = 1e-6 (grown if needed); X = Y^-1,
+//     Gamma = 2 alpha X^T M_* X, Gamma^-1 = Y M_*^-1 Y / (2 alpha) (Schur: the card's LMI then holds
+//     with margin); then the card's 2n x 2n LMI (paper eq 9) with these final double numbers is
+//     evaluated in interval arithmetic and its lambda_min is bounded below rigorously
+//     (interval_linalg.h): that bound, > 0, is "lmi_min_eigenvalue". 2Y - zeta I - 2 alpha M_* > 0
+//     is proven the same way (the decay rate), and for "paper" also Gamma - 2 alpha X^T M_* X > 0.
+#ifndef WG2_DESIGN_GAIN_DESIGN_H_
+#define WG2_DESIGN_GAIN_DESIGN_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "design/sdp.h"
+#include "design/workspace_bounds.h"
+#include "observer/certificate.h"
+#include "observer/robot_model.h"
+
+namespace wg2 {
+
+enum class DesignObjective { kRate, kPaper };
+const char* ToString(DesignObjective objective);
+
+inline constexpr double kStage2AlphaFraction = 1.0 - 1e-3;  // spec section 7
+
+struct DesignOptions {
+  std::vector<double> omega_max{20.0};  // bandwidth cap [rad/s]: one value, or one per joint
+  DesignObjective objective = DesignObjective::kRate;
+  double tol = 1e-4;                    // relative tolerance of the workspace bounds
+  double time_budget_seconds = 60.0;    // per branch-and-bound [s]
+  bool progress = false;                // progress lines on stderr
+  int max_cut_rounds = 40;
+  IpoptOptions ipopt;
+  // Throws std::invalid_argument naming the option when a value is unusable.
+  void Validate(int dof) const;
+};
+
+// The data of one SDP solve: zeta, M_*, per-joint caps w and the mass matrices at the samples.
+struct GainSdpInput {
+  double zeta = 0.0;
+  Eigen::MatrixXd M_star;
+  Eigen::VectorXd omega;                 // w_i [rad/s]
+  std::vector<Eigen::MatrixXd> M_samples;
+};
+
+// Stage 1 and stage 2 of the rate objective.
+struct RateStages {
+  SdpSolution stage1, stage2;
+  double alpha_star = 0.0;    // stage-1 optimum [1/s]
+  double alpha_floor = 0.0;   // kStage2AlphaFraction * alpha_star [1/s]
+  double alpha = 0.0;         // alpha at the stage-2 optimum [1/s]
+  double trace = 0.0;         // stage-2 optimum tr(M_*^-1 Y) [1/s]
+  Eigen::MatrixXd Y;          // stage-2 optimum [kg*m^2/s]
+  bool ok = false;
+};
+RateStages SolveRateStages(const GainSdpInput& input, const IpoptOptions& options);
+
+// The paper (feasp-like) objective.
+struct PaperStage {
+  SdpSolution solution;
+  double margin = 0.0;            // optimum t [kg*m^2/s]
+  Eigen::MatrixXd Y, Gamma_inv;
+  bool ok = false;
+};
+PaperStage SolvePaperStage(const GainSdpInput& input, const IpoptOptions& options);
+
+// Stage 2 of DesignGains: the SDP with cutting planes.
+struct GainSdpResult {
+  bool ok = false;
+  std::string message;
+  std::vector<Eigen::VectorXd> samples;  // final sample set S of the cap (joint positions)
+  GainSdpInput input;                    // the last SDP's data (M at the final samples)
+  RateStages rate;                       // rate objective: the last solve
+  PaperStage paper;                      // paper objective: the last solve
+  Eigen::MatrixXd Y, Gamma_inv;          // optimum before back-off (Gamma_inv: paper only)
+  double cap_violation_upper = 0.0;      // certified sup_q lambda_max(Y - W M(q) W)
+  int cut_rounds = 0;
+  int iterations = 0;                    // Ipopt iterations, all solves
+  std::string status;                    // Ipopt status of the last solve
+  double seconds = 0.0;
+};
+GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bounds,
+                           const Eigen::VectorXd& omega, const DesignOptions& options);
+
+// Certified lower bound of lambda_min([[Y + Y^T - zeta I, Y^T], [Y, Gamma_inv]]) (paper eq 9) for
+// the given double numbers, by interval arithmetic (interval_linalg.h).
+struct LmiCheck {
+  bool certified = false;       // min_eigenvalue_lower > 0
+  double min_eigenvalue_lower = 0.0;
+  double min_eigenvalue = 0.0;  // double estimate
+};
+LmiCheck CertifyCardLmi(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Gamma_inv, double zeta);
+
+// Stage 3 of DesignGains.
+struct GainCertification {
+  bool certified = false;
+  std::string message;
+  Eigen::MatrixXd Y, X, Gamma, Gamma_inv;
+  double alpha = 0.0;
+  double backoff = 0.0;              // t of Y <- Y - t I [kg*m^2/s]
+  double cap_margin = 0.0;           // certified lower bound of inf_q lambda_min(W M W - Y)
+  LmiCheck lmi;
+  double L_eigenvalue_min = 0.0, L_eigenvalue_max = 0.0;  // eig(Y M(q)^-1) on a dense grid
+  double ultimate_bound_per_kappa = 0.0;
+  double seconds = 0.0;
+};
+GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& bounds,
+                               const Eigen::VectorXd& omega, const GainSdpResult& sdp,
+                               const DesignOptions& options);
+
+// Range of eig(Y M(q)^-1) over a dense grid of the q-box (the coordinates M depends on).
+void LEigenvalueRange(const RobotModel& model, const WorkspaceBounds& bounds,
+                      const Eigen::MatrixXd& Y, double* min, double* max);
+
+enum class DesignStatus { kCertified, kInfeasible, kNotCertifiable };
+const char* ToString(DesignStatus status);
+
+struct DesignResult {
+  DesignStatus status = DesignStatus::kNotCertifiable;
+  std::string message;             // why not certified (which constraint blocks, what would work)
+  Certificate certificate;         // filled when certified
+  WorkspaceBounds bounds;
+  Eigen::VectorXd omega;           // per-joint caps used [rad/s]
+  double cap_mass_min = 0.0;       // certified lower bound of inf lambda_min(W M(q) W)
+  double omega_scale_needed = 0.0; // caps must be scaled by more than this for alpha > 0
+  GainSdpResult sdp;
+  GainCertification certification;
+  double seconds_bounds = 0.0, seconds_sdp = 0.0, seconds_certification = 0.0, seconds_total = 0.0;
+};
+DesignResult DesignGains(const RobotModel& model, const DesignOptions& options);
+
+// The human summary the command prints on stdout.
+std::string DesignSummary(const DesignResult& result);
+
+}  // namespace wg2
+
+#endif  // WG2_DESIGN_GAIN_DESIGN_H_

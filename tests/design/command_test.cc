@@ -1,0 +1,89 @@
+// wg2-design-gains as a command (spec section 8): exit codes, the infeasibility message and its
+// "smallest omega_max that would work" (checked by running just above and below it), the
+// certificate file and the summary.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "observer/io/certificate_json.h"
+
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+CommandRun RunDesign(const std::string& args) {
+  static int calls = 0;
+  const std::string stem = ::testing::TempDir() + "wg2_design_" + std::to_string(::getpid()) + "_" +
+                           std::to_string(++calls);
+  const std::string out = stem + ".stdout", err = stem + ".stderr";
+  const std::string command = std::string(WG2_DESIGN_GAINS_EXE) + " " + args + " > " + out + " 2> " + err;
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = Slurp(out);
+  run.err = Slurp(err);
+  return run;
+}
+
+TEST(DesignGainsCommand, CertifiesWg2AndWritesTheCertificate) {
+  const std::string path = ::testing::TempDir() + "wg2_gains_" + std::to_string(::getpid()) + ".json";
+  const CommandRun run = RunDesign("--omega-max 20 --out " + path);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const wg2::Certificate c = wg2::LoadCertificateFile(path);
+  EXPECT_EQ(c.model_name, "wg2");
+  EXPECT_GT(c.alpha, 17.0);
+  EXPECT_GT(c.lmi_min_eigenvalue, 0.0);
+  for (const char* expected : {"zeta (|dM/dt|_2 bound): upper", "ratio", "m range", "time constant",
+                               "eig(L(q))", "ultimate bound per unit kappa", "solver: ipopt",
+                               "times: bounds"}) {
+    EXPECT_NE(run.out.find(expected), std::string::npos) << expected << "\n" << run.out;
+  }
+  EXPECT_NE(run.err.find("[zeta]"), std::string::npos) << run.err;  // progress on stderr
+}
+
+TEST(DesignGainsCommand, InfeasibleExitsTwoAndTheSuggestedOmegaWorks) {
+  const CommandRun run = RunDesign("--omega-max 0.05 --out " + ::testing::TempDir() + "never.json");
+  ASSERT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("blocking constraint: the bandwidth cap"), std::string::npos) << run.err;
+  const std::string key = "smallest omega_max that would work: above ";
+  const std::size_t at = run.err.find(key);
+  ASSERT_NE(at, std::string::npos) << run.err;
+  std::size_t used = 0;
+  const double needed = std::stod(run.err.substr(at + key.size()), &used);
+  EXPECT_EQ(run.err.substr(at + key.size() + used, 6), " rad/s") << run.err;
+  EXPECT_GT(needed, 0.05);
+  EXPECT_EQ(RunDesign("--omega-max " + std::to_string(0.98 * needed) + " --out " +
+                      ::testing::TempDir() + "below.json").exit_code, 2);
+  const CommandRun above = RunDesign("--omega-max " + std::to_string(1.05 * needed) + " --out " +
+                              ::testing::TempDir() + "above.json");
+  EXPECT_EQ(above.exit_code, 0) << above.out << above.err;
+}
+
+TEST(DesignGainsCommand, BadInputExitsOne) {
+  for (const char* args : {"--omega-max abc", "--omega-max 1,2,3", "--omega-max -5",
+                           "--objective fastest", "--model /nonexistent/model.yaml", "--tol 0",
+                           "--no-such-option"}) {
+    const CommandRun run = RunDesign(args);
+    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.err;
+  }
+  const CommandRun run = RunDesign("--omega-max 1,2,3");
+  EXPECT_NE(run.err.find("--omega-max"), std::string::npos) << run.err;
+}
+
+}  // namespace

@@ -1,0 +1,189 @@
+// The certified design on WG2 (design/gain_design.h): alpha never above what the constraints allow
+// and within 3% of the stage-1 optimum on a dense q grid (csdp); the constraints and the card's LMI
+// hold at random states; eig(L(q)) spans nearly [0.9, 1] omega_max; a perturbed Y that breaks the
+// LMI is caught; per-joint caps and the paper objective certify.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include "design/gain_design.h"
+#include "design/mass_matrix_eval.h"
+#include "observer/io/certificate_json.h"
+#include "tests/design/csdp_oracle.h"
+#include "tests/testing/test_models.h"
+
+namespace wg2 {
+namespace {
+
+constexpr double kOmega = 20.0;
+constexpr int kDenseGrid = 201;
+constexpr int kRandomChecks = 10000;
+
+double MinEig(const Eigen::MatrixXd& a) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().minCoeff();
+}
+
+const DesignResult& Wg2Design() {
+  static const DesignResult result = [] {
+    DesignOptions options;
+    options.omega_max = {kOmega};
+    return DesignGains(testing::Wg2ModelFromSpec(), options);
+  }();
+  return result;
+}
+
+TEST(DesignGains, Wg2IsCertified) {
+  const DesignResult& r = Wg2Design();
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  EXPECT_GT(r.certificate.lmi_min_eigenvalue, 0.0);
+  EXPECT_EQ(r.certificate.format, kCertificateFormat);
+  EXPECT_EQ(r.certificate.objective, "rate");
+  // The certificate survives its JSON form.
+  const Certificate back = ParseCertificateJson(CertificateToJson(r.certificate), "memory");
+  EXPECT_EQ(back.Y, r.certificate.Y);
+  EXPECT_EQ(back.alpha, r.certificate.alpha);
+}
+
+TEST(DesignGains, AlphaNeverAboveTheDenseGridOptimumAndWithinThreePercent) {
+  const DesignResult& r = Wg2Design();
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  const RobotModel model = testing::Wg2ModelFromSpec();
+  MassMatrixDouble mass(model);
+  std::vector<Eigen::MatrixXd> M;
+  for (int i = 0; i < kDenseGrid; ++i) {
+    const double q2 = model.joints[1].q_min +
+                      (model.joints[1].q_max - model.joints[1].q_min) * i / (kDenseGrid - 1);
+    Eigen::MatrixXd m;
+    mass.Evaluate(Eigen::Vector2d(0.0, q2), &m, nullptr);
+    M.push_back(0.5 * (m + m.transpose()));
+  }
+  // A finite grid relaxes the semi-infinite cap: its optimum is above the true one.
+  const double alpha_grid = testing::CsdpStage1Alpha(r.certificate.zeta_upper, r.certificate.M_star,
+                                                     r.omega, M, testing::ScratchPrefix("dense"));
+  ASSERT_TRUE(std::isfinite(alpha_grid));
+  EXPECT_LE(r.certificate.alpha, alpha_grid);
+  EXPECT_GE(r.certificate.alpha, 0.97 * alpha_grid);
+  // The spec's reference (independent solver, 61-point grid): about 17.6 1/s.
+  EXPECT_NEAR(r.certificate.alpha, 17.6, 0.03 * 17.6);
+}
+
+TEST(DesignGains, ConstraintsAndLmiHoldAtRandomStates) {
+  const DesignResult& r = Wg2Design();
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  const Certificate& c = r.certificate;
+  const int n = 2;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  EXPECT_GE(MinEig(2.0 * c.Y - c.zeta_upper * I - 2.0 * c.alpha * c.M_star), 0.0);
+  Eigen::MatrixXd P(2 * n, 2 * n);
+  P << c.Y + c.Y.transpose() - c.zeta_upper * I, c.Y.transpose(), c.Y, c.Gamma_inv;
+  EXPECT_GT(MinEig(P), 0.0);
+  EXPECT_LT((c.X * c.Y - I).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((c.Gamma * c.Gamma_inv - I).cwiseAbs().maxCoeff(), 1e-9);
+  const RobotModel model = testing::Wg2ModelFromSpec();
+  MassMatrixDouble mass(model);
+  for (const testing::JointState& s : testing::RandomStates(model, kRandomChecks, 1.0, 17)) {
+    Eigen::MatrixXd M;
+    mass.Evaluate(s.q, &M, nullptr);
+    ASSERT_GE(MinEig(kOmega * M - c.Y), 0.0) << s.q.transpose();
+    ASSERT_GE(MinEig(c.M_star - M), 0.0) << s.q.transpose();
+  }
+}
+
+TEST(DesignGains, LEigenvaluesSpanNearlyTheWholeBandOnBothJoints) {
+  const DesignResult& r = Wg2Design();
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  const RobotModel model = testing::Wg2ModelFromSpec();
+  MassMatrixDouble mass(model);
+  double lowest_slow = std::numeric_limits<double>::infinity(), highest_fast = 0.0;
+  for (int i = 0; i < kDenseGrid; ++i) {
+    const double q2 = model.joints[1].q_min +
+                      (model.joints[1].q_max - model.joints[1].q_min) * i / (kDenseGrid - 1);
+    Eigen::MatrixXd M;
+    mass.Evaluate(Eigen::Vector2d(0.0, q2), &M, nullptr);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(r.certificate.Y, M, Eigen::EigenvaluesOnly);
+    // Both eigenvalues (both joints' bandwidths) within [0.9, 1] omega_max at every q.
+    EXPECT_GE(eig.eigenvalues().minCoeff(), 0.9 * kOmega) << "q2 " << q2;
+    EXPECT_LE(eig.eigenvalues().maxCoeff(), kOmega * (1.0 + 1e-9)) << "q2 " << q2;
+    lowest_slow = std::min(lowest_slow, eig.eigenvalues().minCoeff());
+    highest_fast = std::max(highest_fast, eig.eigenvalues().maxCoeff());
+  }
+  EXPECT_GE(highest_fast, 0.999 * kOmega);  // the cap is reached somewhere
+  EXPECT_NEAR(r.certificate.L_eigenvalue_min, lowest_slow, 1e-9 * kOmega);
+  EXPECT_NEAR(r.certificate.L_eigenvalue_max, highest_fast, 1e-9 * kOmega);
+}
+
+TEST(CertifyCardLmi, CatchesAPerturbedYThatBreaksTheLmi) {
+  const DesignResult& r = Wg2Design();
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  const Certificate& c = r.certificate;
+  EXPECT_TRUE(CertifyCardLmi(c.Y, c.Gamma_inv, c.zeta_upper).certified);
+  // Scaling Y up moves the Schur complement 2Y - zeta I - Y Gamma Y down (its derivative along Y
+  // is 2 zeta I - 2Y + 2S < 0): the LMI, tight to ~1e-6, breaks.
+  for (double relative : {1e-3, 1e-5}) {
+    const Eigen::MatrixXd perturbed = (1.0 + relative) * c.Y;
+    const LmiCheck check = CertifyCardLmi(perturbed, c.Gamma_inv, c.zeta_upper);
+    EXPECT_LT(check.min_eigenvalue, 0.0) << relative;
+    EXPECT_FALSE(check.certified) << relative;
+    EXPECT_LE(check.min_eigenvalue_lower, check.min_eigenvalue) << relative;
+  }
+}
+
+TEST(DesignGains, PerJointCapsHoldOnEachJoint) {
+  DesignOptions options;
+  options.omega_max = {10.0, 40.0};
+  const RobotModel model = testing::Wg2ModelFromSpec();
+  const DesignResult r = DesignGains(model, options);
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  const Eigen::Matrix2d W = Eigen::Vector2d(std::sqrt(10.0), std::sqrt(40.0)).asDiagonal();
+  MassMatrixDouble mass(model);
+  for (const testing::JointState& s : testing::RandomStates(model, kRandomChecks / 10, 1.0, 3)) {
+    Eigen::MatrixXd M;
+    mass.Evaluate(s.q, &M, nullptr);
+    ASSERT_GE(MinEig(W * M * W - r.certificate.Y), 0.0);
+  }
+  EXPECT_EQ(r.certificate.omega_max, std::vector<double>({10.0, 40.0}));
+  EXPECT_GT(r.certificate.alpha, 0.0);
+}
+
+TEST(DesignGains, PaperObjectiveCertifies) {
+  DesignOptions options;
+  options.omega_max = {kOmega};
+  options.objective = DesignObjective::kPaper;
+  const DesignResult r = DesignGains(testing::Wg2ModelFromSpec(), options);
+  ASSERT_EQ(r.status, DesignStatus::kCertified) << r.message;
+  EXPECT_EQ(r.certificate.objective, "paper");
+  EXPECT_GT(r.certificate.lmi_min_eigenvalue, 0.0);
+  EXPECT_GT(r.certificate.alpha, 0.0);
+  const Certificate& c = r.certificate;
+  EXPECT_GE(MinEig(c.Gamma - 2.0 * c.alpha * c.X.transpose() * c.M_star * c.X), 0.0);
+}
+
+TEST(DesignGains, InfeasibleCapSaysWhatWouldWork) {
+  DesignOptions options;
+  options.omega_max = {0.05};
+  const DesignResult r = DesignGains(testing::Wg2ModelFromSpec(), options);
+  EXPECT_EQ(r.status, DesignStatus::kInfeasible);
+  EXPECT_NE(r.message.find("blocking constraint: the bandwidth cap"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("smallest omega_max that would work"), std::string::npos) << r.message;
+  const double needed = r.bounds.zeta.upper / (2.0 * r.bounds.m_min);
+  EXPECT_NEAR(r.omega_scale_needed * 0.05, needed, 1e-12 * needed);
+}
+
+TEST(DesignOptions, RefusesBadValues) {
+  DesignOptions options;
+  options.omega_max = {1.0, 2.0, 3.0};
+  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+  options.omega_max = {-1.0};
+  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+  options.omega_max = {20.0};
+  options.tol = 0.0;
+  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wg2

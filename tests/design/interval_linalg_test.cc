@@ -1,0 +1,164 @@
+// Rigorous eigenvalue bounds of symmetric interval matrices (design/interval_linalg.h), and the
+// Jet<Interval> enclosure of the second derivatives of M (design/mass_matrix_eval.h) that the
+// branch-and-bound relies on, beyond what tests/observer/interval_dynamics_test.cc covers.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "design/interval_linalg.h"
+#include "design/mass_matrix_eval.h"
+#include "tests/testing/test_models.h"
+
+namespace wg2 {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr int kMatrices = 400;
+constexpr int kMembersPerMatrix = 50;
+// A point matrix: the certified bound is within this many eps times |A| of the true eigenvalue.
+constexpr double kPointTightnessUlps = 1e3;
+
+Eigen::MatrixXd RandomSymmetric(int n, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) a(i, j) = a(j, i) = normal(rng);
+  return a;
+}
+
+TEST(LambdaMaxUpper, BoundsEveryMemberOfRandomIntervalMatrices) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < kMatrices; ++trial) {
+    const int n = 1 + trial % 5;
+    const Eigen::MatrixXd centre = RandomSymmetric(n, rng);
+    const double radius = std::pow(10.0, -8.0 * unit(rng));
+    IntervalMatrix a(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) a(i, j) = a(j, i) = Interval(centre(i, j) - radius, centre(i, j) + radius);
+    const double upper = LambdaMaxUpper(a);
+    const double lower = LambdaMinLower(a);
+    const double norm = SpectralNormUpper(a);
+    for (int m = 0; m < kMembersPerMatrix; ++m) {
+      Eigen::MatrixXd s(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j <= i; ++j) {
+          // Corners of the box are where eigenvalues are extreme; mix corners and interior points.
+          const double u = (m % 2 == 0) ? (unit(rng) < 0.5 ? 0.0 : 1.0) : unit(rng);
+          s(i, j) = s(j, i) = a(i, j).lower() + u * (a(i, j).upper() - a(i, j).lower());
+        }
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s, Eigen::EigenvaluesOnly);
+      EXPECT_GE(upper, eig.eigenvalues().maxCoeff()) << "trial " << trial;
+      EXPECT_LE(lower, eig.eigenvalues().minCoeff()) << "trial " << trial;
+      EXPECT_GE(norm, eig.eigenvalues().cwiseAbs().maxCoeff()) << "trial " << trial;
+    }
+  }
+}
+
+TEST(LambdaMaxUpper, IsTightOnPointMatrices) {
+  std::mt19937_64 rng(4);
+  for (int trial = 0; trial < kMatrices; ++trial) {
+    const int n = 1 + trial % 6;
+    const Eigen::MatrixXd s = RandomSymmetric(n, rng);
+    const double exact = LambdaMax(s);
+    const double upper = LambdaMaxUpper(ToInterval(s));
+    EXPECT_GE(upper, exact);
+    EXPECT_LE(upper - exact, kPointTightnessUlps * kEps * s.cwiseAbs().maxCoeff() * n);
+  }
+}
+
+TEST(LambdaMaxUpper, UsesAnisotropicRadius) {
+  // Large uncertain entry next to a small sharp one: Weyl alone would lose 1e-3 on lambda_min.
+  IntervalMatrix a(2, 2);
+  a(0, 0) = Interval(2.0 - 1e-3, 2.0 + 1e-3);
+  a(0, 1) = a(1, 0) = Interval(0.0);
+  a(1, 1) = Interval(0.006);
+  EXPECT_GT(LambdaMinLower(a), 0.006 - 1e-5);
+  EXPECT_LE(LambdaMinLower(a), 0.006);
+}
+
+TEST(CertainlyPositiveDefinite, RefusesIndefiniteAndAcceptsDefinite) {
+  Eigen::Matrix2d indefinite;
+  indefinite << 1.0, 2.0, 2.0, 1.0;
+  EXPECT_FALSE(CertainlyPositiveDefinite(ToInterval(indefinite)));
+  Eigen::Matrix2d definite;
+  definite << 2.0, 1.0, 1.0, 2.0;
+  EXPECT_TRUE(CertainlyPositiveDefinite(ToInterval(definite)));
+  // Singular: lambda_min = 0 exactly, not certainly positive.
+  Eigen::Matrix2d singular;
+  singular << 1.0, 1.0, 1.0, 1.0;
+  EXPECT_FALSE(CertainlyPositiveDefinite(ToInterval(singular)));
+}
+
+// d/dq_k dM/dq_j: Jet<Interval> over random boxes encloses Jet<double> at random points of the box,
+// and Jet<double> agrees with central differences of dM/dq_j.
+TEST(MassMatrixSecondInterval, EnclosesPointSecondDerivativesOnRandomBoxes) {
+  constexpr int kBoxes = 30, kPoints = 10;
+  for (const RobotModel& model :
+       {testing::Wg2ModelFromSpec(), testing::ThreeDofPrismaticArm(), testing::FastHeavyArm()}) {
+    const int n = model.dof();
+    MassMatrixSecondInterval enclose(model);
+    MassMatrixSecondDouble point(model);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int b = 0; b < kBoxes; ++b) {
+      Eigen::VectorXd lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        const JointSpec& joint = model.joints[i];
+        const double w = std::pow(1e-5, unit(rng)) * (joint.q_max - joint.q_min);
+        lo(i) = joint.q_min + (joint.q_max - joint.q_min - w) * unit(rng);
+        hi(i) = lo(i) + w;
+      }
+      IntervalVector box(n);
+      for (int i = 0; i < n; ++i) box(i) = Interval(lo(i), hi(i));
+      for (int k = 0; k < n; ++k) {
+        std::vector<IntervalMatrix> d2_box;
+        enclose.Enclose(box, k, &d2_box);
+        for (int p = 0; p < kPoints; ++p) {
+          Eigen::VectorXd q(n);
+          for (int i = 0; i < n; ++i) q(i) = lo(i) + (hi(i) - lo(i)) * unit(rng);
+          std::vector<Eigen::MatrixXd> d2;
+          point.Evaluate(q, k, &d2);
+          for (int j = 0; j < n; ++j)
+            for (int r = 0; r < n; ++r)
+              for (int c = 0; c < n; ++c)
+                EXPECT_TRUE(Contains(d2_box[j](r, c), d2[j](r, c)))
+                    << model.name << " k " << k << " j " << j << " entry " << r << "," << c;
+        }
+      }
+    }
+  }
+}
+
+TEST(MassMatrixSecondDouble, MatchesCentralDifferencesOfFirstDerivatives) {
+  constexpr double kStep = 1e-6, kTolerance = 1e-6;
+  for (const RobotModel& model :
+       {testing::Wg2ModelFromSpec(), testing::ThreeDofPrismaticArm(), testing::FastHeavyArm()}) {
+    const int n = model.dof();
+    MassMatrixDouble value(model);
+    MassMatrixSecondDouble second(model);
+    for (const testing::JointState& state : testing::RandomStates(model, 20, 1.0, 5)) {
+      for (int k = 0; k < n; ++k) {
+        std::vector<Eigen::MatrixXd> d2, plus, minus;
+        second.Evaluate(state.q, k, &d2);
+        Eigen::VectorXd qp = state.q, qm = state.q;
+        qp(k) += kStep;
+        qm(k) -= kStep;
+        value.Evaluate(qp, nullptr, &plus);
+        value.Evaluate(qm, nullptr, &minus);
+        const double scale = testing::ScalesOf(model, 1.0).inertia;
+        for (int j = 0; j < n; ++j) {
+          const Eigen::MatrixXd fd = (plus[j] - minus[j]) / (2.0 * kStep);
+          EXPECT_LT((fd - d2[j]).cwiseAbs().maxCoeff(), kTolerance * scale) << model.name;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wg2
