@@ -48,7 +48,7 @@ case "${1:-}" in
   run)
     install_missing_packages
     build Release build/release
-    ./build/release/bin/wg2-model check
+    ./build/release/bin/wg2-design-gains --out build/release/wg2-gains.json
     ;;
   test)
     install_missing_packages
