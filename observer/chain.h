@@ -2,11 +2,11 @@
 // per link, the joint type and direction, the constant part of its DH transform, and its mass
 // properties, all in the scalar type Scalar (double, ceres::Jet or an interval).
 //
-// Each DH row A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) is split into the joint motion and a
-// constant transform F_i = Rz(theta0) Tz(d0) Tx(a) Rx(alpha) (theta0, d0: the row's values at q = 0):
-//   revolute:  A_i = Rz(direction * q_i) F_i,   prismatic: A_i = Tz(direction * q_i) F_i,
-// which holds because Rz and Tz commute with each other. F_i is computed in Scalar arithmetic from
-// the model's numbers, so an interval chain encloses the model exactly as written in its file.
+// Each DH row A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) is kept as its constants: theta_i =
+// theta0 + direction * q_i for a revolute joint, d_i = d0 + direction * q_i for a prismatic one, and
+// a_i, cos/sin alpha_i. The dynamics apply the row axis by axis (ForwardKinematics), which is cheaper
+// than 4 x 4 products. The constants are computed in Scalar arithmetic from the model's numbers, so an
+// interval chain encloses the model exactly as written in its file.
 //
 // Typical use (not real-time: MakeChain validates sizes and may throw):
 //   const wg2::RobotModel model = wg2::BuiltinWg2Model();
@@ -36,8 +36,10 @@ template <typename Scalar>
 struct ChainLink {
   JointType type = JointType::kRevolute;
   Scalar direction = Scalar(1);      // +1 or -1
-  Matrix3<Scalar> fixed_rotation;     // rotation part of F_i
-  Vector3<Scalar> fixed_translation;  // translation part of F_i [m]
+  // The DH row's constants (the moving entry's value at q = 0 for theta or d).
+  Scalar theta0 = Scalar(0), d0 = Scalar(0), a = Scalar(0);  // [rad], [m], [m]
+  Scalar cos_theta0 = Scalar(1), sin_theta0 = Scalar(0);     // of theta0 (prismatic joints)
+  Scalar cos_alpha = Scalar(1), sin_alpha = Scalar(0);       // of the twist alpha
   Scalar mass = Scalar(0);            // [kg]
   Vector3<Scalar> com;                // COM in frame {i} [m]
   Matrix3<Scalar> inertia;            // about the COM, axes of frame {i} [kg*m^2]
@@ -78,13 +80,13 @@ ChainTpl<Scalar, N> MakeChain(const RobotModel& model) {
     ChainLink<Scalar>& link = chain.links[i];
     link.type = joint.type;
     link.direction = Scalar(joint.direction);
-    const Scalar ct = cos(Scalar(joint.dh.theta)), st = sin(Scalar(joint.dh.theta));
-    const Scalar ca = cos(Scalar(joint.dh.alpha)), sa = sin(Scalar(joint.dh.alpha));
-    // F = Rz(theta0) Tz(d0) Tx(a) Rx(alpha).
-    link.fixed_rotation << ct, -st * ca, st * sa,  //
-        st, ct * ca, -ct * sa,                     //
-        Scalar(0), sa, ca;
-    link.fixed_translation << Scalar(joint.dh.a) * ct, Scalar(joint.dh.a) * st, Scalar(joint.dh.d);
+    link.theta0 = Scalar(joint.dh.theta);
+    link.d0 = Scalar(joint.dh.d);
+    link.a = Scalar(joint.dh.a);
+    link.cos_theta0 = cos(link.theta0);
+    link.sin_theta0 = sin(link.theta0);
+    link.cos_alpha = cos(Scalar(joint.dh.alpha));
+    link.sin_alpha = sin(Scalar(joint.dh.alpha));
     link.mass = Scalar(joint.link.mass);
     link.com << Scalar(joint.link.com[0]), Scalar(joint.link.com[1]), Scalar(joint.link.com[2]);
     const LinkInertia& in = joint.link;

@@ -109,37 +109,46 @@ void ForwardKinematics(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N
   using std::cos;
   using std::sin;
   const int n = chain.dof();
-  Matrix3<Scalar> R_prev = Matrix3<Scalar>::Identity();
-  Vector3<Scalar> o_prev = Vector3<Scalar>::Zero();
+  // Frame {i-1}'s axes and origin in {0}.
+  Vector3<Scalar> x_prev(Scalar(1), Scalar(0), Scalar(0)), y_prev(Scalar(0), Scalar(1), Scalar(0)),
+      z_prev(Scalar(0), Scalar(0), Scalar(1)), o_prev = Vector3<Scalar>::Zero();
   for (int i = 0; i < n; ++i) {
     const ChainLink<Scalar>& link = chain.links[i];
-    // Joint i moves about / along z_{i-1}, the third column of R_{i-1}.
-    data->axis[i] = link.direction * R_prev.col(2);
-    const Scalar qi = link.direction * q(i);
+    // Joint i moves about / along z_{i-1}.
+    data->axis[i] = link.direction * z_prev;
+    // A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha), applied to frame {i-1} axis by axis (cheaper than a
+    // 3 x 3 product): Rz(theta) turns x, y about z; Rx(alpha) then turns y, z about the new x.
+    Scalar c, s, d;
     if (link.type == JointType::kRevolute) {
-      const Scalar c = cos(qi), s = sin(qi);
-      Matrix3<Scalar> R_joint;  // R_{i-1} Rz(qi)
-      R_joint.col(0) = c * R_prev.col(0) + s * R_prev.col(1);
-      R_joint.col(1) = c * R_prev.col(1) - s * R_prev.col(0);
-      R_joint.col(2) = R_prev.col(2);
-      data->origin[i] = o_prev + R_joint * link.fixed_translation;
-      data->rotation[i] = R_joint * link.fixed_rotation;
+      const Scalar theta = link.theta0 + link.direction * q(i);
+      c = cos(theta);
+      s = sin(theta);
+      d = link.d0;
     } else {
-      data->origin[i] = o_prev + R_prev * (link.fixed_translation + Vector3<Scalar>(
-                                                                        Scalar(0), Scalar(0), qi));
-      data->rotation[i] = R_prev * link.fixed_rotation;
+      c = link.cos_theta0;
+      s = link.sin_theta0;
+      d = link.d0 + link.direction * q(i);
     }
-    const Matrix3<Scalar>& R = data->rotation[i];
+    const Vector3<Scalar> x = c * x_prev + s * y_prev;
+    const Vector3<Scalar> y_turned = c * y_prev - s * x_prev;
+    const Vector3<Scalar> y = link.cos_alpha * y_turned + link.sin_alpha * z_prev;
+    const Vector3<Scalar> z = link.cos_alpha * z_prev - link.sin_alpha * y_turned;
+    Matrix3<Scalar>& R = data->rotation[i];
+    R.col(0) = x;
+    R.col(1) = y;
+    R.col(2) = z;
+    data->origin[i] = o_prev + d * z_prev + link.a * x;
     data->com[i] = data->origin[i] + R * link.com;
-    R_prev = R;
+    x_prev = x;
+    y_prev = y;
+    z_prev = z;
     o_prev = data->origin[i];
   }
   // Jacobians: column j of link i (j <= i) from joint j's axis s_j through origin o_{j-1}.
   for (int i = 0; i < n; ++i) {
+    // Columns j > i stay zero from DynamicsData's constructor: nothing writes them.
     auto& Jv = data->Jv[i];
     auto& Jw = data->Jw[i];
-    Jv.setZero();
-    Jw.setZero();
     for (int j = 0; j <= i; ++j) {
       const Vector3<Scalar>& s = data->axis[j];
       if (chain.links[j].type == JointType::kRevolute) {
@@ -149,6 +158,7 @@ void ForwardKinematics(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N
         Jw.col(j) = s;
       } else {
         Jv.col(j) = s;
+        Jw.col(j).setZero();
       }
     }
   }
@@ -168,10 +178,15 @@ void AccumulateMassMatrix(const ChainTpl<Scalar, N>& chain, DynamicsData<Scalar,
     // Jw^T R I R^T Jw = (R^T Jw)^T I (R^T Jw). One product at a time into preallocated buffers: a
     // nested lazyProduct makes Eigen evaluate the inner product into a heap temporary when N is
     // Eigen::Dynamic.
-    data->Jw_local[i].noalias() = data->rotation[i].transpose().lazyProduct(Jw);
-    data->IJw[i].noalias() = chain.links[i].inertia.lazyProduct(data->Jw_local[i]);
-    data->M.noalias() += chain.links[i].mass * Jv.transpose().lazyProduct(Jv);
-    data->M.noalias() += data->Jw_local[i].transpose().lazyProduct(data->IJw[i]);
+    const int cols = i + 1;  // joints beyond i do not move link i: those columns are zero
+    data->Jw_local[i].leftCols(cols).noalias() =
+        data->rotation[i].transpose().lazyProduct(Jw.leftCols(cols));
+    data->IJw[i].leftCols(cols).noalias() =
+        chain.links[i].inertia.lazyProduct(data->Jw_local[i].leftCols(cols));
+    data->M.topLeftCorner(cols, cols).noalias() +=
+        chain.links[i].mass * Jv.leftCols(cols).transpose().lazyProduct(Jv.leftCols(cols));
+    data->M.topLeftCorner(cols, cols).noalias() +=
+        data->Jw_local[i].leftCols(cols).transpose().lazyProduct(data->IJw[i].leftCols(cols));
   }
 }
 
@@ -193,10 +208,9 @@ void AccumulateMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain,
     // Joints beyond i do not move link i. Joint 1 moves the whole chain rigidly about (along) an
     // axis fixed in the base, which changes no link's kinetic energy: dM/dq_1 = 0, so k starts at
     // the second joint.
+    // Only the leading (i + 1) columns: joints beyond i do not move link i.
+    const int cols = i + 1;
     for (int k = 1; k <= i; ++k) {
-      dJv.setZero();
-      dJw.setZero();
-      SJw.setZero();
       const Vector3<Scalar> wk = Jw.col(k);
       const Vector3<Scalar> wk_local = Jl.col(k);
       for (int j = 0; j <= i; ++j) {
@@ -204,16 +218,21 @@ void AccumulateMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain,
                              : Vector3<Scalar>(wk.cross(Jv.col(j)));
         // Rotational terms in the axes of {i}, like IJw: R^T (a x b) = (R^T a) x (R^T b).
         SJw.col(j) = wk_local.cross(Jl.col(j));  // [w_k]x Jw
-        if (k < j) dJw.col(j) = SJw.col(j);
+        if (k < j) {
+          dJw.col(j) = SJw.col(j);
+        } else {
+          dJw.col(j).setZero();
+        }
       }
       // With dI0/dq_k = [wk]x I0 - I0 [wk]x and [wk]x^T = -[wk]x, and every product a dot product
       // of vectors in one frame (so frame {i}'s axes serve for the rotational ones):
       //   Jw^T dI0 Jw = -(SJw^T IJw) - (SJw^T IJw)^T,   SJw = [wk]x Jw,  IJw = I0 Jw,
       // hence dM_i/dq_k = A + A^T with A = m Jv^T dJv + IJw^T dJw - SJw^T IJw.
-      data->A.noalias() = m * Jv.transpose().lazyProduct(dJv);
-      data->A.noalias() += IJw.transpose().lazyProduct(dJw);
-      data->A.noalias() -= SJw.transpose().lazyProduct(IJw);
-      data->dM_dq[k] += data->A + data->A.transpose();
+      auto A = data->A.topLeftCorner(cols, cols);
+      A.noalias() = m * Jv.leftCols(cols).transpose().lazyProduct(dJv.leftCols(cols));
+      A.noalias() += IJw.leftCols(cols).transpose().lazyProduct(dJw.leftCols(cols));
+      A.noalias() -= SJw.leftCols(cols).transpose().lazyProduct(IJw.leftCols(cols));
+      data->dM_dq[k].topLeftCorner(cols, cols) += A + A.transpose();
     }
   }
 }
@@ -242,7 +261,8 @@ template <typename Scalar, int N>
 void AccumulateGravity(const ChainTpl<Scalar, N>& chain, DynamicsData<Scalar, N>* data) {
   data->G.setZero();
   for (int i = 0; i < chain.dof(); ++i) {
-    data->G.noalias() -= chain.links[i].mass * data->Jv[i].transpose().lazyProduct(chain.gravity);
+    data->G.head(i + 1).noalias() -=
+        chain.links[i].mass * data->Jv[i].leftCols(i + 1).transpose().lazyProduct(chain.gravity);
   }
 }
 
@@ -261,8 +281,11 @@ void ComputeDynamics(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N>&
   ComputeMassMatrixDerivatives(chain, q, data);
   AccumulateGravity(chain, data);
   const int n = chain.dof();
+  // dM/dq_1 = 0 (AccumulateMassMatrixDerivatives): joint 1 adds nothing to Mdot, and B's first
+  // column is zero.
   data->Mdot.setZero();
-  for (int k = 0; k < n; ++k) {
+  data->B.col(0).setZero();
+  for (int k = 1; k < n; ++k) {
     data->Mdot += data->dM_dq[k] * dq(k);
     data->B.col(k).noalias() = data->dM_dq[k].lazyProduct(dq);
   }
