@@ -17,4 +17,5 @@ wg2_target_defaults(wg2_testing)
 
 add_subdirectory(observer)
 add_subdirectory(design)
+add_subdirectory(verify)
 add_subdirectory(bench)

@@ -1,0 +1,85 @@
+# Tests of verify/ (issue 4): unit tests of the interval linear algebra and the branch and bound, one
+# test file per hypothesis, the mutations, the simulation falsification, the command's exit codes
+# and bad inputs, and a bounded libFuzzer run of the certificate parser.
+
+# Certificates built in test code, independently of design/ and verify/ (test_certificates.h).
+add_library(wg2_verify_testing STATIC test_certificates.cc)
+target_link_libraries(wg2_verify_testing PUBLIC wg2_testing wg2_io wg2_observer)
+wg2_target_defaults(wg2_verify_testing)
+
+# The design's WG2 certificate, made by the built wg2-design-gains before the tests that use it
+# (tests fall back on test_certificates.h's own certificate when the design target is absent).
+set(WG2_VERIFY_DESIGN_CERTIFICATE ${CMAKE_CURRENT_BINARY_DIR}/wg2-design-gains.json)
+set(verify_fixture "")
+if(TARGET wg2-design-gains)
+  add_test(NAME verify.design_certificate
+           COMMAND wg2-design-gains --out ${WG2_VERIFY_DESIGN_CERTIFICATE}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(verify.design_certificate PROPERTIES
+    FIXTURES_SETUP wg2_verify_design_certificate LABELS verify TIMEOUT 300)
+  set(verify_fixture wg2_verify_design_certificate)
+  target_compile_definitions(wg2_verify_testing PUBLIC
+    WG2_DESIGN_CERTIFICATE="${WG2_VERIFY_DESIGN_CERTIFICATE}")
+endif()
+
+# wg2_add_gtest with the design certificate as a fixture of every discovered test.
+function(wg2_verify_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  wg2_target_defaults(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS verify FIXTURES_REQUIRED "${verify_fixture}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+wg2_verify_gtest(verify_unit_test
+  SOURCES interval_linalg_test.cc workspace_tree_test.cc branch_and_bound_test.cc verify_test_support.cc
+  LIBS wg2_verify wg2_verify_testing)
+# One file per hypothesis (verify/verify_certificate.h).
+wg2_verify_gtest(verify_hypothesis_test
+  SOURCES
+    hypothesis_model_test.cc
+    hypothesis_x_invertible_test.cc
+    hypothesis_gamma_test.cc
+    hypothesis_zeta_test.cc
+    hypothesis_mass_bounds_test.cc
+    hypothesis_lmi_test.cc
+    hypothesis_eq8_test.cc
+    hypothesis_bandwidth_test.cc
+    hypothesis_alpha_test.cc
+    hypothesis_ultimate_bound_test.cc
+    hypothesis_discrete_test.cc
+    verify_test_support.cc
+  LIBS wg2_verify wg2_verify_testing)
+wg2_verify_gtest(verify_mutation_test
+  SOURCES mutation_test.cc verify_test_support.cc
+  LIBS wg2_verify wg2_verify_testing)
+wg2_verify_gtest(verify_simulation_test
+  SOURCES simulation_test.cc verify_test_support.cc
+  LIBS wg2_verify wg2_verify_testing)
+wg2_verify_gtest(verify_command_test
+  SOURCES command_test.cc verify_test_support.cc
+  LIBS wg2_verify wg2_verify_testing nlohmann_json::nlohmann_json)
+target_compile_definitions(verify_command_test PRIVATE
+  WG2_VERIFY_GAINS_EXE="$<TARGET_FILE:wg2-verify-gains>")
+add_dependencies(verify_command_test wg2-verify-gains)
+
+# libFuzzer needs clang (g++ has none): the fuzz target is built in its own CMake configuration
+# by the test itself (fuzz/run_fuzz.cmake) and run for a bounded time. That configuration carries its
+# own sanitizers whatever this build's type, so it is registered in the Release build only: running it
+# again from the Asan build would repeat the same run.
+find_program(WG2_CLANGXX NAMES clang++ clang++-14)
+set(WG2_FUZZ_SECONDS 20 CACHE STRING "Duration of the certificate-parser fuzz test [s]")
+if(WG2_CLANGXX AND NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+  add_test(NAME verify.certificate_parser_fuzz
+           COMMAND ${CMAKE_COMMAND}
+             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+             -DFUZZ_DIR=${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+             -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz-build
+             -DCLANGXX=${WG2_CLANGXX}
+             -DSECONDS=${WG2_FUZZ_SECONDS}
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(verify.certificate_parser_fuzz PROPERTIES LABELS "verify;fuzz" TIMEOUT 600)
+endif()

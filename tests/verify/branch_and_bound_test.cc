@@ -1,0 +1,161 @@
+// verify/branch_and_bound.h: the search's [lower, upper] brackets the minimum found by dense
+// sampling (computed here in double), the reported state attains `upper`, thresholds are decided,
+// and an exhausted budget still returns a valid (if loose) lower bound.
+#include "verify/branch_and_bound.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "observer/io/builtin_models.h"
+#include "tests/testing/test_models.h"
+#include "tests/verify/test_certificates.h"
+#include "tests/verify/verify_test_support.h"
+
+namespace wg2::verify {
+namespace {
+
+constexpr int kGrid = 2001;
+
+struct Case {
+  RobotModel model;
+  Eigen::VectorXd lo, hi, dq_max;
+};
+
+Case Wg2Case() {
+  const RobotModel& m = BuiltinWg2Model();
+  Case c{m, Eigen::VectorXd(2), Eigen::VectorXd(2), Eigen::VectorXd(2)};
+  for (int i = 0; i < 2; ++i) {
+    c.lo(i) = m.joints[i].q_min;
+    c.hi(i) = m.joints[i].q_max;
+    c.dq_max(i) = m.joints[i].dq_max;
+  }
+  return c;
+}
+
+// min over q of lambda_min(M(q)) and max of |dM/dt|_2 over the vertices, sampled in double.
+double SampledMinLambdaM(const Case& c) {
+  double best = 1e300;
+  for (int k = 0; k < kGrid; ++k) {
+    Eigen::VectorXd q(2);
+    q << 0.0, c.lo(1) + (c.hi(1) - c.lo(1)) * k / (kGrid - 1);
+    best = std::min(best, testing::LambdaMin(testing::MassMatrix(c.model, q)));
+  }
+  return best;
+}
+
+TEST(BranchAndBound, BracketsTheSampledMinimum) {
+  const Case c = Wg2Case();
+  WorkspaceTree tree(c.model, c.lo, c.hi);
+  AffineMatrixFunction m;
+  m.mass_coefficient = 1.0;
+  const AffineObjective objective(m, true);
+  SearchOptions options;
+  options.rel_gap = 1e-6;
+  options.scale_gap = 0.0;
+  const SearchResult r = Minimize(&tree, objective, c.dq_max, options);
+  const double sampled = SampledMinLambdaM(c);
+  EXPECT_LE(r.lower, sampled);
+  EXPECT_GE(r.upper, r.lower);
+  // The attained value is a real state's, so it cannot be below the true minimum, and sampling
+  // finds the minimum to the grid's resolution.
+  EXPECT_LE(r.upper, sampled * (1.0 + 1e-9));
+  EXPECT_LE(r.upper - r.lower, 2e-6 * std::fabs(r.upper));
+  EXPECT_NEAR(testing::LambdaMin(testing::MassMatrix(c.model, r.argmin_q)), r.estimate,
+              1e-12 * std::fabs(r.estimate));
+}
+
+TEST(BranchAndBound, DecidesThresholdsOnEitherSide) {
+  const Case c = Wg2Case();
+  AffineMatrixFunction m;
+  m.mass_coefficient = 1.0;
+  const AffineObjective objective(m, true);
+  const double sampled = SampledMinLambdaM(c);
+  {
+    WorkspaceTree tree(c.model, c.lo, c.hi);
+    SearchOptions options;
+    options.thresholds = {sampled * (1.0 - 1e-5)};
+    options.rel_gap = 1.0;
+    const SearchResult r = Minimize(&tree, objective, c.dq_max, options);
+    EXPECT_GT(r.lower, options.thresholds[0]) << "proven above a threshold just below the minimum";
+  }
+  {
+    WorkspaceTree tree(c.model, c.lo, c.hi);
+    SearchOptions options;
+    options.thresholds = {sampled * (1.0 + 1e-5)};
+    const SearchResult r = Minimize(&tree, objective, c.dq_max, options);
+    EXPECT_LT(r.upper, options.thresholds[0]) << "refuted at a state, rigorously";
+    EXPECT_TRUE(testing::InBox(testing::BuildTestCertificate(c.model), r.argmin_q, {}));
+  }
+}
+
+TEST(BranchAndBound, VelocityObjectivesUseTheVertices) {
+  const Case c = Wg2Case();
+  WorkspaceTree tree(c.model, c.lo, c.hi);
+  AffineMatrixFunction minus_mdot;
+  minus_mdot.mdot_coefficient = -1.0;
+  SearchOptions options;
+  options.rel_gap = 1e-9;
+  const SearchResult r = Minimize(&tree, AffineObjective(minus_mdot, true), c.dq_max, options);
+  // max |dM/dt|_2 over q on a grid and over random interior velocities: never above -lower.
+  double sampled = 0.0;
+  for (int k = 0; k < kGrid; ++k) {
+    Eigen::VectorXd q(2), dq(2);
+    q << 0.0, c.lo(1) + (c.hi(1) - c.lo(1)) * k / (kGrid - 1);
+    for (double s1 : {-1.0, -0.3, 0.5, 1.0}) {
+      for (double s2 : {-1.0, 0.2, 1.0}) {
+        dq << s1 * c.dq_max(0), s2 * c.dq_max(1);
+        const Eigen::MatrixXd md = testing::MassMatrixDot(c.model, q, dq);
+        sampled = std::max(sampled, std::max(testing::LambdaMax(md), -testing::LambdaMin(md)));
+      }
+    }
+  }
+  EXPECT_LE(sampled, -r.lower);
+  EXPECT_NEAR(sampled, -r.upper, 1e-9 * sampled) << "the maximum is at q2 = q_max, on the grid";
+  ASSERT_EQ(r.argmin_dq.size(), 2);
+  EXPECT_EQ(std::fabs(r.argmin_dq(1)), c.dq_max(1)) << "the maximum is at a vertex";
+}
+
+TEST(BranchAndBound, AnExhaustedBudgetStillGivesAValidBound) {
+  const Case c = Wg2Case();
+  WorkspaceTree tree(c.model, c.lo, c.hi);
+  AffineMatrixFunction m;
+  m.mass_coefficient = 1.0;
+  SearchOptions options;
+  options.rel_gap = 0.0;
+  options.deadline = std::chrono::steady_clock::now();
+  const SearchResult r = Minimize(&tree, AffineObjective(m, true), c.dq_max, options);
+  EXPECT_TRUE(r.budget_exhausted);
+  EXPECT_LE(r.lower, SampledMinLambdaM(c));
+}
+
+TEST(BranchAndBound, WorksForThreeJointsWithAPrismaticOne) {
+  const RobotModel model = testing::ThreeDofPrismaticArm();
+  Eigen::VectorXd lo(3), hi(3), dq(3);
+  for (int i = 0; i < 3; ++i) {
+    lo(i) = model.joints[i].q_min;
+    hi(i) = model.joints[i].q_max;
+    dq(i) = model.joints[i].dq_max;
+  }
+  WorkspaceTree tree(model, lo, hi);
+  AffineMatrixFunction minus_mdot;
+  minus_mdot.mdot_coefficient = -1.0;
+  SearchOptions options;
+  options.rel_gap = 1e-4;
+  const SearchResult r = Minimize(&tree, AffineObjective(minus_mdot, true), dq, options);
+  double sampled = 0.0;
+  testing::TestCertificateOptions cert_options;
+  cert_options.grid = 41;
+  const Certificate cert = testing::BuildTestCertificate(model, cert_options);
+  for (const Eigen::VectorXd& q : testing::QGrid(cert, 41)) {
+    for (const Eigen::VectorXd& v : testing::VelocityVertices(cert)) {
+      sampled = std::max(sampled, testing::LambdaMax(testing::MassMatrixDot(model, q, v)));
+    }
+  }
+  EXPECT_LE(sampled, -r.lower);
+  EXPECT_LE(-r.lower - sampled, 1e-3 * sampled);
+}
+
+}  // namespace
+}  // namespace wg2::verify

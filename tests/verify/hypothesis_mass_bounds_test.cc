@@ -1,0 +1,74 @@
+// Hypothesis "mass_bounds": the claims M_star >= M(q) and lambda_min(M(q)) >= m_min > 0 on the q-box,
+// which the rate claim and the ultimate bound rest on; checked against dense sampling here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "observer/io/builtin_models.h"
+#include "tests/verify/test_certificates.h"
+#include "tests/verify/verify_test_support.h"
+
+namespace wg2::testing {
+namespace {
+
+constexpr int kGrid = 4001;
+
+struct Sampled {
+  double star_margin = 1e300;  // min lambda_min(M_star - M(q))
+  double m_min = 1e300;        // min lambda_min(M(q))
+  Eigen::VectorXd argmin_star;
+};
+
+Sampled Sample(const Certificate& c) {
+  Sampled s;
+  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
+    const Eigen::MatrixXd M = MassMatrix(BuiltinWg2Model(), q);
+    const double star = LambdaMin(c.M_star - M);
+    if (star < s.star_margin) {
+      s.star_margin = star;
+      s.argmin_star = q;
+    }
+    s.m_min = std::min(s.m_min, LambdaMin(M));
+  }
+  return s;
+}
+
+TEST(HypothesisMassBounds, HoldsAndVerifysMinimumMatchesSampling) {
+  for (const NamedCertificate& c : Wg2Certificates()) {
+    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
+    const HypothesisResult& h = Result(report, "mass_bounds");
+    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const Sampled s = Sample(c.certificate);
+    EXPECT_GE(s.star_margin, 0.0) << c.source;
+    EXPECT_LE(report.figures.m_lower, s.m_min);
+    EXPECT_GE(report.figures.m_lower, s.m_min * (1.0 - 1e-3));
+    EXPECT_LE(c.certificate.m_min, report.figures.m_lower) << c.source;
+  }
+}
+
+TEST(HypothesisMassBounds, RefutedWhenMStarIsTooSmall) {
+  Certificate c = Wg2Certificates().back().certificate;
+  const Sampled s = Sample(c);
+  c.M_star -= (s.star_margin + 1e-6 * c.M_star.norm()) * Eigen::MatrixXd::Identity(2, 2);
+  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "mass_bounds");
+  ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  ASSERT_TRUE(InBox(c, h.counterexample_q, {}));
+  EXPECT_LT(LambdaMin(c.M_star - MassMatrix(BuiltinWg2Model(), h.counterexample_q)), 0.0);
+}
+
+TEST(HypothesisMassBounds, RefutedWhenMMinIsTooLarge) {
+  Certificate c = Wg2Certificates().back().certificate;
+  c.m_min = Sample(c).m_min * (1.0 + 1e-4);
+  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "mass_bounds");
+  ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  EXPECT_LT(LambdaMin(MassMatrix(BuiltinWg2Model(), h.counterexample_q)), c.m_min);
+}
+
+TEST(HypothesisMassBounds, RefutedWhenMMinIsNotPositive) {
+  Certificate c = Wg2Certificates().back().certificate;
+  c.m_min = 0.0;
+  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "mass_bounds").status, HypothesisStatus::kRefuted);
+}
+
+}  // namespace
+}  // namespace wg2::testing

@@ -1,0 +1,71 @@
+// Hypothesis "zeta": the certificate's zeta.upper bounds |dM/dt|_2 over the workspace. Verify's own
+// bracket of the supremum is checked against dense sampling here, in double, over the q-grid and
+// both the vertices and interior velocities.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "observer/io/builtin_models.h"
+#include "tests/verify/test_certificates.h"
+#include "tests/verify/verify_test_support.h"
+
+namespace wg2::testing {
+namespace {
+
+constexpr int kGrid = 4001;
+// Spec section 7: "zeta is about 4.26e-4" for the WG2 defaults.
+constexpr double kSpecZeta = 4.26e-4;
+
+double Norm2(const Eigen::MatrixXd& a) { return std::max(LambdaMax(a), -LambdaMin(a)); }
+
+double SampledZeta(const Certificate& c) {
+  double z = 0.0;
+  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
+    for (const Eigen::VectorXd& v : VelocityVertices(c)) {
+      z = std::max(z, Norm2(MassMatrixDot(BuiltinWg2Model(), q, v)));
+      z = std::max(z, Norm2(MassMatrixDot(BuiltinWg2Model(), q, 0.5 * v)));
+    }
+  }
+  return z;
+}
+
+TEST(HypothesisZeta, VerifysBracketContainsTheSampledSupremumAndIsTight) {
+  for (const NamedCertificate& c : Wg2Certificates()) {
+    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
+    const HypothesisResult& h = Result(report, "zeta");
+    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const double sampled = SampledZeta(c.certificate);
+    EXPECT_LE(sampled, report.zeta_upper);
+    EXPECT_LE(report.figures.zeta_lower, sampled * (1.0 + 1e-12));
+    EXPECT_LE(report.zeta_upper - report.figures.zeta_lower, 1e-6 * sampled);
+    EXPECT_NEAR(report.zeta_upper, kSpecZeta, 1e-2 * kSpecZeta);
+    EXPECT_GE(c.certificate.zeta_upper, report.zeta_upper);
+    EXPECT_EQ(h.margin, c.certificate.zeta_upper - report.zeta_upper);
+  }
+}
+
+TEST(HypothesisZeta, RefutedBelowTheTruthWithACounterexampleState) {
+  Certificate c = Wg2Certificates().back().certificate;
+  const double sampled = SampledZeta(c);
+  c.zeta_upper = 0.999 * sampled;
+  c.zeta_lower = 0.99 * sampled;
+  const VerifyReport report = Verify(BuiltinWg2Model(), c);
+  const HypothesisResult& h = Result(report, "zeta");
+  ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  ASSERT_TRUE(InBox(c, h.counterexample_q, h.counterexample_dq));
+  EXPECT_GT(Norm2(MassMatrixDot(BuiltinWg2Model(), h.counterexample_q, h.counterexample_dq)),
+            c.zeta_upper);
+  // Verify does not use the claim: its own bound, and the LMI with it, are unchanged.
+  EXPECT_GE(report.zeta_upper, sampled);
+  EXPECT_EQ(Result(report, "lmi").status, HypothesisStatus::kProven);
+}
+
+TEST(HypothesisZeta, RefutedWhenTheStatedLowerEndExceedsTheSupremum) {
+  Certificate c = Wg2Certificates().back().certificate;
+  c.zeta_lower = 1.01 * SampledZeta(c);
+  c.zeta_upper = 1.02 * c.zeta_lower;
+  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "zeta").status, HypothesisStatus::kRefuted);
+}
+
+}  // namespace
+}  // namespace wg2::testing

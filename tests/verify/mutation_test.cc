@@ -1,0 +1,162 @@
+// Mutations of a good WG2 certificate, each a single wrong fact: verify must refute exactly the one
+// hypothesis about that fact and name it (issue 4). A mutation keeps the rest of the certificate
+// consistent with the change, as a designer who made that one mistake would leave it: scaling Y
+// restates X = Y^-1, Gamma = 2 alpha X^T M_star X and the figures derived from Y (otherwise the
+// inconsistency between X and Y would be the first thing refuted); enlarging the workspace restates
+// the workspace bounds (zeta, M_star, m_min) for the new box but keeps the gains.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+
+#include <Eigen/LU>
+
+#include "observer/io/builtin_models.h"
+#include "tests/verify/test_certificates.h"
+#include "tests/verify/verify_test_support.h"
+
+namespace wg2::testing {
+namespace {
+
+struct Mutated {
+  RobotModel model;
+  Certificate certificate;
+};
+
+struct Mutation {
+  std::string name;
+  std::string breaks;            // the one hypothesis that must fail
+  bool has_counterexample;       // a failing state is expected
+  std::function<Mutated(const Certificate&, const VerifyReport&)> apply;
+};
+
+Eigen::MatrixXd LmiAt(const Certificate& c, double zeta) {
+  const int n = c.dof();
+  Eigen::MatrixXd lmi(2 * n, 2 * n);
+  lmi << c.Y + c.Y.transpose() - zeta * Eigen::MatrixXd::Identity(n, n), c.Y.transpose(), c.Y,
+      c.Gamma_inv;
+  return lmi;
+}
+
+// The largest eigenvalue of L(q) = Y M(q)^-1 relative to the cap: lambda_max(Y, W M W).
+double CapRatio(const Certificate& c, const Eigen::VectorXd& q) {
+  Eigen::VectorXd w(c.dof());
+  for (int i = 0; i < c.dof(); ++i) w(i) = std::sqrt(c.omega_max[i]);
+  const Eigen::MatrixXd wmw = w.asDiagonal() * MassMatrix(BuiltinWg2Model(), q) * w.asDiagonal();
+  return 1.0 / GeneralizedLambdaMin(wmw, c.Y);
+}
+
+std::vector<Mutation> Mutations() {
+  const RobotModel& wg2 = BuiltinWg2Model();
+  return {
+      {"X singular", "x_invertible", false,
+       [&](const Certificate& good, const VerifyReport&) {
+         Mutated m{wg2, good};
+         m.certificate.X.col(1) = 2.0 * m.certificate.X.col(0);
+         return m;
+       }},
+      {"Y scaled down until the LMI fails", "lmi", false,
+       [&](const Certificate& good, const VerifyReport& baseline) {
+         // The first s = 1 - 10^-k (k = 8, 7, ...) at which the LMI with verify's zeta has a clearly
+         // negative eigenvalue.
+         Mutated m{wg2, good};
+         for (int k = 8; k >= 1; --k) {
+           m.certificate = good;
+           m.certificate.Y *= 1.0 - std::pow(10.0, -k);
+           RestateDerivedFields(wg2, &m.certificate);
+           if (LambdaMin(LmiAt(m.certificate, baseline.zeta_upper)) < -1e-12) break;
+         }
+         return m;
+       }},
+      {"zeta field lowered below the truth", "zeta", true,
+       [&](const Certificate& good, const VerifyReport& baseline) {
+         Mutated m{wg2, good};
+         m.certificate.zeta_upper = 0.99 * baseline.figures.zeta_lower;
+         m.certificate.zeta_lower = std::min(good.zeta_lower, 0.98 * baseline.figures.zeta_lower);
+         return m;
+       }},
+      {"workspace enlarged beyond what the gains cover", "bandwidth", true,
+       [&](const Certificate& good, const VerifyReport&) {
+         // Extend q2 downwards to just past where the gains' bandwidth cap first fails, and
+         // restate the workspace bounds for the new box (the gains are not redesigned). For WG2
+         // the cap fails below q2 ~ -1.50, while |dM/dt| stays below its old supremum (reached at
+         // q2 = pi/3) down to q2 ~ -1.52: there only the gains' cap is wrong.
+         Mutated m{wg2, good};
+         Eigen::VectorXd q = QCentre(good);
+         for (q(1) = good.q_min[1]; q(1) > good.q_min[1] - 1.5; q(1) -= 0.002) {
+           if (CapRatio(good, q) > 1.0 + 1e-6) break;
+         }
+         m.certificate.q_min[1] = q(1) - 0.004;
+         RestateWorkspaceBounds(wg2, &m.certificate);
+         EXPECT_LE(m.certificate.zeta_lower, good.zeta_upper) << "the premise: zeta does not grow";
+         return m;
+       }},
+      {"omega_max claim false", "bandwidth", true,
+       [&](const Certificate& good, const VerifyReport& baseline) {
+         Mutated m{wg2, good};
+         m.certificate.omega_max.assign(2, 0.999 * baseline.figures.L_max_attained);
+         return m;
+       }},
+      {"alpha claim too good", "alpha", true,
+       [&](const Certificate& good, const VerifyReport& baseline) {
+         Mutated m{wg2, good};
+         m.certificate.alpha = 1.01 * baseline.figures.alpha_direct_attained;
+         return m;
+       }},
+      {"model file changed after design", "model", false,
+       [&](const Certificate& good, const VerifyReport&) {
+         // d1 shifts the chain along the PS axis (spec section 1): the dynamics, and so every other
+         // hypothesis, are unchanged; only the model's identity differs.
+         Mutated m{wg2, good};
+         m.model.joints[0].dh.d += 0.02;
+         return m;
+       }},
+      {"rate changed so the discrete observer is unstable", "discrete", true,
+       [&](const Certificate& good, const VerifyReport&) {
+         Mutated m{wg2, good};
+         m.certificate.rate_hz = 10.0;
+         return m;
+       }},
+  };
+}
+
+class MutationTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(MutationTest, BreaksExactlyTheHypothesisAboutTheWrongFact) {
+  const Mutation mutation = Mutations()[GetParam()];
+  for (const NamedCertificate& good : Wg2Certificates()) {
+    SCOPED_TRACE(good.source + ", mutation: " + mutation.name);
+    const VerifyReport baseline = Verify(BuiltinWg2Model(), good.certificate);
+    ASSERT_TRUE(baseline.AllProven()) << baseline.Summary();
+    const Mutated m = mutation.apply(good.certificate, baseline);
+    const VerifyReport report = Verify(m.model, m.certificate);
+    EXPECT_EQ(NotProven(report), std::set<std::string>{mutation.breaks}) << report.Summary();
+    const HypothesisResult h = Result(report, mutation.breaks);
+    EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+    EXPECT_LT(h.margin, 0.0);
+    EXPECT_FALSE(h.reason.empty());
+    if (mutation.has_counterexample) {
+      ASSERT_GT(h.counterexample_q.size(), 0) << h.reason;
+      EXPECT_TRUE(InBox(m.certificate, h.counterexample_q, h.counterexample_dq));
+    }
+    if (mutation.breaks == "bandwidth" && m.certificate.q_min[1] < good.certificate.q_min[1]) {
+      // The state the gains do not cover lies in the added part of the workspace.
+      EXPECT_LT(h.counterexample_q(1), good.certificate.q_min[1]);
+      EXPECT_GT(CapRatio(m.certificate, h.counterexample_q), 1.0);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Wg2, MutationTest, ::testing::Range(0, 8),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           std::string name = Mutations()[info.param].name;
+                           for (char& ch : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace wg2::testing

@@ -1,0 +1,255 @@
+#include "verify/branch_and_bound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <utility>
+
+#include <Eigen/LU>
+
+namespace wg2::verify {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+IMatrix Transposed(const IMatrix& a) { return a.transpose(); }
+
+}  // namespace
+
+// ---- AffineObjective ----
+
+AffineObjective::AffineObjective(AffineMatrixFunction a, bool b_is_identity, AffineMatrixFunction b)
+    : a_(std::move(a)), b_(std::move(b)), b_is_identity_(b_is_identity) {}
+
+double AffineObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+  const CentredEnclosure a = a_.EncloseCentred(cell, v);
+  if (b_is_identity_) return LambdaMinLowerBound(a);
+  return GeneralizedLambdaMinLowerBound(a, b_.EncloseCentred(cell, v));
+}
+
+EigenEstimate AffineObjective::Estimate(const Eigen::MatrixXd& M,
+                                        const std::vector<Eigen::MatrixXd>& dM,
+                                        const Eigen::VectorXd& v) const {
+  const Eigen::MatrixXd a = a_.At(M, dM, v);
+  return GeneralizedLambdaMinEstimate(a, b_is_identity_ ? Eigen::MatrixXd() : b_.At(M, dM, v));
+}
+
+double AffineObjective::UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>& dM,
+                                     const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
+  *state_dq = v;
+  const IMatrix a = a_.At(M, dM, v);
+  const IMatrix b = b_is_identity_ ? IntervalIdentity(static_cast<int>(M.rows())) : b_.At(M, dM, v);
+  const EigenEstimate e = GeneralizedLambdaMinEstimate(
+      Midpoint(a), b_is_identity_ ? Eigen::MatrixXd() : Eigen::MatrixXd(Midpoint(b)));
+  if (!e.ok) return kInf;
+  return RayleighQuotientUpperBound(a, b, e.vector);
+}
+
+double AffineObjective::Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
+                              const Eigen::VectorXd& v) const {
+  const Eigen::MatrixXd a = a_.At(M, dM, v);
+  if (b_is_identity_) return a.cwiseAbs().rowwise().sum().maxCoeff();
+  const EigenEstimate lo = GeneralizedLambdaMinEstimate(a, b_.At(M, dM, v));
+  const EigenEstimate hi = GeneralizedLambdaMinEstimate(-a, b_.At(M, dM, v));
+  if (!lo.ok || !hi.ok) return 0.0;
+  return std::max(std::fabs(lo.value), std::fabs(hi.value));
+}
+
+// ---- DiscreteObjective ----
+
+DiscreteObjective::DiscreteObjective(const Eigen::MatrixXd& Y, const Interval& h,
+                                     const Eigen::VectorXd& dq_max, const CellEnclosure& root,
+                                     const std::vector<int>& branch_joints)
+    : Y_(Y),
+      Yi_(ToInterval(Y)),
+      Ysum_(ToInterval(Y) + Transposed(ToInterval(Y))),
+      h_(h),
+      half_h_(Interval(0.5) * h),
+      half_h2_(Interval(0.5) * h * h),
+      dq_max_(dq_max),
+      root_slopes_(root.dM_slope),
+      branch_(branch_joints) {}
+
+IMatrix DiscreteObjective::Remainder(const IMatrix& M, const IMatrix& D) const {
+  const IMatrix Minv = InverseEnclosure(M);
+  const IMatrix YtMinv = Transposed(Yi_) * Minv;
+  const IMatrix MinvY = Minv * Yi_;
+  return half_h_ * (YtMinv * Yi_ - YtMinv * D - D * MinvY) - half_h2_ * (YtMinv * D * MinvY);
+}
+
+double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+  const int n = static_cast<int>(cell.M_centre.rows());
+  AffineMatrixFunction mass;
+  mass.mass_coefficient = 1.0;
+  AffineMatrixFunction mdot;
+  mdot.mdot_coefficient = 1.0;
+  // dM/dt at positions up to one step away: D(q') = D(q) + sum_b (d dM/dt / dq_b)(xi) (q'_b - q_b),
+  // xi in the q-box, |q'_b - q_b| <= h dq_max_b.
+  IMatrix spread = IMatrix::Zero(n, n);
+  for (size_t b = 0; b < branch_.size(); ++b) {
+    IMatrix slope = IMatrix::Zero(n, n);
+    for (int k = 0; k < n; ++k) {
+      if (v(k) != 0.0) slope += Interval(v(k)) * root_slopes_[b][k];
+    }
+    const double step = (h_ * Interval(dq_max_(branch_[b]))).upper();
+    spread += Interval(-step, step) * slope;
+  }
+  // A = [(Y + Y^T)/2 - D(q)/2] - spread/2 + remainder: the bracket is affine in dM/dt (centred
+  // form), the rest is added flat to the centre, which keeps the enclosure valid.
+  const CentredEnclosure m = mass.EncloseCentred(cell, v);
+  AffineMatrixFunction first;
+  first.constant = Interval(0.5) * Ysum_;
+  first.mdot_coefficient = -0.5;
+  CentredEnclosure a = first.EncloseCentred(cell, v);
+  const IMatrix D = mdot.Enclose(cell, v) + spread;
+  const IMatrix flat = Remainder(m.Flat(), D) - Interval(0.5) * spread;
+  a.centre += flat;
+  if (a.naive.size()) a.naive += flat;
+  return GeneralizedLambdaMinLowerBound(a, m);
+}
+
+EigenEstimate DiscreteObjective::Estimate(const Eigen::MatrixXd& M,
+                                          const std::vector<Eigen::MatrixXd>& dM,
+                                          const Eigen::VectorXd& v) const {
+  const Eigen::Index n = M.rows();
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) D += v(k) * dM[k];
+  const double h = h_.mid();
+  const Eigen::MatrixXd Minv = M.inverse();
+  const Eigen::MatrixXd YtMinv = Y_.transpose() * Minv;
+  const Eigen::MatrixXd MinvY = Minv * Y_;
+  const Eigen::MatrixXd a = 0.5 * (Y_ + Y_.transpose() - D) +
+                            0.5 * h * (YtMinv * Y_ - YtMinv * D - D * MinvY) -
+                            0.5 * h * h * (YtMinv * D * MinvY);
+  return GeneralizedLambdaMinEstimate(a, M);
+}
+
+double DiscreteObjective::UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>&,
+                                       const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
+  // At rest: q_k = q_{k-1}, D = 0 exactly.
+  *state_dq = Eigen::VectorXd::Zero(v.size());
+  const IMatrix D = IMatrix::Zero(M.rows(), M.cols());
+  const IMatrix a = Interval(0.5) * Ysum_ + Remainder(M, D);
+  const EigenEstimate e = GeneralizedLambdaMinEstimate(Midpoint(a), Midpoint(M));
+  if (!e.ok) return kInf;
+  return RayleighQuotientUpperBound(a, M, e.vector);
+}
+
+double DiscreteObjective::Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
+                                const Eigen::VectorXd& v) const {
+  const EigenEstimate e = Estimate(M, dM, v);
+  return e.ok ? std::fabs(e.value) : 0.0;
+}
+
+// ---- Search ----
+
+std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity) {
+  const int n = static_cast<int>(dq_max.size());
+  if (!uses_velocity) return {Eigen::VectorXd::Zero(n)};
+  std::vector<Eigen::VectorXd> vertices;
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v(i) = (mask >> i & 1) ? dq_max(i) : -dq_max(i);
+    vertices.push_back(v);
+  }
+  return vertices;
+}
+
+SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
+                      const Eigen::VectorXd& dq_max, const SearchOptions& options) {
+  SearchResult result;
+  const std::vector<Eigen::VectorXd> vertices = VelocityVertices(dq_max, objective.uses_velocity());
+  int best_vertex = -1;
+  auto consider = [&](const Eigen::VectorXd& q, const Eigen::MatrixXd& M,
+                      const std::vector<Eigen::MatrixXd>& dM) {
+    for (size_t v = 0; v < vertices.size(); ++v) {
+      const EigenEstimate e = objective.Estimate(M, dM, vertices[v]);
+      if (e.ok && std::isfinite(e.value) && e.value < result.estimate) {
+        result.estimate = e.value;
+        result.argmin_q = q;
+        best_vertex = static_cast<int>(v);
+      }
+    }
+  };
+  for (const WorkspaceTree::Sample& s : tree->samples()) consider(s.q, s.M, s.dM);
+
+  auto bound = [&](int node, double parent_lower) {
+    const CellEnclosure& cell = tree->cell(node);
+    double lower = kInf;
+    for (const Eigen::VectorXd& v : vertices) {
+      lower = std::min(lower, objective.LowerBound(cell, v));
+    }
+    std::vector<Eigen::MatrixXd> dM(cell.dM_centre.size());
+    for (size_t k = 0; k < dM.size(); ++k) dM[k] = Midpoint(cell.dM_centre[k]);
+    consider(cell.centre, Midpoint(cell.M_centre), dM);
+    ++result.cells;
+    // A cell inherits its parent's bound (it is a subset).
+    return std::max(lower, parent_lower);
+  };
+
+  double scale = 0.0;
+  {
+    const CellEnclosure& root = tree->cell(WorkspaceTree::kRoot);
+    std::vector<Eigen::MatrixXd> dM(root.dM_centre.size());
+    for (size_t k = 0; k < dM.size(); ++k) dM[k] = Midpoint(root.dM_centre[k]);
+    for (const Eigen::VectorXd& v : vertices) {
+      scale = std::max(scale, objective.Scale(Midpoint(root.M_centre), dM, v));
+    }
+  }
+  const double floor_gap = std::max(options.abs_gap, options.scale_gap * scale);
+
+  int splits_since_check = 0;
+  double gap_at_check = kInf;
+
+  using Entry = std::pair<double, int>;  // (lower bound, node), smallest first
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  open.push({bound(WorkspaceTree::kRoot, -kInf), WorkspaceTree::kRoot});
+  while (true) {
+    const auto [lower, node] = open.top();
+    result.lower = lower;
+    bool decided = true, all_refuted = !options.thresholds.empty();
+    for (double t : options.thresholds) {
+      if (!(lower > t || result.estimate < t)) decided = false;
+      if (!(result.estimate < t)) all_refuted = false;
+    }
+    if (all_refuted && !options.refine_refuted) break;
+    const double gap = result.estimate - lower;
+    const bool converged =
+        gap <= std::max(floor_gap, options.rel_gap * std::fabs(result.estimate));
+    if (decided && converged) break;
+    if (decided) {
+      if (splits_since_check == 0) gap_at_check = std::min(gap_at_check, gap);
+      if (++splits_since_check >= kStagnationWindow) {
+        if (!(gap < kStagnationFactor * gap_at_check)) {
+          result.stagnated = true;
+          break;
+        }
+        gap_at_check = gap;
+        splits_since_check = 1;
+      }
+    }
+    if (std::chrono::steady_clock::now() > options.deadline) {
+      result.budget_exhausted = true;
+      break;
+    }
+    if (!tree->Splittable(node)) {
+      result.at_floor = true;
+      break;
+    }
+    open.pop();
+    const auto [a, b] = tree->Children(node);
+    open.push({bound(a, lower), a});
+    open.push({bound(b, lower), b});
+  }
+  if (best_vertex >= 0) {
+    IMatrix M;
+    std::vector<IMatrix> dM;
+    tree->EnclosePoint(result.argmin_q, &M, &dM);
+    result.upper = objective.UpperBoundAt(M, dM, vertices[best_vertex], &result.argmin_dq);
+    // q_1 does not matter (workspace_tree.h); report the point the bound was computed at.
+    result.argmin_q(0) = tree->cell(WorkspaceTree::kRoot).lo(0);
+  }
+  return result;
+}
+
+}  // namespace wg2::verify

@@ -1,0 +1,74 @@
+// wg2-verify-gains CERT [--model FILE] [--json] [--time-budget S] [--progress]
+// Re-proves every hypothesis of a gain certificate (verify/verify_certificate.h) for the model (the
+// built-in WG2 unless --model is given). Spec section 8 exit codes: 0 every hypothesis proven,
+// 3 one is refuted or undecided (each failure printed with its reason and counterexample state),
+// 1 bad input or usage (file, field and reason printed).
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "observer/io/builtin_models.h"
+#include "observer/io/certificate_json.h"
+#include "observer/io/input_error.h"
+#include "verify/report_json.h"
+#include "verify/verify_certificate.h"
+
+namespace {
+
+constexpr int kExitCertified = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitNotCertified = 3;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Independently re-prove every hypothesis of an NDO gain certificate (spec sections 6-8)."};
+  std::string certificate_path, model_path;
+  bool json = false, progress = false;
+  double budget = wg2::VerifyOptions{}.time_budget_seconds;
+  app.add_option("CERT", certificate_path, "certificate file (wg2-ndo-certificate/1 JSON)")->required();
+  app.add_option("--model", model_path, "robot model file (default: the built-in WG2)");
+  app.add_flag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
+  app.add_option("--time-budget", budget, "bound on the proof work [s]");
+  app.add_flag("--progress", progress, "progress lines on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  try {
+    if (!std::isfinite(budget) || !(budget > 0.0)) {
+      throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
+    }
+    const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
+    const wg2::Certificate certificate = wg2::LoadCertificateFile(certificate_path);
+    if (certificate.dof() != model.dof()) {
+      throw wg2::InputError(certificate_path, 0, "workspace.q_min",
+                            "the certificate is for " + std::to_string(certificate.dof()) +
+                                " joints; the model '" + model.name + "' has " +
+                                std::to_string(model.dof()));
+    }
+    wg2::VerifyOptions options;
+    options.time_budget_seconds = budget;
+    options.progress = progress;
+    const wg2::VerifyReport report = wg2::VerifyCertificate(model, certificate, options);
+    std::cout << (json ? wg2::VerifyReportToJson(report) : report.Summary());
+    if (!report.AllProven() && !json) {
+      std::cerr << "wg2-verify-gains: " << certificate_path << ": not certified\n";
+    }
+    return report.AllProven() ? kExitCertified : kExitNotCertified;
+  } catch (const wg2::InputError& e) {
+    std::cerr << "wg2-verify-gains: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Not bad input, and nothing was proven: the certificate is not accepted.
+    std::cerr << "wg2-verify-gains: verification failed: " << e.what() << "\n";
+    return kExitNotCertified;
+  }
+}

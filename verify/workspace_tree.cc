@@ -1,0 +1,309 @@
+#include "verify/workspace_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "observer/chain.h"
+#include "observer/dynamics.h"
+#include "observer/math/interval.h"
+#include "observer/math/jet.h"
+
+namespace wg2::verify {
+namespace {
+
+// A side narrower than this fraction of its range is not split further: interval enclosures of a
+// point are a few hundred ulps wide, so narrower cells gain nothing.
+constexpr double kMinRelativeWidth = 1e-10;
+// Double samples per branched joint (the grid is capped near kMaxSamples points in all).
+constexpr int kSamplesPerJoint = 65;
+constexpr int kMaxSamples = 1200;
+
+using Jet1 = ceres::Jet<Interval, 1>;
+
+}  // namespace
+
+// The templated dynamics on intervals and on Jets over intervals, for a fixed joint count N (2 for
+// WG2: no allocation in the dynamics) or Eigen::Dynamic.
+class DynamicsEvaluator {
+ public:
+  virtual ~DynamicsEvaluator() = default;
+  virtual void Point(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) = 0;
+  // Over the box [lo, hi] with the derivative along joint `seed`: value parts (naive enclosures)
+  // and derivative parts (slopes).
+  virtual void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IMatrix* M,
+                    std::vector<IMatrix>* dM, IMatrix* M_slope, std::vector<IMatrix>* dM_slope) = 0;
+  virtual void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
+                           std::vector<Eigen::MatrixXd>* dM) = 0;
+};
+
+namespace {
+
+template <int N>
+class DynamicsEvaluatorN final : public DynamicsEvaluator {
+ public:
+  explicit DynamicsEvaluatorN(const RobotModel& model)
+      : n_(model.dof()),
+        chain_i_(MakeChain<Interval, N>(model)),
+        chain_j_(MakeChain<Jet1, N>(model)),
+        chain_d_(MakeChain<double, N>(model)),
+        data_i_(n_),
+        data_j_(n_),
+        data_d_(n_) {}
+
+  void Point(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) override {
+    VectorN<Interval, N> qi(n_);
+    for (int i = 0; i < n_; ++i) qi(i) = Interval(q(i));
+    ComputeMassMatrixDerivatives(chain_i_, qi, &data_i_);
+    *M = data_i_.M;
+    dM->resize(n_);
+    for (int k = 0; k < n_; ++k) (*dM)[k] = data_i_.dM_dq[k];
+  }
+
+  void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IMatrix* M,
+            std::vector<IMatrix>* dM, IMatrix* M_slope, std::vector<IMatrix>* dM_slope) override {
+    VectorN<Jet1, N> qj(n_);
+    for (int i = 0; i < n_; ++i) {
+      qj(i) = (i == seed) ? Jet1(Interval(lo(i), hi(i)), 0) : Jet1(Interval(lo(i), hi(i)));
+    }
+    ComputeMassMatrixDerivatives(chain_j_, qj, &data_j_);
+    M->resize(n_, n_);
+    M_slope->resize(n_, n_);
+    dM->assign(n_, IMatrix(n_, n_));
+    dM_slope->assign(n_, IMatrix(n_, n_));
+    for (int a = 0; a < n_; ++a) {
+      for (int b = 0; b < n_; ++b) {
+        (*M)(a, b) = data_j_.M(a, b).a;
+        (*M_slope)(a, b) = data_j_.M(a, b).v(0);
+        for (int k = 0; k < n_; ++k) {
+          (*dM)[k](a, b) = data_j_.dM_dq[k](a, b).a;
+          (*dM_slope)[k](a, b) = data_j_.dM_dq[k](a, b).v(0);
+        }
+      }
+    }
+  }
+
+  void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
+                   std::vector<Eigen::MatrixXd>* dM) override {
+    const VectorN<double, N> qd = q;
+    ComputeMassMatrixDerivatives(chain_d_, qd, &data_d_);
+    *M = data_d_.M;
+    dM->resize(n_);
+    for (int k = 0; k < n_; ++k) (*dM)[k] = data_d_.dM_dq[k];
+  }
+
+ private:
+  int n_;
+  ChainTpl<Interval, N> chain_i_;
+  ChainTpl<Jet1, N> chain_j_;
+  ChainTpl<double, N> chain_d_;
+  DynamicsData<Interval, N> data_i_;
+  DynamicsData<Jet1, N> data_j_;
+  DynamicsData<double, N> data_d_;
+};
+
+IMatrix WeightedMass(const IMatrix& M, const IVector& w) {
+  if (w.size() == 0) return M;
+  IMatrix out(M.rows(), M.cols());
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    for (Eigen::Index j = 0; j < M.cols(); ++j) out(i, j) = w(i) * M(i, j) * w(j);
+  }
+  return out;
+}
+
+}  // namespace
+
+IMatrix AffineMatrixFunction::At(const IMatrix& M, const std::vector<IMatrix>& dM,
+                                 const Eigen::VectorXd& v) const {
+  const Eigen::Index n = M.rows();
+  IMatrix f = constant.size() ? constant : IMatrix(IMatrix::Zero(n, n));
+  if (mass_coefficient != 0.0) f += Interval(mass_coefficient) * WeightedMass(M, weights);
+  if (mdot_coefficient != 0.0) {
+    IMatrix mdot = IMatrix::Zero(n, n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (v(k) != 0.0) mdot += Interval(v(k)) * dM[k];
+    }
+    f += Interval(mdot_coefficient) * mdot;
+  }
+  return f;
+}
+
+Eigen::MatrixXd AffineMatrixFunction::At(const Eigen::MatrixXd& M,
+                                         const std::vector<Eigen::MatrixXd>& dM,
+                                         const Eigen::VectorXd& v) const {
+  const Eigen::Index n = M.rows();
+  Eigen::MatrixXd f = constant.size() ? Midpoint(constant) : Eigen::MatrixXd::Zero(n, n);
+  if (mass_coefficient != 0.0) {
+    Eigen::MatrixXd wmw = M;
+    if (weights.size()) {
+      const Eigen::VectorXd w = Midpoint(weights);
+      wmw = w.asDiagonal() * M * w.asDiagonal();
+    }
+    f += mass_coefficient * wmw;
+  }
+  if (mdot_coefficient != 0.0) {
+    Eigen::MatrixXd mdot = Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index k = 0; k < n; ++k) mdot += v(k) * dM[k];
+    f += mdot_coefficient * mdot;
+  }
+  return f;
+}
+
+CentredEnclosure AffineMatrixFunction::EncloseCentred(const CellEnclosure& cell,
+                                                     const Eigen::VectorXd& v) const {
+  const Eigen::Index n = cell.M_centre.rows();
+  CentredEnclosure out;
+  out.naive = At(cell.M_naive, cell.dM_naive, v);
+  out.centre = At(cell.M_centre, cell.dM_centre, v);
+  out.offsets = cell.offset;
+  for (size_t b = 0; b < cell.offset.size(); ++b) {
+    // The slope of F along branch b: F without its constant, applied to the slopes.
+    IMatrix slope = IMatrix::Zero(n, n);
+    if (mass_coefficient != 0.0) {
+      slope += Interval(mass_coefficient) * WeightedMass(cell.M_slope[b], weights);
+    }
+    if (mdot_coefficient != 0.0) {
+      IMatrix mdot = IMatrix::Zero(n, n);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        if (v(k) != 0.0) mdot += Interval(v(k)) * cell.dM_slope[b][k];
+      }
+      slope += Interval(mdot_coefficient) * mdot;
+    }
+    out.slopes.push_back(slope);
+  }
+  return out;
+}
+
+WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_min,
+                             const Eigen::VectorXd& q_max)
+    : n_(model.dof()), q_min_(q_min), q_max_(q_max) {
+  if (n_ < 1 || q_min.size() != n_ || q_max.size() != n_) {
+    throw std::invalid_argument("WorkspaceTree: the q-box has " + std::to_string(q_min.size()) +
+                                " entries; the model has " + std::to_string(n_) + " joints");
+  }
+  for (int i = 0; i < n_; ++i) {
+    if (!(q_min(i) <= q_max(i)) || !std::isfinite(q_min(i)) || !std::isfinite(q_max(i))) {
+      throw std::invalid_argument("WorkspaceTree: joint " + std::to_string(i + 1) +
+                                  ": the q-box is not a finite interval");
+    }
+  }
+  if (n_ == 2) {
+    evaluator_ = std::make_unique<DynamicsEvaluatorN<2>>(model);
+  } else {
+    evaluator_ = std::make_unique<DynamicsEvaluatorN<Eigen::Dynamic>>(model);
+  }
+  for (int i = 1; i < n_; ++i) branch_.push_back(i);
+  min_width_ = kMinRelativeWidth * (q_max - q_min);
+  // q_1 at the middle of its range, as a point (file comment).
+  Eigen::VectorXd lo = q_min, hi = q_max;
+  lo(0) = hi(0) = 0.5 * (q_min(0) + q_max(0));
+  AddNode(lo, hi, 0);
+
+  // Grid of double samples over the branched joints.
+  const int dims = static_cast<int>(branch_.size());
+  int per = kSamplesPerJoint;
+  while (dims > 0 && per > 2 && std::pow(per, dims) > kMaxSamples) per = (per + 1) / 2;
+  const int total = dims == 0 ? 1 : static_cast<int>(std::lround(std::pow(per, dims)));
+  for (int s = 0; s < total; ++s) {
+    Eigen::VectorXd q = lo;
+    int index = s;
+    for (int d = 0; d < dims; ++d) {
+      const int j = branch_[d];
+      const int k = index % per;
+      index /= per;
+      q(j) = (k == per - 1) ? q_max(j) : q_min(j) + (q_max(j) - q_min(j)) * k / (per - 1);
+    }
+    Sample sample;
+    sample.q = q;
+    evaluator_->PointDouble(q, &sample.M, &sample.dM);
+    samples_.push_back(std::move(sample));
+  }
+}
+
+WorkspaceTree::~WorkspaceTree() = default;
+
+int WorkspaceTree::AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int depth) {
+  Node node;
+  node.depth = depth;
+  CellEnclosure& c = node.cell;
+  c.lo = lo;
+  c.hi = hi;
+  c.centre = 0.5 * (lo + hi);
+  for (int j : branch_) c.centre(j) = std::clamp(c.centre(j), lo(j), hi(j));
+  evaluator_->Point(c.centre, &c.M_centre, &c.dM_centre);
+  const int dims = static_cast<int>(branch_.size());
+  c.M_slope.resize(dims);
+  c.dM_slope.resize(dims);
+  c.offset.resize(dims);
+  if (dims == 0) {
+    // A single point: the enclosures at the centre are the enclosures over the cell.
+    c.M_naive = c.M_centre;
+    c.dM_naive = c.dM_centre;
+  }
+  for (int d = 0; d < dims; ++d) {
+    const int j = branch_[d];
+    IMatrix M_naive;
+    std::vector<IMatrix> dM_naive;
+    evaluator_->Cell(lo, hi, j, &M_naive, &dM_naive, &c.M_slope[d], &c.dM_slope[d]);
+    if (d == 0) {
+      c.M_naive = M_naive;
+      c.dM_naive = dM_naive;
+    }
+    // The exact set {q_j - c_j : q in the cell} is [lo - c, hi - c], enclosed outward.
+    c.offset[d] = Interval((Interval(lo(j)) - Interval(c.centre(j))).lower(),
+                           (Interval(hi(j)) - Interval(c.centre(j))).upper());
+  }
+  nodes_.push_back(std::move(node));
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+bool WorkspaceTree::Splittable(int node) const {
+  const CellEnclosure& c = nodes_[node].cell;
+  for (int j : branch_) {
+    if (c.hi(j) - c.lo(j) > min_width_(j)) return true;
+  }
+  return false;
+}
+
+std::pair<int, int> WorkspaceTree::Children(int node) {
+  if (nodes_[node].child[0] >= 0) return {nodes_[node].child[0], nodes_[node].child[1]};
+  if (!Splittable(node)) throw std::logic_error("WorkspaceTree::Children: cell at the floor");
+  const CellEnclosure& c = nodes_[node].cell;
+  int split = -1;
+  double widest = -1.0;
+  for (int j : branch_) {
+    const double range = q_max_(j) - q_min_(j);
+    const double rel = range > 0.0 ? (c.hi(j) - c.lo(j)) / range : 0.0;
+    if (c.hi(j) - c.lo(j) > min_width_(j) && rel > widest) {
+      widest = rel;
+      split = j;
+    }
+  }
+  const double mid = 0.5 * (c.lo(split) + c.hi(split));
+  Eigen::VectorXd lo_a = c.lo, hi_a = c.hi, lo_b = c.lo, hi_b = c.hi;
+  hi_a(split) = mid;
+  lo_b(split) = mid;
+  const int depth = nodes_[node].depth + 1;
+  const int a = AddNode(lo_a, hi_a, depth);
+  const int b = AddNode(lo_b, hi_b, depth);
+  nodes_[node].child[0] = a;
+  nodes_[node].child[1] = b;
+  return {a, b};
+}
+
+void WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q, IMatrix* M,
+                                 std::vector<IMatrix>* dM) const {
+  Eigen::VectorXd p = q;
+  p(0) = nodes_[kRoot].cell.lo(0);
+  evaluator_->Point(p, M, dM);
+}
+
+void WorkspaceTree::EvaluatePoint(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
+                                  std::vector<Eigen::MatrixXd>* dM) const {
+  Eigen::VectorXd p = q;
+  p(0) = nodes_[kRoot].cell.lo(0);
+  evaluator_->PointDouble(p, M, dM);
+}
+
+}  // namespace wg2::verify

@@ -1,0 +1,133 @@
+// Enclosures of the mass matrix M(q) and its partial derivatives dM/dq_k over cells of the certified
+// q-box, evaluated with the project's one templated dynamics (observer/dynamics.h) on
+// Scalar = wg2::Interval and Scalar = ceres::Jet<wg2::Interval, 1>, kept in a binary tree of cells
+// that every proof of verify/ shares (a cell evaluated for one hypothesis is reused by the next).
+//
+// What is enclosed, and why it suffices. Every hypothesis verify/ proves is a matrix inequality in
+// M(q) and dM/dt = sum_k dM/dq_k(q) dq_k. dM/dt is linear in dq, so a matrix function that is affine
+// in dM/dt is positive semidefinite for every dq of the velocity box exactly when it is at the box's
+// 2^n vertices (the image of the box is the convex hull of the vertex images, and the PSD cone is
+// convex): velocities are never branched on, only the vertices are visited.
+//
+// Joint 1 is not branched on either: M(q) and dM/dq_k(q) do not depend on q_1. Joint 1 moves the
+// whole chain rigidly (a rotation about, or a translation along, the fixed axis z_0), which leaves the
+// kinetic energy 1/2 dq^T M dq of every motion unchanged, so M(q_1 + s, q_2..q_n) = M(q) for all s
+// (dynamics.h: every Jacobian column turns with the chain and M is made of their inner products). The
+// tree therefore fixes q_1 at the middle of its range, as a point, and branches over q_2 .. q_n only;
+// tests/verify/workspace_tree_test.cc checks the invariance on the double dynamics.
+//
+// Per cell, two enclosures of each entry are intersected (both contain the true value, so their
+// intersection does):
+//   naive:   the interval dynamics evaluated over the cell (first-order overestimation);
+//   centred: the mean-value form f(c) + sum_b f_b(cell) (q_b - c_b), with f(c) from a point-interval
+//            evaluation at the centre c and the slopes f_b = df/dq_b enclosed over the cell by forward
+//            differentiation of the same code (ceres::Jet over intervals, one direction per pass).
+//            Its overestimation is second order in the cell width, which makes the branch and bound
+//            converge on interior extrema (where a naive enclosure needs ~1/tolerance cells).
+// For a function of M and dM/dq_k that is affine (AffineMatrixFunction) the centred form is applied
+// to the function itself, after combining the slopes, which is tighter than combining enclosures.
+#ifndef WG2_VERIFY_WORKSPACE_TREE_H_
+#define WG2_VERIFY_WORKSPACE_TREE_H_
+
+#include <deque>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "observer/robot_model.h"
+#include "verify/interval_linalg.h"
+
+namespace wg2::verify {
+
+// Enclosures over one cell [lo, hi] of the q-box (lo(0) == hi(0): q_1 is fixed, file comment).
+struct CellEnclosure {
+  Eigen::VectorXd lo, hi, centre;  // [rad or m], all n joints
+  IMatrix M_centre;                // M at the centre (point-interval evaluation)
+  std::vector<IMatrix> dM_centre;  // dM/dq_k at the centre, k = 0..n-1
+  IMatrix M_naive;                 // M over the cell
+  std::vector<IMatrix> dM_naive;   // dM/dq_k over the cell
+  std::vector<IMatrix> M_slope;                // [b] dM/dq_{branch b} over the cell
+  std::vector<std::vector<IMatrix>> dM_slope;  // [b][k] d(dM/dq_k)/dq_{branch b} over the cell
+  std::vector<Interval> offset;                // [b] the cell minus its centre along branch b
+};
+
+// F(q, v) = C + a_M W M(q) W + a_D dM/dt(q, v), dM/dt(q, v) = sum_k dM/dq_k(q) v_k, with C a
+// constant (interval) matrix, W = diag(weights) (identity when empty), a_M, a_D scalars.
+struct AffineMatrixFunction {
+  IMatrix constant;                // n x n, or empty for 0
+  double mass_coefficient = 0.0;   // a_M
+  IVector weights;                 // W's diagonal (enclosures, e.g. sqrt(omega_i)), or empty for I
+  double mdot_coefficient = 0.0;   // a_D
+
+  // The centred form with the naive enclosure (file comment), for q in the cell and velocity v.
+  CentredEnclosure EncloseCentred(const CellEnclosure& cell, const Eigen::VectorXd& v) const;
+  // The same as one interval matrix.
+  IMatrix Enclose(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+    return EncloseCentred(cell, v).Flat();
+  }
+  // At one point, from enclosures of M and dM/dq_k there (interval) or their values (double).
+  IMatrix At(const IMatrix& M, const std::vector<IMatrix>& dM, const Eigen::VectorXd& v) const;
+  Eigen::MatrixXd At(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
+                     const Eigen::VectorXd& v) const;
+  bool uses_velocity() const { return mdot_coefficient != 0.0; }
+};
+
+class DynamicsEvaluator;
+
+class WorkspaceTree {
+ public:
+  // The q-box [q_min, q_max] of `model` (which must be valid). Evaluates the root cell and a grid of
+  // double samples. Throws std::invalid_argument when sizes do not match the model.
+  WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_min, const Eigen::VectorXd& q_max);
+  ~WorkspaceTree();
+  WorkspaceTree(const WorkspaceTree&) = delete;
+  WorkspaceTree& operator=(const WorkspaceTree&) = delete;
+
+  int dof() const { return n_; }
+  // Joints branched on (all but joint 1).
+  const std::vector<int>& branch_joints() const { return branch_; }
+
+  static constexpr int kRoot = 0;
+  const CellEnclosure& cell(int node) const { return nodes_[node].cell; }
+  int depth(int node) const { return nodes_[node].depth; }
+  // False when every branched side of the cell is at the resolution floor.
+  bool Splittable(int node) const;
+  // The two halves of `node` (split across its widest side relative to the range), evaluated on
+  // the first call and cached. References returned by cell() stay valid.
+  std::pair<int, int> Children(int node);
+  int evaluated_cells() const { return static_cast<int>(nodes_.size()); }
+
+  // Double values on a grid of the q-box (for estimates, never for bounds).
+  struct Sample {
+    Eigen::VectorXd q;
+    Eigen::MatrixXd M;
+    std::vector<Eigen::MatrixXd> dM;
+  };
+  const std::vector<Sample>& samples() const { return samples_; }
+  // Point-interval enclosures of M and dM/dq_k at q (q_1 is replaced by the fixed value: file comment).
+  void EnclosePoint(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) const;
+  // Double values at q.
+  void EvaluatePoint(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
+                     std::vector<Eigen::MatrixXd>* dM) const;
+
+ private:
+  struct Node {
+    CellEnclosure cell;
+    int depth = 0;
+    int child[2] = {-1, -1};
+  };
+  int AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int depth);
+
+  int n_;
+  std::vector<int> branch_;
+  Eigen::VectorXd q_min_, q_max_, min_width_;
+  std::unique_ptr<DynamicsEvaluator> evaluator_;
+  std::deque<Node> nodes_;  // deque: stable references on growth
+  std::vector<Sample> samples_;
+};
+
+}  // namespace wg2::verify
+
+#endif  // WG2_VERIFY_WORKSPACE_TREE_H_
