@@ -1,1 +1,31 @@
-# drivers/: see README.md in this folder.
+# drivers/: what the observer runs on (README.md in this folder): the driver interface, the simulated
+# WG2, log replay, the CSV files of spec section 8, plots through gnuplot, and the commands
+# wg2-simulate, wg2-replay and wg2-validate-model.
+
+# The plot script is built into the binaries, so that an installed command needs no source tree.
+wg2_embed_text(${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc kPanelsPlotScript
+               ${CMAKE_CURRENT_SOURCE_DIR}/plot/panels.gp)
+add_library(wg2_drivers STATIC
+  robot_driver.cc
+  torque_profile.cc
+  trajectory.cc
+  simulated_robot.cc
+  log_files.cc
+  log_replay.cc
+  observer_loop.cc
+  analysis.cc
+  model_validation.cc
+  plot.cc
+  ${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc)
+target_link_libraries(wg2_drivers PUBLIC wg2_observer wg2_io)
+wg2_target_defaults(wg2_drivers)
+
+# The commands' library calls; they configure observers only through the certificate gate.
+add_library(wg2_driver_commands STATIC commands.cc)
+target_link_libraries(wg2_driver_commands PUBLIC wg2_drivers wg2_observer_certified PRIVATE wg2_io)
+wg2_target_defaults(wg2_driver_commands)
+
+wg2_add_command(wg2-simulate SOURCES simulate_main.cc LIBS wg2_driver_commands CLI11::CLI11)
+wg2_add_command(wg2-replay SOURCES replay_main.cc LIBS wg2_driver_commands CLI11::CLI11)
+wg2_add_command(wg2-validate-model SOURCES validate_model_main.cc LIBS wg2_driver_commands CLI11::CLI11)
+

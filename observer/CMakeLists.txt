@@ -32,3 +32,13 @@ wg2_target_defaults(wg2_io)
 wg2_add_command(wg2-model
   SOURCES wg2_model_main.cc
   LIBS wg2_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The run-time NDO (paper eqs 3-7, backward Euler; observer/ndo.h): part of the Eigen-only core.
+target_sources(wg2_observer PRIVATE ndo.cc)
+# CSV tables of numbers (logs, estimates, torque profiles; spec section 8), at the edge.
+target_sources(wg2_io PRIVATE io/csv.cc)
+# The gate from a certificate to CertifiedGains: the model's SHA-256 and the independent verification.
+# Its own target, so that the observer core stays below verify/ in the dependency order.
+add_library(wg2_observer_certified STATIC certified_observer.cc)
+target_link_libraries(wg2_observer_certified PUBLIC wg2_observer wg2_verify PRIVATE wg2_io)
+wg2_target_defaults(wg2_observer_certified)

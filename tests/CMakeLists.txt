@@ -16,6 +16,8 @@ target_compile_definitions(wg2_testing PUBLIC WG2_SOURCE_DIR="${PROJECT_SOURCE_D
 wg2_target_defaults(wg2_testing)
 
 add_subdirectory(observer)
+add_subdirectory(drivers)
+add_subdirectory(examples)
 add_subdirectory(design)
 add_subdirectory(verify)
 add_subdirectory(bench)

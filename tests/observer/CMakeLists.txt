@@ -13,3 +13,21 @@ wg2_add_gtest(observer_model_io_test
 wg2_add_gtest(observer_friction_test
   SOURCES friction_test.cc
   LIBS wg2_testing)
+# The run-time NDO (observer/ndo.h) and its test-only gains (ndo_test_support).
+add_library(wg2_ndo_test_support STATIC ndo_test_support.cc)
+target_link_libraries(wg2_ndo_test_support PUBLIC wg2_observer wg2_io)
+wg2_target_defaults(wg2_ndo_test_support)
+wg2_add_gtest(observer_ndo_test
+  SOURCES ndo_test.cc
+  LIBS wg2_ndo_test_support wg2_testing)
+# Its own binary: it replaces the global operator new to count allocations.
+wg2_add_gtest(observer_ndo_allocation_test
+  SOURCES ndo_allocation_test.cc
+  LIBS wg2_ndo_test_support wg2_testing)
+# The certificate gate, with certificates from the design library.
+add_library(wg2_designed_certificate STATIC designed_certificate.cc)
+target_link_libraries(wg2_designed_certificate PUBLIC wg2_observer wg2_io PRIVATE wg2_design)
+wg2_target_defaults(wg2_designed_certificate)
+wg2_add_gtest(observer_certified_observer_test
+  SOURCES certified_observer_test.cc
+  LIBS wg2_observer_certified wg2_designed_certificate wg2_io)

@@ -1,0 +1,345 @@
+#include "drivers/commands.h"
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "drivers/analysis.h"
+#include "drivers/log_files.h"
+#include "drivers/log_replay.h"
+#include "drivers/model_validation.h"
+#include "drivers/observer_loop.h"
+#include "drivers/plot.h"
+#include "observer/certified_observer.h"
+#include "observer/io/builtin_models.h"
+#include "observer/io/certificate_json.h"
+#include "observer/io/csv.h"
+#include "observer/io/atomic_file.h"
+#include "observer/io/input_error.h"
+#include "observer/ndo.h"
+
+namespace wg2 {
+namespace {
+
+[[noreturn]] void BadOption(const std::string& option, const std::string& text, const std::string& allowed) {
+  throw InputError("", 0, option, "'" + text + "' is not one of " + allowed);
+}
+
+std::string Fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
+  return buffer;
+}
+
+// The observer, configured from a certificate that passed the gate.
+std::unique_ptr<NdoXd> MakeObserver(const RobotModel& model, const ObserverArgs& args,
+                                    std::ostream& out) {
+  const Certificate certificate = LoadCertificateFile(args.cert_path);
+  VerifyOptions verify;
+  verify.time_budget_seconds = args.verify_budget_seconds;
+  const CertifiedGains gains = RequireCertifiedGains(model, certificate, args.cert_path, verify);
+  NdoOptions options;
+  options.friction_form = args.friction_form;
+  options.friction_placement = args.friction_placement;
+  std::unique_ptr<NdoXd> ndo;
+  try {
+    ndo = std::make_unique<NdoXd>(gains, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.cert_path, 0, "", e.what());
+  }
+  const Certificate& c = gains.certificate();
+  std::string omega;
+  for (size_t i = 0; i < c.omega_max.size(); ++i) omega += (i ? "," : "") + Fixed(c.omega_max[i], 4);
+  out << "observer: certificate " << args.cert_path << " verified: alpha " << c.alpha
+      << " 1/s, omega_max " << omega << " rad/s, rate " << c.rate_hz << " Hz; friction "
+      << ToString(ndo->friction_form()) << ", " << ToString(ndo->friction_placement()) << "\n";
+  return ndo;
+}
+
+// Rows of the log's extra columns named <group>1..n, or an empty matrix when any is missing.
+Eigen::MatrixXd ExtraGroup(const RecordedLog& log, const std::string& group) {
+  Eigen::MatrixXd rows(log.dof, log.samples());
+  for (int i = 0; i < log.dof; ++i) {
+    const int c = log.FindExtra(group + std::to_string(i + 1));
+    if (c < 0) return Eigen::MatrixXd();
+    rows.row(i) = log.extra.row(c);
+  }
+  return rows;
+}
+
+void PrintErrors(const std::string& quantity, const std::string& title,
+                 const std::vector<JointError>& errors, std::string* summary, std::ostream& out) {
+  out << title << ":\n" << FormatJointErrors(errors, "  ");
+  for (size_t i = 0; i < errors.size(); ++i) {
+    *summary += "summary " + quantity + " joint" + std::to_string(i + 1) +
+                " rms=" + Fixed(errors[i].rms_error, 6) + " peak=" + Fixed(errors[i].peak_reference, 6) +
+                " percent=" + Fixed(errors[i].percent_of_peak(), 3) + "\n";
+  }
+}
+
+// Prints what the run shows: faults, and the estimates against every reference the log has.
+void Summarize(const RecordedLog& log, const EstimatesTable& est, std::ostream& out) {
+  const std::uint32_t skip = NdoStatus::kFaultMask | NdoStatus::kNotInitialised;
+  long faults = 0, outside = 0;
+  for (std::uint32_t s : est.status) {
+    faults += (s & NdoStatus::kFaultMask) != 0;
+    outside += (s & NdoStatus::kOutsideWorkspace) != 0;
+  }
+  out << "status: " << faults << " of " << est.samples() << " samples held by a fault, " << outside
+      << " outside the certified workspace\n";
+  std::string summary;
+  const Eigen::MatrixXd tau_int = ExtraGroup(log, "tau_int");
+  const bool user_torque = tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0;
+  if (user_torque) {
+    PrintErrors("interaction", "tau_int_hat against the log's true tau_int",
+                CompareToReference(est.tau_int_hat, tau_int, &est.status, skip), &summary, out);
+    for (const StepResponse& s : StepResponses(est.t, tau_int, est.tau_int_hat)) {
+      out << "  step of joint " << s.joint + 1 << " at " << Fixed(s.t_step, 3) << " s from "
+          << Fixed(s.from, 4) << " to " << Fixed(s.to, 4) << " N*m: rise time (10-90%) "
+          << Fixed(s.rise_time, 4) << " s, 90% after " << Fixed(s.delay, 4) << " s\n";
+      summary += "summary step joint" + std::to_string(s.joint + 1) + " t=" + Fixed(s.t_step, 4) +
+                 " from=" + Fixed(s.from, 6) + " to=" + Fixed(s.to, 6) + " rise=" +
+                 Fixed(s.rise_time, 6) + " delay=" + Fixed(s.delay, 6) + "\n";
+    }
+  }
+  if (user_torque) {
+    out << summary;
+    return;
+  }
+  // No user torque (or no truth of it): friction is the whole disturbance (paper Fig. 6).
+  const Eigen::MatrixXd friction_seen = -est.tau_d_hat;
+  PrintErrors("friction", "-tau_d_hat (friction the observer sees) against the friction model",
+              CompareToReference(friction_seen, est.tau_fri_hat, &est.status, skip), &summary, out);
+  const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
+  if (tau_fri.size() > 0) {
+    PrintErrors("friction_truth", "-tau_d_hat against the log's true friction",
+                CompareToReference(friction_seen, tau_fri, &est.status, skip), &summary, out);
+  }
+  out << summary;
+}
+
+std::vector<double> RowValues(const Eigen::MatrixXd& m, int i) {
+  std::vector<double> out(static_cast<size_t>(m.cols()));
+  for (Eigen::Index k = 0; k < m.cols(); ++k) out[static_cast<size_t>(k)] = m(i, k);
+  return out;
+}
+
+void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuantity quantity,
+                   const std::string& title, const std::string& png) {
+  const Eigen::MatrixXd tau_int = ExtraGroup(log, "tau_int");
+  const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
+  if (quantity == PlotQuantity::kAuto) {
+    quantity = (tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0) ? PlotQuantity::kInteraction
+                                                                           : PlotQuantity::kFriction;
+  }
+  PlotSpec spec;
+  spec.t = est.t;
+  spec.rows = log.dof;
+  for (int i = 0; i < log.dof; ++i) {
+    PlotPanel panel;
+    panel.title = "Joint " + std::to_string(i + 1);
+    panel.ylabel = "torque (N m)";
+    if (quantity == PlotQuantity::kInteraction) {
+      panel.series.push_back({"estimated tau_{int}", RowValues(est.tau_int_hat, i)});
+      if (tau_int.size() > 0) panel.series.push_back({"true tau_{int}", RowValues(tau_int, i)});
+    } else {
+      panel.series.push_back({"NDO estimate -tau_{d}", RowValues(-est.tau_d_hat, i)});
+      panel.series.push_back({"friction model", RowValues(est.tau_fri_hat, i)});
+      if (tau_fri.size() > 0) panel.series.push_back({"true friction", RowValues(tau_fri, i)});
+    }
+    spec.panels.push_back(std::move(panel));
+  }
+  spec.title = title + (quantity == PlotQuantity::kInteraction ? ": interaction torque"
+                                                                : ": friction seen by the observer");
+  DrawPlot(spec, png);
+}
+
+RobotModel LoadModel(const std::string& path) { return LoadModelOrBuiltin(path); }
+
+}  // namespace
+
+FrictionForm ParseFrictionForm(const std::string& text, const std::string& option) {
+  if (text == "original") return FrictionForm::kOriginal;
+  if (text == "simplified") return FrictionForm::kSimplified;
+  if (text == "smooth") return FrictionForm::kSmooth;
+  BadOption(option, text, "original, simplified, smooth");
+}
+
+FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option) {
+  if (text == "inside") return FrictionPlacement::kInside;
+  if (text == "after") return FrictionPlacement::kAfter;
+  BadOption(option, text, "inside, after");
+}
+
+TrueFriction ParseTrueFriction(const std::string& text, const std::string& option) {
+  for (TrueFriction f : {TrueFriction::kSimplifiedPlusViscous, TrueFriction::kSimplified,
+                         TrueFriction::kOriginal, TrueFriction::kSmooth, TrueFriction::kNone}) {
+    if (text == ToString(f)) return f;
+  }
+  BadOption(option, text, "simplified+viscous, simplified, original, smooth, none");
+}
+
+TrajectoryKind ParseTrajectoryKind(const std::string& text, const std::string& option) {
+  for (TrajectoryKind k : {TrajectoryKind::kHold, TrajectoryKind::kSinusoid,
+                           TrajectoryKind::kConstantVelocity, TrajectoryKind::kExciting}) {
+    if (text == ToString(k)) return k;
+  }
+  BadOption(option, text, "hold, sinusoid, constant-velocity, exciting");
+}
+
+PlotQuantity ParsePlotQuantity(const std::string& text, const std::string& option) {
+  if (text == "auto") return PlotQuantity::kAuto;
+  if (text == "interaction") return PlotQuantity::kInteraction;
+  if (text == "friction") return PlotQuantity::kFriction;
+  BadOption(option, text, "auto, interaction, friction");
+}
+
+int RunSimulate(const SimulateArgs& args, std::ostream& out) {
+  if (args.out_path.empty()) throw InputError("", 0, "--out", "is required");
+  const bool observe = !args.observer.cert_path.empty();
+  if (!observe && !args.estimates_path.empty()) {
+    throw InputError("", 0, "--estimates", "needs --cert: the observer runs only certified gains");
+  }
+  if (!observe && !args.plot_path.empty()) {
+    throw InputError("", 0, "--plot", "needs --cert: it draws the observer's estimates");
+  }
+  const RobotModel model = LoadModel(args.model_path);
+  const RobotModel plant = args.plant_model_path.empty() ? model : LoadModel(args.plant_model_path);
+  if (plant.dof() != model.dof()) {
+    throw InputError(args.plant_model_path, 0, "", "the plant model has " + std::to_string(plant.dof()) +
+                                                       " joints, the observer's model " +
+                                                       std::to_string(model.dof()));
+  }
+  std::unique_ptr<NdoXd> ndo;
+  if (observe) ndo = MakeObserver(model, args.observer, out);
+  const double rate = observe ? ndo->gains().rate_hz() : model.rate_hz;
+
+  SimulatedRobotOptions options = args.simulation;
+  if (!args.profile_path.empty()) options.profile = ReadTorqueProfile(args.profile_path, model.dof());
+  std::unique_ptr<SimulatedRobot> robot;
+  try {
+    robot = std::make_unique<SimulatedRobot>(plant, rate, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", 0, "", std::string("simulation option --") + e.what());
+  }
+  const SimulatedRobotOptions& used = robot->options();
+  out << "simulate: " << plant.name << " for " << used.duration << " s at " << rate << " Hz ("
+      << robot->sample_count() << " samples, RK4 with " << used.substeps << " substeps), "
+      << ToString(used.trajectory.kind) << " trajectory, true friction "
+      << ToString(used.true_friction) << ", encoder "
+      << (used.quantize ? Fixed(used.counts_per_motor_rev, 0) + " counts/motor rev" : std::string("exact"))
+      << ", velocity " << (used.exact_velocity ? std::string("exact")
+                                               : "difference + " + Fixed(used.velocity_filter_hz, 1) + " Hz low-pass")
+      << ", seed " << used.seed << "\n";
+
+  const ObserverRun run = RunObserver(robot.get(), ndo.get());
+  WriteRecordedLog(args.out_path, run.log);
+  out << "wrote " << args.out_path << "\n";
+  if (observe) {
+    if (!args.estimates_path.empty()) {
+      WriteEstimates(args.estimates_path, run.estimates);
+      out << "wrote " << args.estimates_path << "\n";
+    }
+    if (!args.plot_path.empty()) {
+      PlotEstimates(run.log, run.estimates, args.plot_quantity, "wg2-simulate", args.plot_path);
+      out << "wrote " << args.plot_path << "\n";
+    }
+    Summarize(run.log, run.estimates, out);
+  }
+  return 0;
+}
+
+int RunReplay(const ReplayArgs& args, std::ostream& out) {
+  if (args.observer.cert_path.empty()) throw InputError("", 0, "--cert", "is required");
+  if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
+  if (args.out_path.empty()) throw InputError("", 0, "--out", "is required");
+  const RobotModel model = LoadModel(args.model_path);
+  // The log is checked before the (slow) verification, so that a bad log is reported at once.
+  RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
+  const Certificate certificate = LoadCertificateFile(args.observer.cert_path);
+  CheckLogRate(log, certificate.rate_hz);
+  std::unique_ptr<NdoXd> ndo = MakeObserver(model, args.observer, out);
+  LogReplay replay(std::move(log), ndo->gains().rate_hz());
+  out << "replay: " << args.log_path << ", " << replay.log().samples() << " samples at "
+      << replay.rate_hz() << " Hz\n";
+  const ObserverRun run = RunObserver(&replay, ndo.get());
+  WriteEstimates(args.out_path, run.estimates);
+  out << "wrote " << args.out_path << "\n";
+  if (!args.plot_path.empty()) {
+    PlotEstimates(run.log, run.estimates, args.plot_quantity, "wg2-replay", args.plot_path);
+    out << "wrote " << args.plot_path << "\n";
+  }
+  Summarize(run.log, run.estimates, out);
+  return 0;
+}
+
+int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
+  if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
+  const RobotModel model = LoadModel(args.model_path);
+  const RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
+  ModelTorqueOptions options;
+  options.acceleration_filter_hz = args.acceleration_filter_hz;
+  const ModelTorquePrediction prediction = PredictMotorTorque(model, log, options);
+  out << "validate-model: " << model.name << " against " << args.log_path << " (" << log.samples()
+      << " samples; ddq by central difference and a zero-phase " << args.acceleration_filter_hz
+      << " Hz low-pass)\n";
+  std::string summary;
+  for (const FormPrediction& p : prediction.forms) {
+    PrintErrors(std::string("model_") + ToString(p.form),
+                std::string("recorded motor torque against M ddq + C dq + G + ") + ToString(p.form) +
+                    " friction model",
+                p.errors, &summary, out);
+  }
+  out << summary;
+  const int n = model.dof();
+  if (!args.out_path.empty()) {
+    std::vector<std::string> columns = {"t"};
+    for (int i = 0; i < n; ++i) columns.push_back("tau" + std::to_string(i + 1));
+    for (int i = 0; i < n; ++i) columns.push_back("tau_rigid" + std::to_string(i + 1));
+    for (const FormPrediction& p : prediction.forms) {
+      for (int i = 0; i < n; ++i) {
+        columns.push_back(std::string("tau_model_") + ToString(p.form) + std::to_string(i + 1));
+      }
+    }
+    CsvWriter csv(columns);
+    std::vector<double> row(columns.size());
+    for (int k = 0; k < log.samples(); ++k) {
+      size_t c = 0;
+      row[c++] = log.t[k];
+      for (int i = 0; i < n; ++i) row[c++] = log.tau(i, k);
+      for (int i = 0; i < n; ++i) row[c++] = prediction.tau_rigid(i, k);
+      for (const FormPrediction& p : prediction.forms) {
+        for (int i = 0; i < n; ++i) row[c++] = p.tau_model(i, k);
+      }
+      csv.AddRow(row);
+    }
+    WriteFileAtomically(args.out_path, csv.text());
+    out << "wrote " << args.out_path << "\n";
+  }
+  if (!args.plot_path.empty()) {
+    // The paper's Figure 5: one column per piecewise-linear friction form, one row per joint.
+    PlotSpec spec;
+    spec.title = "Motor torque against the dynamic model plus friction models (" + log.source + ")";
+    spec.t = log.t;
+    spec.rows = n;
+    spec.cols = 2;
+    for (int i = 0; i < n; ++i) {
+      for (int f = 0; f < 2; ++f) {
+        const FormPrediction& p = prediction.forms[f];
+        PlotPanel panel;
+        panel.title = "Joint " + std::to_string(i + 1) + ", " + ToString(p.form) +
+                      " friction model: rms " + Fixed(p.errors[i].rms_error, 4) + " N m";
+        panel.ylabel = "torque (N m)";
+        panel.series.push_back({"motor torque", RowValues(log.tau, i)});
+        panel.series.push_back({std::string("dynamic model + ") + ToString(p.form) + " friction model",
+                                RowValues(p.tau_model, i)});
+        spec.panels.push_back(std::move(panel));
+      }
+    }
+    DrawPlot(spec, args.plot_path);
+    out << "wrote " << args.plot_path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace wg2

@@ -1,0 +1,78 @@
+// The library calls behind the commands wg2-simulate, wg2-replay and wg2-validate-model (their mains
+// only parse options into these structs). Each returns the exit code (0 ok) and throws InputError
+// for bad input (the mains print it and exit 1, spec section 8); std::invalid_argument from an
+// option value is turned into InputError naming the option.
+//
+// Besides the files, each prints a summary to `out`, ending with stable machine-readable lines
+//   summary <quantity> joint<i> rms=<N*m> peak=<N*m> percent=<rms/peak in %>
+//   summary step joint<i> t=<s> from=<N*m> to=<N*m> rise=<s> delay=<s>
+// with <quantity> one of interaction (tau_int_hat vs the log's true tau_int, when the user applied
+// torque), friction (-tau_d_hat vs the friction model) and friction_truth (-tau_d_hat vs the log's
+// true friction), when the user applied none (paper Fig. 6), and model_original /
+// model_simplified / model_smooth (wg2-validate-model).
+#ifndef WG2_DRIVERS_COMMANDS_H_
+#define WG2_DRIVERS_COMMANDS_H_
+
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "drivers/simulated_robot.h"
+#include "observer/robot_model.h"
+
+namespace wg2 {
+
+// Option values as the commands spell them; each throws InputError("", 0, option, reason).
+FrictionForm ParseFrictionForm(const std::string& text, const std::string& option);
+FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option);
+TrueFriction ParseTrueFriction(const std::string& text, const std::string& option);
+TrajectoryKind ParseTrajectoryKind(const std::string& text, const std::string& option);
+
+// What --plot draws per joint: the interaction estimate against the true user torque, or the
+// friction the observer sees (-tau_d_hat) against the friction model; kAuto picks interaction when
+// the log's tau_int truth is not all zero, friction otherwise.
+enum class PlotQuantity { kAuto, kInteraction, kFriction };
+PlotQuantity ParsePlotQuantity(const std::string& text, const std::string& option);
+
+struct ObserverArgs {
+  std::string cert_path;                        // empty: no observer (wg2-simulate only)
+  std::optional<FrictionForm> friction_form;    // --friction-form
+  std::optional<FrictionPlacement> friction_placement;  // --friction-placement
+  double verify_budget_seconds = 120.0;         // --verify-budget
+};
+
+struct SimulateArgs {
+  std::string model_path;        // --model (empty: built-in WG2): the observer's model
+  std::string plant_model_path;  // --plant-model (empty: the same): the simulated robot's truth
+  ObserverArgs observer;
+  std::string profile_path;      // --profile
+  std::string out_path;          // --out (recorded log, required)
+  std::string estimates_path;    // --estimates
+  std::string plot_path;         // --plot
+  PlotQuantity plot_quantity = PlotQuantity::kAuto;
+  SimulatedRobotOptions simulation;  // duration, trajectory, sensors, friction, PD, seed
+};
+int RunSimulate(const SimulateArgs& args, std::ostream& out);
+
+struct ReplayArgs {
+  std::string model_path;
+  ObserverArgs observer;         // cert_path required
+  std::string log_path;          // --log
+  std::string out_path;          // --out (estimates)
+  std::string plot_path;
+  PlotQuantity plot_quantity = PlotQuantity::kAuto;
+};
+int RunReplay(const ReplayArgs& args, std::ostream& out);
+
+struct ValidateModelArgs {
+  std::string model_path;
+  std::string log_path;
+  std::string out_path;   // --out: t, tau1.., tau_model_<form>1.. (optional)
+  std::string plot_path;  // --plot: the paper's Figure 5 layout
+  double acceleration_filter_hz = 5.0;
+};
+int RunValidateModel(const ValidateModelArgs& args, std::ostream& out);
+
+}  // namespace wg2
+
+#endif  // WG2_DRIVERS_COMMANDS_H_

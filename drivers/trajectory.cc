@@ -1,0 +1,210 @@
+#include "drivers/trajectory.h"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace wg2 {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+[[noreturn]] void Fail(const std::string& field, int joint, const std::string& reason) {
+  throw std::invalid_argument(field + "[" + std::to_string(joint + 1) + "]: " + reason);
+}
+
+// Fills an empty per-joint vector with defaults, checks the length and finiteness of a given one.
+void Resolve(const std::string& field, int n, std::vector<double>* values,
+             const std::vector<double>& defaults) {
+  if (values->empty()) {
+    *values = defaults;
+    return;
+  }
+  if (static_cast<int>(values->size()) != n) {
+    throw std::invalid_argument(field + ": needs " + std::to_string(n) +
+                                " values (one per joint), got " + std::to_string(values->size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite((*values)[i])) Fail(field, i, "must be finite");
+  }
+}
+
+}  // namespace
+
+const char* ToString(TrajectoryKind kind) {
+  switch (kind) {
+    case TrajectoryKind::kHold:
+      return "hold";
+    case TrajectoryKind::kSinusoid:
+      return "sinusoid";
+    case TrajectoryKind::kConstantVelocity:
+      return "constant-velocity";
+    case TrajectoryKind::kExciting:
+      return "exciting";
+  }
+  return "?";
+}
+
+ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const TrajectoryOptions& options,
+                                         std::uint64_t seed)
+    : options_(options) {
+  const int n = model.dof();
+  std::vector<double> centre(n), half(n), vmax(n);
+  for (int i = 0; i < n; ++i) {
+    const JointSpec& j = model.joints[i];
+    centre[i] = 0.5 * (j.q_min + j.q_max);
+    half[i] = 0.5 * (j.q_max - j.q_min);
+    vmax[i] = j.dq_max;
+  }
+  TrajectoryOptions& o = options_;
+  Resolve("offset", n, &o.offset, centre);
+  std::vector<double> amplitude(n), frequency(n), phase(n, -0.5 * kPi), velocity(n), acceleration(n);
+  for (int i = 0; i < n; ++i) {
+    switch (o.kind) {
+      case TrajectoryKind::kHold:
+        amplitude[i] = 0.0;
+        break;
+      case TrajectoryKind::kSinusoid:
+        amplitude[i] = 0.5 * half[i];
+        break;
+      case TrajectoryKind::kConstantVelocity:
+        amplitude[i] = 0.8 * half[i];
+        break;
+      case TrajectoryKind::kExciting:
+        amplitude[i] = 0.5 * half[i];
+        frequency[i] = 0.1 * (1.0 + 0.37 * i);
+        break;
+    }
+  }
+  Resolve("amplitude", n, &o.amplitude, amplitude);
+  if (o.kind == TrajectoryKind::kSinusoid) {
+    // Peak velocity half the limit, for the amplitude actually used.
+    for (int i = 0; i < n; ++i) {
+      frequency[i] = o.amplitude[i] > 0.0 ? 0.5 * vmax[i] / (2.0 * kPi * o.amplitude[i]) : 0.2;
+    }
+  }
+  Resolve("frequency", n, &o.frequency, frequency);
+  Resolve("phase", n, &o.phase, phase);
+  Resolve("velocity", n, &o.velocity, {});
+  if (o.velocity.empty()) {
+    for (int i = 0; i < n; ++i) velocity[i] = 0.5 * vmax[i];
+    o.velocity = velocity;
+  }
+  Resolve("acceleration", n, &o.acceleration, {});
+  if (o.acceleration.empty()) {
+    for (int i = 0; i < n; ++i) acceleration[i] = 5.0 * o.velocity[i];
+    o.acceleration = acceleration;
+  }
+
+  for (int i = 0; i < n; ++i) {
+    if (o.kind != TrajectoryKind::kHold && !(o.amplitude[i] >= 0.0)) {
+      Fail("amplitude", i, "must not be negative, got " + Num(o.amplitude[i]));
+    }
+    if ((o.kind == TrajectoryKind::kSinusoid || o.kind == TrajectoryKind::kExciting) &&
+        !(o.frequency[i] > 0.0)) {
+      Fail("frequency", i, "must be positive, got " + Num(o.frequency[i]));
+    }
+    if (o.kind == TrajectoryKind::kConstantVelocity) {
+      if (!(o.velocity[i] >= 0.0)) Fail("velocity", i, "must not be negative, got " + Num(o.velocity[i]));
+      if (o.velocity[i] > 0.0) {
+        if (!(o.acceleration[i] > 0.0)) {
+          Fail("acceleration", i, "must be positive, got " + Num(o.acceleration[i]));
+        }
+        // Both turnarounds fit into the travel 2 * amplitude.
+        const double needed = o.velocity[i] * o.velocity[i] / o.acceleration[i];
+        if (!(2.0 * o.amplitude[i] > needed)) {
+          Fail("amplitude", i,
+               "travel 2 * " + Num(o.amplitude[i]) + " is too short to reach velocity " +
+                   Num(o.velocity[i]) + " at acceleration " + Num(o.acceleration[i]) +
+                   " (needs more than " + Num(needed) + ")");
+        }
+      }
+    }
+  }
+  if (o.kind == TrajectoryKind::kExciting) {
+    if (o.harmonics < 1 || o.harmonics > 50) {
+      throw std::invalid_argument("harmonics: must lie in 1..50, got " + std::to_string(o.harmonics));
+    }
+    std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * kPi);
+    exciting_amplitude_.assign(n, std::vector<double>(o.harmonics));
+    exciting_phase_.assign(n, std::vector<double>(o.harmonics));
+    for (int i = 0; i < n; ++i) {
+      double peak_velocity = 0.0;
+      for (int k = 0; k < o.harmonics; ++k) {
+        exciting_amplitude_[i][k] = o.amplitude[i] / o.harmonics;
+        exciting_phase_[i][k] = angle(rng);
+        peak_velocity += exciting_amplitude_[i][k] * 2.0 * kPi * (k + 1) * o.frequency[i];
+      }
+      const double scale = peak_velocity > 0.9 * vmax[i] ? 0.9 * vmax[i] / peak_velocity : 1.0;
+      for (int k = 0; k < o.harmonics; ++k) exciting_amplitude_[i][k] *= scale;
+    }
+  }
+}
+
+void ReferenceTrajectory::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* dq) const {
+  const TrajectoryOptions& o = options_;
+  const int n = dof();
+  for (int i = 0; i < n; ++i) {
+    double qi = o.offset[i], dqi = 0.0;
+    switch (o.kind) {
+      case TrajectoryKind::kHold:
+        break;
+      case TrajectoryKind::kSinusoid: {
+        const double w = 2.0 * kPi * o.frequency[i];
+        qi += o.amplitude[i] * std::sin(w * t + o.phase[i]);
+        dqi = o.amplitude[i] * w * std::cos(w * t + o.phase[i]);
+        break;
+      }
+      case TrajectoryKind::kConstantVelocity: {
+        const double v = o.velocity[i];
+        if (v == 0.0) break;
+        const double a = o.acceleration[i];
+        const double travel = 2.0 * o.amplitude[i];
+        const double t_acc = v / a;
+        const double d_acc = 0.5 * v * t_acc;
+        const double leg = 2.0 * t_acc + (travel - 2.0 * d_acc) / v;
+        double tau = std::fmod(std::max(t, 0.0), 2.0 * leg);
+        const bool back = tau >= leg;
+        if (back) tau -= leg;
+        double s = 0.0, ds = 0.0;  // distance along the leg, and its rate
+        if (tau < t_acc) {
+          s = 0.5 * a * tau * tau;
+          ds = a * tau;
+        } else if (tau < leg - t_acc) {
+          s = d_acc + v * (tau - t_acc);
+          ds = v;
+        } else {
+          const double rest = leg - tau;
+          s = travel - 0.5 * a * rest * rest;
+          ds = a * rest;
+        }
+        const double low = o.offset[i] - o.amplitude[i];
+        qi = back ? low + travel - s : low + s;
+        dqi = back ? -ds : ds;
+        break;
+      }
+      case TrajectoryKind::kExciting: {
+        for (size_t k = 0; k < exciting_amplitude_[i].size(); ++k) {
+          const double w = 2.0 * kPi * (k + 1) * o.frequency[i];
+          const double arg = w * t + exciting_phase_[i][k];
+          qi += exciting_amplitude_[i][k] * std::sin(arg);
+          dqi += exciting_amplitude_[i][k] * w * std::cos(arg);
+        }
+        break;
+      }
+    }
+    (*q)(i) = qi;
+    (*dq)(i) = dqi;
+  }
+}
+
+}  // namespace wg2

@@ -1,0 +1,16 @@
+# Tests of drivers/: the CSV files, the simulated WG2, the figures of merit, plots, model validation,
+# the commands' library calls (replay against online), and the interaction-estimate figures.
+wg2_add_gtest(drivers_test
+  SOURCES log_files_test.cc simulated_robot_test.cc analysis_test.cc plot_test.cc model_validation_test.cc
+  LIBS wg2_drivers wg2_testing)
+wg2_add_gtest(drivers_commands_test
+  SOURCES replay_test.cc
+  LIBS wg2_driver_commands wg2_designed_certificate wg2_io)
+wg2_add_gtest(drivers_interaction_test
+  SOURCES interaction_test.cc
+  LIBS wg2_drivers wg2_observer_certified wg2_designed_certificate wg2_io)
+# The commands end to end: exit codes, refusals, replay of a simulated log to identical estimates.
+add_test(NAME drivers_commands_end_to_end
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/command_exit_codes.sh $<TARGET_FILE_DIR:wg2-simulate>
+          ${CMAKE_CURRENT_BINARY_DIR}/commands_end_to_end)
+set_tests_properties(drivers_commands_end_to_end PROPERTIES TIMEOUT 600)

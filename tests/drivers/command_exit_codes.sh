@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The commands as a user runs them (ctest, tests/drivers): exit codes of spec section 8, and a log
+# written by wg2-simulate replayed by wg2-replay to a byte-identical estimates file.
+#   command_exit_codes.sh BIN_DIR WORK_DIR
+set -uo pipefail
+bin=$1 work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect() {  # expect CODE command...
+  local code=$1; shift
+  "$@" > out.txt 2> err.txt
+  local got=$?
+  [ "$got" -eq "$code" ] || { cat out.txt err.txt >&2; fail "exit $got (expected $code): $*"; }
+}
+expect 0 "$bin/wg2-design-gains" --omega-max 20 --out gains.json
+printf 't,tau_int1,tau_int2\n0,0,0\n1,0,0\n1.01,0.2,-0.05\n' > profile.csv
+expect 0 "$bin/wg2-simulate" --cert gains.json --profile profile.csv --duration 3 --torque-noise 0.001 \
+  --out log.csv --estimates online.csv
+expect 0 "$bin/wg2-replay" --cert gains.json --log log.csv --out replayed.csv
+cmp online.csv replayed.csv || fail "replayed estimates differ from the online ones"
+# Bad input: exit 1 with a message naming the problem, and no output file.
+expect 1 "$bin/wg2-replay" --cert gains.json --log log.csv
+grep -q -- "--out" err.txt || fail "missing --out not named"
+sed 's/"rate_hz": 1000/"rate_hz": 500/' gains.json > gains500.json
+expect 1 "$bin/wg2-replay" --cert gains500.json --log log.csv --out never.csv
+grep -q "log.csv:3: t:" err.txt || { cat err.txt >&2; fail "a 1 kHz log against a 500 Hz certificate: row not named"; }
+[ ! -e never.csv ] || fail "estimates written for a refused log"
+# Gains designed for omega_max 60 in a certificate that claims 20: verification refutes the bandwidth
+# hypothesis, and no observer runs.
+expect 0 "$bin/wg2-design-gains" --omega-max 60 --out gains60.json
+awk '/"omega_max"/ { m = 1 } m && /60\.0/ { sub(/60\.0/, "20.0") } /\]/ { m = 0 } { print }' gains60.json > claims20.json
+grep -A2 '"omega_max"' claims20.json | grep -q "20.0" || fail "could not edit the certificate"
+expect 1 "$bin/wg2-replay" --cert claims20.json --log log.csv --out never.csv
+grep -q "bandwidth" err.txt || { cat err.txt >&2; fail "refusal does not name the bandwidth hypothesis"; }
+[ ! -e never.csv ] || fail "estimates written with a refused certificate"
+expect 1 "$bin/wg2-simulate" --cert does-not-exist.json --out never.csv
+grep -q "does-not-exist.json" err.txt || fail "missing certificate not named"
+[ ! -e never.csv ] || fail "log written without a usable certificate"
+expect 1 "$bin/wg2-simulate" --out log2.csv --trajectory zigzag
+grep -q -- "--trajectory" err.txt || fail "bad --trajectory not named"
+expect 1 "$bin/wg2-simulate" --out log2.csv --kp 1
+grep -q "kp" err.txt || fail "bad --kp not named"
+expect 1 "$bin/wg2-validate-model" --log missing.csv
+expect 0 "$bin/wg2-validate-model" --log log.csv
+grep -q "summary model_simplified joint1" out.txt || fail "validate-model summary"
+echo "ok"

@@ -1,0 +1,342 @@
+// The observer's Step allocates nothing (issue 5; STYLE.md: "an allocation guard on real-time
+// calls"). This binary (observer_ndo_allocation_test) counts heap allocations exactly as
+// tests/observer/dynamics_allocation_test.cc does (a copy of its counter, see there for how it works
+// in plain and in AddressSanitizer builds): every form of operator new, and the C allocator itself,
+// which Eigen's dynamic-size storage calls directly. The counter is armed around the calls under
+// test: valid samples, faulty ones (NaN, Inf, absurd, late), samples outside the workspace and
+// resets, for the fixed-size WG2 observer and the Eigen::Dynamic one.
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "observer/chain.h"
+#include "observer/dynamics.h"
+#include "observer/ndo.h"
+#include "observer/robot_model.h"
+#include "tests/observer/ndo_test_support.h"
+#include "tests/testing/test_models.h"
+
+namespace {
+
+// Counting is off except inside an AllocationCounter's lifetime. The tests are single-threaded;
+// the counters are atomic so that a stray allocation on another thread is at least counted safely.
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_new_calls{0};     // operator new, any form
+std::atomic<long> g_malloc_calls{0};  // blocks from the C allocator (malloc family)
+
+void CountNew() {
+  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1, std::memory_order_relaxed);
+}
+void CountMalloc() {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void* AllocateForNew(std::size_t size, std::size_t alignment) {
+  CountNew();
+  if (size == 0) size = 1;  // operator new returns a unique non-null pointer even for size 0
+  void* p = nullptr;
+  if (alignment <= alignof(std::max_align_t)) {
+    p = std::malloc(size);
+  } else if (posix_memalign(&p, alignment, size) != 0) {
+    p = nullptr;
+  }
+  return p;
+}
+
+void* AllocateForNewOrThrow(std::size_t size, std::size_t alignment) {
+  void* p = AllocateForNew(size, alignment);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+// Arms both counters for its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_new_calls.store(0);
+    g_malloc_calls.store(0);
+    g_counting.store(true);
+  }
+  ~AllocationCounter() { g_counting.store(false); }
+  AllocationCounter(const AllocationCounter&) = delete;
+  AllocationCounter& operator=(const AllocationCounter&) = delete;
+  long new_calls() const { return g_new_calls.load(); }
+  long malloc_calls() const { return g_malloc_calls.load(); }
+};
+
+}  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer runtime calls the hook for every block its allocator hands out (malloc, calloc,
+// realloc, the aligned forms, and hence our operator new). Declared here: g++ ships no
+// <sanitizer/allocator_interface.h>; libasan exports the function.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void* ptr, std::size_t size),
+    void (*free_hook)(const volatile void* ptr));
+namespace {
+void OnSanitizerMalloc(const volatile void*, std::size_t) { CountMalloc(); }
+void OnSanitizerFree(const volatile void*) {}
+const int g_sanitizer_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(&OnSanitizerMalloc, &OnSanitizerFree);
+}  // namespace
+#else
+// glibc's own implementations, which its free() pairs with (the same scheme as Drake's
+// LimitMalloc). free() itself is not replaced: every block below is glibc's.
+extern "C" void* __libc_malloc(std::size_t size) noexcept;
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
+extern "C" void* __libc_realloc(void* p, std::size_t size) noexcept;
+extern "C" void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
+
+extern "C" void* malloc(std::size_t size) noexcept {
+  CountMalloc();
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
+  CountMalloc();
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* p, std::size_t size) noexcept {
+  CountMalloc();
+  return __libc_realloc(p, size);
+}
+extern "C" void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  CountMalloc();
+  return __libc_memalign(alignment, size);
+}
+extern "C" void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  CountMalloc();
+  return __libc_memalign(alignment, size);
+}
+extern "C" int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  // Its contract: a power of two that is a multiple of sizeof(void*), else EINVAL.
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  CountMalloc();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+#endif
+
+// The replaceable global allocation functions ([new.delete]): all of them, so that no form of new
+// escapes the count, and every delete frees what the matching new got from malloc/posix_memalign.
+void* operator new(std::size_t size) { return AllocateForNewOrThrow(size, 0); }
+void* operator new[](std::size_t size) { return AllocateForNewOrThrow(size, 0); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return AllocateForNew(size, 0);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return AllocateForNew(size, 0);
+}
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
+}
+void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+  return AllocateForNew(size, static_cast<std::size_t>(alignment));
+}
+void* operator new[](std::size_t size, std::align_val_t alignment,
+                     const std::nothrow_t&) noexcept {
+  return AllocateForNew(size, static_cast<std::size_t>(alignment));
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+
+namespace wg2 {
+namespace {
+
+constexpr int kCalls = 2000;
+volatile double g_sink = 0.0;
+
+TEST(NdoAllocationCounter, CountsHeapAllocations) {
+  long count = 0;
+  std::vector<double>* escaped = nullptr;
+  {
+    AllocationCounter counter;
+    escaped = new std::vector<double>(8, 1.0);  // the vector object and its buffer
+    count = counter.new_calls();
+  }
+  g_sink = (*escaped)[1];
+  delete escaped;
+  EXPECT_EQ(count, 2);
+  // Eigen's dynamic storage goes to malloc directly, and is counted too.
+  long eigen = 0;
+  {
+    AllocationCounter counter;
+    Eigen::VectorXd w(16);
+    w.setOnes();
+    g_sink = w(3);
+    eigen = counter.malloc_calls();
+  }
+  EXPECT_GE(eigen, 1);
+}
+
+// Inputs of every kind the loop may meet, prepared before counting.
+struct Inputs {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> q, dq, tau;
+};
+
+Inputs MakeInputs(const RobotModel& model) {
+  const std::vector<testing::JointState> states = testing::RandomStates(model, kCalls, 1.3, 99);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Inputs in;
+  for (int k = 0; k < kCalls; ++k) {
+    Eigen::VectorXd q = states[k].q, dq = states[k].dq;
+    Eigen::VectorXd tau = Eigen::VectorXd::Constant(model.dof(), 0.1 * std::sin(0.01 * k));
+    double t = k * 1e-3;
+    switch (k % 11) {
+      case 3: q(0) = nan; break;
+      case 5: tau(1) = std::numeric_limits<double>::infinity(); break;
+      case 7: dq(0) = 1e6; break;
+      case 9: t += 4e-4; break;  // late
+      default: break;
+    }
+    in.t.push_back(t);
+    in.q.push_back(q);
+    in.dq.push_back(dq);
+    in.tau.push_back(tau);
+  }
+  return in;
+}
+
+TEST(NdoAllocation, FixedSizeStepAllocatesNothing) {
+  const RobotModel model = testing::Wg2ModelFromSpec();
+  Ndo2 ndo(testing::SampledGains(model, 20.0));  // configured before counting
+  const Inputs in = MakeInputs(model);
+  std::vector<Eigen::Vector2d> q, dq, tau;
+  for (int k = 0; k < kCalls; ++k) {
+    q.emplace_back(in.q[k]);
+    dq.emplace_back(in.dq[k]);
+    tau.emplace_back(in.tau[k]);
+  }
+  std::uint32_t seen = 0;
+  AllocationCounter counter;
+  for (int k = 0; k < kCalls; ++k) {
+    // Timestamped samples, then (from 1500 on) samples without a time.
+    const Ndo2::Output& out =
+        k < 1500 ? ndo.Step(in.t[k], q[k], dq[k], tau[k]) : ndo.Step(q[k], dq[k], tau[k]);
+    seen |= out.status;
+    g_sink = out.tau_int_hat(0) + out.tau_d_hat(1);
+    if (k % 500 == 499) ndo.Reset(Eigen::Vector2d(0.1, -0.1));
+  }
+  ndo.Reset();
+  EXPECT_EQ(counter.new_calls(), 0);
+  EXPECT_EQ(counter.malloc_calls(), 0);
+  // The loop did meet every kind of sample.
+  EXPECT_TRUE(seen & NdoStatus::kNonFiniteInput);
+  EXPECT_TRUE(seen & NdoStatus::kInputOutOfRange);
+  EXPECT_TRUE(seen & NdoStatus::kTimeStepMismatch);
+  EXPECT_TRUE(seen & NdoStatus::kOutsideWorkspace);
+}
+
+// The Eigen::Dynamic observer (any joint count) adds no allocation of its own: it allocates exactly
+// what the Eigen::Dynamic instantiation of the shared dynamics does for the same states (Eigen
+// temporaries of nested dynamic-size products inside ComputeDynamics, recorded by
+// observer_allocation_test), and nothing on faulty samples. Real-time loops use the fixed size.
+class NdoDynamicAllocation : public ::testing::TestWithParam<RobotModel> {};
+
+TEST_P(NdoDynamicAllocation, StepAllocatesOnlyWhatTheDynamicSizeDynamicsDo) {
+  const RobotModel& model = GetParam();
+  NdoXd ndo(testing::SampledGains(model, 20.0));
+  const Inputs in = MakeInputs(model);
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(model.dof(), 0.05);
+  // Which samples reach the dynamics (no fault), found without counting.
+  std::vector<bool> valid(kCalls);
+  {
+    NdoXd probe(testing::SampledGains(model, 20.0));
+    for (int k = 0; k < kCalls; ++k) {
+      valid[k] = (probe.Step(in.t[k], in.q[k], in.dq[k], in.tau[k]).status & NdoStatus::kFaultMask) == 0;
+      if (k % 500 == 499) probe.Reset(start);
+    }
+  }
+  long observer_calls = 0, held = 0;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < kCalls; ++k) {
+      const NdoXd::Output& out = ndo.Step(in.t[k], in.q[k], in.dq[k], in.tau[k]);
+      g_sink = out.tau_int_hat(0);
+      if (k % 500 == 499) ndo.Reset(start);
+    }
+    observer_calls = counter.new_calls() + counter.malloc_calls();
+  }
+  {
+    // Faulty samples only: nothing at all.
+    AllocationCounter counter;
+    for (int k = 0; k < kCalls; ++k) {
+      if (!valid[k]) g_sink = ndo.Step(in.t[k], in.q[k], in.dq[k], in.tau[k]).tau_int_hat(0);
+    }
+    held = counter.new_calls() + counter.malloc_calls();
+  }
+  const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
+  DynamicsData<double, Eigen::Dynamic> data(model.dof());
+  long dynamics_calls = 0, valid_count = 0;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < kCalls; ++k) {
+      if (!valid[k]) continue;
+      ++valid_count;
+      ComputeDynamics(chain, in.q[k], in.dq[k], &data);
+      g_sink = data.C_dq(0);
+    }
+    dynamics_calls = counter.new_calls() + counter.malloc_calls();
+  }
+  std::printf("[ allocations ] %s NdoXd: %ld valid steps allocate %ld blocks; ComputeDynamics "
+              "(Eigen::Dynamic) on the same states %ld; faulty steps %ld\n",
+              model.name.c_str(), valid_count, observer_calls, dynamics_calls, held);
+  EXPECT_EQ(observer_calls, dynamics_calls);
+  EXPECT_EQ(held, 0);
+  EXPECT_GT(valid_count, kCalls / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(TestModels, NdoDynamicAllocation,
+                         ::testing::Values(testing::Wg2ModelFromSpec(), testing::ThreeDofPrismaticArm()),
+                         [](const ::testing::TestParamInfo<RobotModel>& info) {
+                           return info.index == 0 ? std::string("Wg2") : std::string("ThreeDof");
+                         });
+
+TEST(NdoAllocation, DynamicBackwardEulerAllocatesNothing) {
+  const Eigen::MatrixXd Y = Eigen::MatrixXd::Identity(3, 3) * 0.5;
+  NdoBackwardEuler<Eigen::Dynamic> be(Y, 1e-3);
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(3, 3) * 0.02;
+  const Eigen::VectorXd r = Eigen::VectorXd::Ones(3);
+  AllocationCounter counter;
+  for (int k = 0; k < kCalls; ++k) {
+    be.Advance(M, r);
+    g_sink = be.z()(2);
+  }
+  EXPECT_EQ(counter.new_calls(), 0);
+  EXPECT_EQ(counter.malloc_calls(), 0);
+}
+
+}  // namespace
+}  // namespace wg2
