@@ -22,3 +22,4 @@ wg2_target_defaults(wg2_design)
 wg2_add_command(wg2-design-gains
   SOURCES design_gains_main.cc
   LIBS wg2_design wg2_io CLI11::CLI11)
+add_subdirectory(identification)

@@ -16,3 +16,4 @@ wg2_add_gtest(design_command_test
 target_compile_definitions(design_command_test PRIVATE
   WG2_DESIGN_GAINS_EXE="$<TARGET_FILE:wg2-design-gains>")
 add_dependencies(design_command_test wg2-design-gains)
+add_subdirectory(identification)

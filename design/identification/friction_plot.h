@@ -1,0 +1,28 @@
+// The friction plot of paper Figure 4: friction points (velocity, friction torque) from the
+// constant-velocity segments as markers, with their standard deviation over the segment as error
+// bars, and the fitted laws as curves over the velocity range. Drawn by gnuplot (gnuplot-nox,
+// pngcairo), like the commands' other plots (drivers/plot.h); the PNG is written atomically.
+#ifndef WG2_DESIGN_IDENTIFICATION_FRICTION_PLOT_H_
+#define WG2_DESIGN_IDENTIFICATION_FRICTION_PLOT_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "design/identification/friction_points.h"
+
+namespace wg2 {
+
+struct FrictionCurve {
+  std::string name;                      // legend
+  std::function<double(double)> law;     // tau_fri(dq) [N*m]
+};
+
+// Throws InputError (png_path, reason) when there is nothing to draw, gnuplot is missing or fails,
+// or the file cannot be written.
+void DrawFrictionPlot(const std::vector<FrictionPoint>& points, const std::vector<FrictionCurve>& curves,
+                      const std::string& title, const std::string& png_path);
+
+}  // namespace wg2
+
+#endif  // WG2_DESIGN_IDENTIFICATION_FRICTION_PLOT_H_

@@ -1,0 +1,313 @@
+#include "design/identification/identify_commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "design/identification/friction_plot.h"
+#include "design/identification/model_update.h"
+#include "drivers/log_files.h"
+#include "drivers/plot.h"
+#include "observer/friction.h"
+#include "observer/io/atomic_file.h"
+#include "observer/io/builtin_models.h"
+#include "observer/io/csv.h"
+#include "observer/io/input_error.h"
+#include "observer/io/model_yaml.h"
+
+namespace wg2 {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
+  return buffer;
+}
+
+// Values written into a model file: 6 significant digits, far below any fitted value's standard
+// error, so that the file stays readable (a fit's 17th digit is noise).
+double Round(double v) {
+  if (v == 0.0 || !std::isfinite(v)) return v;
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
+  return std::strtod(buffer, nullptr);
+}
+
+void Round(PiecewiseLinearFriction* f) {
+  for (double& v : f->slopes) v = Round(v);
+  for (double& v : f->intercepts) v = Round(v);
+  for (double& v : f->breakpoints) v = Round(v);
+}
+
+void Round(SmoothFriction* s) {
+  for (double* v : {&s->coulomb, &s->stiction, &s->stribeck_velocity, &s->smoothing_velocity, &s->viscous}) {
+    *v = Round(*v);
+  }
+}
+
+void Round(LinkInertia* l) {
+  for (double* v : {&l->mass, &l->com[0], &l->com[1], &l->com[2], &l->ixx, &l->iyy, &l->izz, &l->ixy,
+                    &l->iyz, &l->ixz}) {
+    *v = Round(*v);
+  }
+}
+
+RobotModel LoadStartingModel(const std::string& model_path, const std::string& update_path) {
+  if (!model_path.empty()) return LoadRobotModelFile(model_path);
+  if (!update_path.empty()) return LoadRobotModelFile(update_path);
+  return BuiltinWg2Model();
+}
+
+std::string Describe(const PiecewiseLinearFriction& f) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "breakpoints [";
+  for (size_t k = 0; k < f.breakpoints.size(); ++k) out << (k ? ", " : "") << f.breakpoints[k];
+  out << "], slopes [";
+  for (size_t k = 0; k < f.slopes.size(); ++k) out << (k ? ", " : "") << f.slopes[k];
+  out << "], intercepts [";
+  for (size_t k = 0; k < f.intercepts.size(); ++k) out << (k ? ", " : "") << f.intercepts[k];
+  out << "]";
+  return out.str();
+}
+
+}  // namespace
+
+FrictionForm ParseIdentificationForm(const std::string& text, const std::string& option) {
+  if (text == "original") return FrictionForm::kOriginal;
+  if (text == "simplified") return FrictionForm::kSimplified;
+  if (text == "smooth") return FrictionForm::kSmooth;
+  throw InputError("", 0, option, "must be original, simplified or smooth, got '" + text + "'");
+}
+
+int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
+  if (args.log_paths.empty()) throw InputError("", 0, "--log", "is required");
+  const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
+  const int n = model.dof();
+  if (args.joint < 1 || args.joint > n) {
+    throw InputError("", 0, "--joint", "must lie in 1.." + std::to_string(n) + ", got " +
+                                           std::to_string(args.joint));
+  }
+  const int j = args.joint - 1;
+  const FrictionForm form =
+      args.form.empty() ? model.friction_form : ParseIdentificationForm(args.form, "--form");
+  args.segments.Validate();
+  args.fit.Validate();
+
+  // Points from every log (each run may sit in its own file).
+  std::vector<FrictionPoint> points;
+  for (const std::string& path : args.log_paths) {
+    const RecordedLog log = ReadRecordedLog(path, n);
+    const std::vector<FrictionPoint> p = ExtractFrictionPoints(model, log, j, args.segments);
+    out << path << ": " << p.size() << " constant-velocity segments of joint " << args.joint << "\n";
+    points.insert(points.end(), p.begin(), p.end());
+  }
+  out << "friction points (velocity rad/s, friction N*m, sd N*m, samples, t):\n";
+  for (const FrictionPoint& p : points) {
+    char line[256];
+    std::snprintf(line, sizeof(line), "  %+9.4f  %+9.5f  %8.5f  %6d  %.2f-%.2f s  %s\n", p.velocity,
+                  p.friction, p.friction_sd, p.samples, p.t_begin, p.t_end, p.source.c_str());
+    out << line;
+  }
+  if (!args.points_path.empty()) {
+    CsvWriter csv({"velocity", "friction", "friction_sd", "t_begin", "t_end", "samples"});
+    for (const FrictionPoint& p : points) {
+      csv.AddRow({p.velocity, p.friction, p.friction_sd, p.t_begin, p.t_end,
+                  static_cast<double>(p.samples)});
+    }
+    WriteFileAtomically(args.points_path, csv.text());
+    out << "wrote " << args.points_path << "\n";
+  }
+
+  const JointFriction& before = model.joints[j].friction;
+  FrictionFit fit;
+  if (form == FrictionForm::kSmooth) {
+    fit = FitSmoothFriction(points, args.fit);
+  } else {
+    PiecewiseStructure structure;
+    structure.breakpoints = args.breakpoints
+                                ? *args.breakpoints
+                                : (form == FrictionForm::kOriginal ? before.original.breakpoints
+                                                                   : before.simplified.breakpoints);
+    structure.fit_breakpoints = args.fit_breakpoints;
+    fit = FitPiecewiseFriction(points, form, structure, args.fit);
+  }
+  out << "joint " << args.joint << " (" << model.joints[j].name << "), " << DescribeFit(fit);
+  // For comparison: the model's current law of this form on the same points.
+  const bool have_before = form != FrictionForm::kSmooth || before.has_smooth;
+  if (have_before) {
+    const FitQuality q = EvaluateFit(
+        points, [&](double v) { return FrictionTorque(before, form, v); }, args.fit.near_zero_speed);
+    out << "the model's current " << ToString(form) << " law on these points: rms " << Fixed(q.rms, 5)
+        << " N*m, near zero " << Fixed(q.rms_near_zero, 5) << " N*m\n";
+  }
+  out << "summary friction_fit joint" << args.joint << " form=" << ToString(form)
+      << " points=" << fit.points << " rms=" << Fixed(fit.rms, 6)
+      << " rms_near_zero=" << Fixed(fit.rms_near_zero, 6) << "\n";
+
+  if (!args.plot_path.empty()) {
+    std::vector<FrictionCurve> curves;
+    curves.push_back({std::string("fitted ") + ToString(form), [fit](double v) { return fit.Evaluate(v); }});
+    if (have_before) {
+      curves.push_back({std::string("model's ") + ToString(form) + " (before)",
+                        [before, form](double v) { return FrictionTorque(before, form, v); }});
+    }
+    DrawFrictionPlot(points, curves,
+                     "Joint " + std::to_string(args.joint) + " friction: points and " +
+                         ToString(form) + " fit (paper Fig. 4)",
+                     args.plot_path);
+    out << "wrote " << args.plot_path << "\n";
+  }
+
+  if (!fit.converged) {
+    out << "not converged: the model file is left unchanged\n";
+    return 2;
+  }
+  if (!args.update_model_path.empty()) {
+    RobotModel updated = LoadRobotModelFile(args.update_model_path);
+    if (updated.dof() != n) {
+      throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
+                                                                " joints, the logs " + std::to_string(n));
+    }
+    JointFriction& f = updated.joints[j].friction;
+    ModelFields fields;
+    fields.joints.resize(n);
+    switch (form) {
+      case FrictionForm::kOriginal:
+        f.original = fit.piecewise;
+        Round(&f.original);
+        fields.joints[j].original = true;
+        break;
+      case FrictionForm::kSimplified:
+        f.simplified = fit.piecewise;
+        Round(&f.simplified);
+        fields.joints[j].simplified = true;
+        break;
+      case FrictionForm::kSmooth:
+        f.has_smooth = true;
+        f.smooth = fit.smooth;
+        Round(&f.smooth);
+        fields.joints[j].smooth = true;
+        break;
+    }
+    if (args.select_form) {
+      updated.friction_form = form;
+      fields.friction_form = true;
+    }
+    const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
+    if (!problems.empty()) {
+      out << "the fitted law does not make a valid model (" << problems.front().field << ": "
+          << problems.front().reason << "): the model file is left unchanged\n";
+      return 2;
+    }
+    UpdateModelFile(args.update_model_path, updated, fields);
+    out << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
+    if (form != FrictionForm::kSmooth) {
+      out << " = " << Describe(form == FrictionForm::kOriginal ? f.original : f.simplified);
+    }
+    out << (args.select_form ? std::string(", friction.form = ") + ToString(form) : "") << "\n";
+  }
+  return 0;
+}
+
+int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
+  if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
+  const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
+  const int n = model.dof();
+  InertiaIdentificationOptions options = args.options;
+  options.friction_form = args.friction_form.empty()
+                              ? model.friction_form
+                              : ParseIdentificationForm(args.friction_form, "--friction-form");
+  const RecordedLog log = ReadRecordedLog(args.log_path, n);
+  const InertiaIdentification id = IdentifyInertia(model, log, options);
+  out << DescribeIdentification(id);
+  for (int i = 0; i < n; ++i) {
+    out << "summary inertia joint" << i + 1 << " rms_cad=" << Fixed(id.rms_cad[i], 6)
+        << " rms_identified=" << Fixed(id.rms_identified[i], 6) << "\n";
+  }
+  out << "identified links (COM in frame {i} m, inertia about the COM kg*m^2):\n";
+  for (int i = 0; i < n; ++i) {
+    const LinkInertia& l = id.model.joints[i].link;
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "  link %d: mass %.6g kg, com [%.6g, %.6g, %.6g], inertia xx %.6g yy %.6g zz %.6g "
+                  "xy %.6g yz %.6g xz %.6g\n",
+                  i + 1, l.mass, l.com[0], l.com[1], l.com[2], l.ixx, l.iyy, l.izz, l.ixy, l.iyz, l.ixz);
+    out << line;
+  }
+  if (!args.plot_path.empty()) {
+    PlotSpec spec;
+    spec.title = "Inertia identification: filtered motor torque against the model (" + log.source + ")";
+    spec.t = id.t;
+    spec.rows = n;
+    const Eigen::VectorXd cad = id.W * id.theta_cad, identified = id.W * id.theta;
+    for (int i = 0; i < n; ++i) {
+      PlotPanel panel;
+      panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + Fixed(id.rms_cad[i], 4) +
+                    " N m, identified " + Fixed(id.rms_identified[i], 4) + " N m";
+      panel.ylabel = "torque (N m)";
+      std::vector<double> y, c, d;
+      for (int s = 0; s < id.samples; ++s) {
+        y.push_back(id.y(s * n + i));
+        c.push_back(cad(s * n + i));
+        d.push_back(identified(s * n + i));
+      }
+      panel.series = {{"motor torque (filtered)", y}, {"CAD model", c}, {"identified model", d}};
+      spec.panels.push_back(panel);
+    }
+    DrawPlot(spec, args.plot_path);
+    out << "wrote " << args.plot_path << "\n";
+  }
+  if (!id.converged || !ValidateRobotModel(id.model).empty()) {
+    out << "identification did not converge to a valid model (" << id.message
+        << "): the model file is left unchanged\n";
+    return 2;
+  }
+  if (!args.update_model_path.empty()) {
+    RobotModel updated = LoadRobotModelFile(args.update_model_path);
+    if (updated.dof() != n) {
+      throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
+                                                                " joints, the log " + std::to_string(n));
+    }
+    ModelFields fields;
+    fields.joints.resize(n);
+    for (int i = 0; i < n; ++i) {
+      updated.joints[i].link = id.model.joints[i].link;
+      Round(&updated.joints[i].link);
+      JointFriction& f = updated.joints[i].friction;
+      JointFriction g = id.model.joints[i].friction;
+      Round(&g.original);
+      Round(&g.simplified);
+      Round(&g.smooth);
+      switch (options.friction_form) {
+        case FrictionForm::kOriginal:
+          f.original = g.original;
+          fields.joints[i].original = true;
+          break;
+        case FrictionForm::kSimplified:
+          f.simplified = g.simplified;
+          fields.joints[i].simplified = true;
+          break;
+        case FrictionForm::kSmooth:
+          f.has_smooth = true;
+          f.smooth = g.smooth;
+          fields.joints[i].smooth = true;
+          break;
+      }
+      fields.joints[i].link = true;
+    }
+    const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
+    if (!problems.empty()) {
+      out << "the identified model is not valid once rounded (" << problems.front().field << ": "
+          << problems.front().reason << "): the model file is left unchanged\n";
+      return 2;
+    }
+    UpdateModelFile(args.update_model_path, updated, fields);
+    out << "updated " << args.update_model_path << ": every link's mass, com and inertia, and the "
+        << ToString(options.friction_form) << " friction of every joint\n";
+  }
+  return 0;
+}
+
+}  // namespace wg2

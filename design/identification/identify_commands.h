@@ -1,0 +1,55 @@
+// The library calls behind wg2-identify-friction and wg2-identify-inertia (their mains only parse
+// options into these structs). Each prints a report to `out` and returns the exit code:
+//   0  identified (and the model file updated when asked);
+//   2  the fit did not converge or gave a model that does not validate: nothing written.
+// Bad input (files, options, logs) throws InputError, which the mains print and turn into exit 1.
+//
+// The model: --model FILE, else the --update-model FILE when given (the file being improved), else
+// the built-in WG2. --update-model FILE rewrites only the identified fields of FILE, in place and
+// atomically, and checks that the result reloads to the identified model (model_update.h).
+#ifndef WG2_DESIGN_IDENTIFICATION_IDENTIFY_COMMANDS_H_
+#define WG2_DESIGN_IDENTIFICATION_IDENTIFY_COMMANDS_H_
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "design/identification/friction_fit.h"
+#include "design/identification/friction_points.h"
+#include "design/identification/inertia_identification.h"
+
+namespace wg2 {
+
+// "original", "simplified", "smooth"; throws InputError("", 0, option, reason).
+FrictionForm ParseIdentificationForm(const std::string& text, const std::string& option);
+
+struct IdentifyFrictionArgs {
+  std::vector<std::string> log_paths;  // --log (repeatable: one log per run velocity is common)
+  int joint = 0;                       // --joint, 1-based
+  std::string form;                    // --form (empty: the model's friction.form)
+  std::string model_path;              // --model
+  std::string update_model_path;       // --update-model
+  bool select_form = false;            // --select-form: also set friction.form in the model file
+  std::optional<std::vector<double>> breakpoints;  // --breakpoints (empty: the model's)
+  bool fit_breakpoints = false;        // --fit-breakpoints
+  std::string plot_path;               // --plot (paper Figure 4)
+  std::string points_path;             // --points: CSV of the friction points
+  SegmentOptions segments;
+  FrictionFitOptions fit;
+};
+int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out);
+
+struct IdentifyInertiaArgs {
+  std::string log_path;                // --log
+  std::string model_path;              // --model
+  std::string update_model_path;       // --update-model
+  std::string friction_form;           // --friction-form (empty: the model's)
+  std::string plot_path;               // --plot: measured against CAD and identified torques
+  InertiaIdentificationOptions options;
+};
+int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out);
+
+}  // namespace wg2
+
+#endif  // WG2_DESIGN_IDENTIFICATION_IDENTIFY_COMMANDS_H_

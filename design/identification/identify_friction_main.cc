@@ -1,0 +1,53 @@
+// wg2-identify-friction: friction of one joint from logs of constant-velocity runs (paper section
+// 3.3, Figure 4): points per constant-velocity segment, a Ceres fit of the chosen form with a
+// robust loss and standard errors, optionally written into the model file.
+//
+//   wg2-identify-friction --log LOG [--log LOG2 ...] --joint J [--form original|simplified|smooth]
+//       [--model FILE] [--update-model FILE] [--select-form] [--breakpoints a,b,..] [--fit-breakpoints]
+//       [--plot PNG] [--points CSV]
+// Exit codes: 0 identified, 1 bad input, 2 the fit did not converge (nothing written).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "design/identification/identify_commands.h"
+#include "observer/io/input_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Identify a joint's friction from constant-velocity runs (paper section 3.3)."};
+  wg2::IdentifyFrictionArgs args;
+  std::vector<double> breakpoints;
+  app.add_option("--log", args.log_paths, "recorded log CSV (repeat for several runs)")->required();
+  app.add_option("--joint", args.joint, "joint number, 1-based")->required();
+  app.add_option("--form", args.form, "original | simplified | smooth (default: the model's form)");
+  app.add_option("--model", args.model_path,
+                 "robot model YAML for the rigid-body term (default: --update-model's file, else the built-in WG2)");
+  app.add_option("--update-model", args.update_model_path,
+                 "model YAML to write the fitted law into (in place, atomically)");
+  app.add_flag("--select-form", args.select_form, "also make the fitted form the model's friction.form");
+  app.add_option("--breakpoints", breakpoints, "piecewise breakpoints [rad/s] (default: the model's)")
+      ->delimiter(',');
+  app.add_flag("--fit-breakpoints", args.fit_breakpoints, "move the breakpoints other than 0 to fit");
+  app.add_option("--plot", args.plot_path, "PNG of points and fits (paper Figure 4)");
+  app.add_option("--points", args.points_path, "CSV of the friction points");
+  app.add_option("--filter-hz", args.segments.filter_hz, "zero-phase low-pass of q [Hz]")->capture_default_str();
+  app.add_option("--min-duration", args.segments.min_duration, "shortest segment kept [s]")->capture_default_str();
+  app.add_option("--trim-fraction", args.segments.trim_fraction, "fraction dropped at each end of a plateau")
+      ->capture_default_str();
+  app.add_option("--loss-scale", args.fit.loss_scale, "Huber scale [N*m] (0: automatic)")->capture_default_str();
+  app.add_flag("!--no-robust", args.fit.robust, "plain least squares instead of the Huber loss");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
+  }
+  if (!breakpoints.empty()) args.breakpoints = breakpoints;
+  try {
+    return wg2::RunIdentifyFriction(args, std::cout);
+  } catch (const wg2::InputError& e) {
+    std::fprintf(stderr, "wg2-identify-friction: %s\n", e.what());
+    return 1;
+  }
+}

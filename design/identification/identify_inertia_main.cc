@@ -1,0 +1,48 @@
+// wg2-identify-inertia: the links' mass, first moments and inertia together with the joints'
+// friction, from a log of an exciting trajectory (e.g. wg2-simulate --trajectory exciting), kept
+// physically consistent, with the base parameters the log determines; optionally written into the
+// model file.
+//
+//   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE]
+//       [--friction-form original|simplified|smooth] [--filter-hz F] [--plot PNG]
+// Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "design/identification/identify_commands.h"
+#include "observer/io/input_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Identify the links' inertial parameters and the friction from an exciting run."};
+  wg2::IdentifyInertiaArgs args;
+  app.add_option("--log", args.log_path, "recorded log CSV of an exciting trajectory, every joint moving")
+      ->required();
+  app.add_option("--model", args.model_path,
+                 "starting robot model YAML (default: --update-model's file, else the built-in WG2)");
+  app.add_option("--update-model", args.update_model_path,
+                 "model YAML to write the identified parameters into (in place, atomically)");
+  app.add_option("--friction-form", args.friction_form,
+                 "friction form identified with the links (default: the model's)");
+  app.add_option("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]")->capture_default_str();
+  app.add_option("--state-filter-hz", args.options.state_filter_hz,
+                 "zero-phase low-pass of q before differentiation [Hz]")->capture_default_str();
+  app.add_option("--decimate", args.options.decimation, "use every n-th sample after filtering")
+      ->capture_default_str();
+  app.add_option("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
+      ->capture_default_str();
+  app.add_option("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
+  }
+  try {
+    return wg2::RunIdentifyInertia(args, std::cout);
+  } catch (const wg2::InputError& e) {
+    std::fprintf(stderr, "wg2-identify-inertia: %s\n", e.what());
+    return 1;
+  }
+}

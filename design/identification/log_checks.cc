@@ -1,0 +1,97 @@
+#include "design/identification/log_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "observer/io/input_error.h"
+
+namespace wg2 {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(9);
+  out << v;
+  return out.str();
+}
+
+int LineOf(const RecordedLog& log, int k) {
+  return k >= 0 && k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0;
+}
+
+std::string For(const std::string& purpose) { return purpose.empty() ? "" : " for " + purpose; }
+
+}  // namespace
+
+double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req) {
+  const int count = log.samples();
+  if (log.q.rows() != log.dof || log.dq.rows() != log.dof || log.tau.rows() != log.dof ||
+      log.q.cols() != count || log.dq.cols() != count || log.tau.cols() != count) {
+    throw InputError(log.source, 0, "", "inconsistent log: the columns have different lengths");
+  }
+  for (int k = 0; k < count; ++k) {
+    if (!std::isfinite(log.t[k])) {
+      throw InputError(log.source, LineOf(log, k), "t", "must be finite, got " + Num(log.t[k]));
+    }
+    if (k > 0 && !(log.t[k] > log.t[k - 1])) {
+      throw InputError(log.source, LineOf(log, k), "t",
+                       "times must increase strictly: " + Num(log.t[k]) + " after " +
+                           Num(log.t[k - 1]));
+    }
+    for (int i = 0; i < log.dof; ++i) {
+      const struct {
+        const char* name;
+        double value;
+      } cells[] = {{"q", log.q(i, k)}, {"dq", log.dq(i, k)}, {"tau", log.tau(i, k)}};
+      for (const auto& cell : cells) {
+        if (!std::isfinite(cell.value)) {
+          throw InputError(log.source, LineOf(log, k), cell.name + std::to_string(i + 1),
+                           "non-finite value " + Num(cell.value) + For(req.purpose) +
+                               ": every sample must be finite (cut the log around sensor faults)");
+        }
+      }
+    }
+  }
+  const double span = count > 0 ? log.t.back() - log.t.front() : 0.0;
+  if (count < req.min_samples || span < req.min_duration) {
+    throw InputError(log.source, 0, "",
+                     "log too short" + For(req.purpose) + ": " + std::to_string(count) +
+                         " samples over " + Num(span) + " s; needs at least " +
+                         std::to_string(req.min_samples) + " samples and " +
+                         Num(req.min_duration) + " s");
+  }
+  std::vector<double> steps(count - 1);
+  for (int k = 1; k < count; ++k) steps[k - 1] = log.t[k] - log.t[k - 1];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double h = sorted[sorted.size() / 2];
+  for (int k = 1; k < count; ++k) {
+    if (!(std::abs(steps[k - 1] - h) <= req.step_tolerance * h)) {
+      throw InputError(log.source, LineOf(log, k), "t",
+                       "irregular time step " + Num(steps[k - 1]) + " s (the log's step is " +
+                           Num(h) + " s)" + For(req.purpose) +
+                           ": the zero-phase differentiation needs a regular grid");
+    }
+  }
+  return 1.0 / h;
+}
+
+void RequireJointMotion(const RecordedLog& log, int joint, double min_range, double min_speed,
+                        const std::string& purpose) {
+  const std::string column = "q" + std::to_string(joint + 1);
+  if (joint < 0 || joint >= log.dof) {
+    throw InputError(log.source, 0, column, "the log has no joint " + std::to_string(joint + 1));
+  }
+  const double range = log.q.row(joint).maxCoeff() - log.q.row(joint).minCoeff();
+  const double speed = log.dq.row(joint).cwiseAbs().maxCoeff();
+  if (!(range >= min_range) || !(speed >= min_speed)) {
+    throw InputError(log.source, 0, column,
+                     "joint " + std::to_string(joint + 1) + " does not move enough" + For(purpose) +
+                         ": q spans " + Num(range) + " (needs " + Num(min_range) +
+                         "), peak |dq| " + Num(speed) + " (needs " + Num(min_speed) + ")");
+  }
+}
+
+}  // namespace wg2

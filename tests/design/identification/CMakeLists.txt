@@ -1,0 +1,22 @@
+# Tests of design/identification/: friction points and fits from simulated constant-velocity runs,
+# inertial identification from exciting runs, the model-file update, the commands.
+add_library(wg2_identification_testing STATIC sim_logs.cc)
+target_link_libraries(wg2_identification_testing PUBLIC wg2_drivers wg2_io)
+wg2_target_defaults(wg2_identification_testing)
+
+wg2_add_gtest(identification_friction_test
+  SOURCES friction_identification_test.cc
+  LIBS wg2_identification wg2_identification_testing)
+wg2_add_gtest(identification_model_update_test
+  SOURCES model_update_test.cc
+  LIBS wg2_identification wg2_io)
+wg2_add_gtest(identification_inertia_test
+  SOURCES inertia_identification_test.cc
+  LIBS wg2_identification wg2_identification_testing wg2_ndo_test_support)
+wg2_add_gtest(identification_command_test
+  SOURCES command_test.cc
+  LIBS wg2_identification_testing wg2_io)
+target_compile_definitions(identification_command_test PRIVATE
+  WG2_IDENTIFY_FRICTION_EXE="$<TARGET_FILE:wg2-identify-friction>"
+  WG2_IDENTIFY_INERTIA_EXE="$<TARGET_FILE:wg2-identify-inertia>")
+add_dependencies(identification_command_test wg2-identify-friction wg2-identify-inertia)

@@ -1,0 +1,161 @@
+// wg2-identify-friction and wg2-identify-inertia as commands: exit codes, the model-file update
+// (only the identified lines change, the result reloads), the plot, and clear refusals of bad logs.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "drivers/observer_loop.h"
+#include "observer/io/atomic_file.h"
+#include "observer/io/builtin_models.h"
+#include "observer/io/model_yaml.h"
+#include "tests/design/identification/sim_logs.h"
+
+namespace wg2 {
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Dir() {
+  static const std::string dir = [] {
+    const std::string d = ::testing::TempDir() + "wg2_identify_" + std::to_string(::getpid());
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+CommandRun RunCommand(const std::string& exe, const std::string& args) {
+  static int calls = 0;
+  const std::string stem = Dir() + "/run" + std::to_string(++calls);
+  const std::string command = exe + " " + args + " > " + stem + ".out 2> " + stem + ".err";
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadTextFile(stem + ".out");
+  run.err = ReadTextFile(stem + ".err");
+  return run;
+}
+
+// Constant-velocity logs of joint 2 (the paper's eq 11 truth) as files: the --log arguments.
+const std::string& FrictionLogs() {
+  static const std::string args = [] {
+    std::string a;
+    int k = 0;
+    for (const RecordedLog& log : testing::ConstantVelocityLogs(
+             BuiltinWg2Model(), 1, {0.05, 0.1, 0.2, 0.4, 0.8, 1.2, 1.6}, TrueFriction::kOriginal,
+             0.005, 40)) {
+      const std::string path = Dir() + "/cv" + std::to_string(k++) + ".csv";
+      WriteRecordedLog(path, log);
+      a += " --log " + path;
+    }
+    return a;
+  }();
+  return args;
+}
+
+TEST(IdentifyFrictionCommand, UpdatesOnlyTheFittedLinesAndDrawsFigureFour) {
+  const std::string model = Dir() + "/friction_model.yaml";
+  WriteFileAtomically(model, kBuiltinWg2ModelYaml);
+  const std::string png = Dir() + "/fig4.png";
+  const CommandRun run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, FrictionLogs() + " --joint 2 --form smooth "
+                                                        "--update-model " + model + " --plot " + png);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("summary friction_fit joint2 form=smooth"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("coulomb = "), std::string::npos);
+  const RobotModel updated = LoadRobotModelFile(model);
+  ASSERT_TRUE(updated.joints[1].friction.has_smooth);
+  EXPECT_FALSE(updated.joints[0].friction.has_smooth);
+  EXPECT_EQ(updated.friction_form, FrictionForm::kSimplified);  // --select-form not given
+  // Everything else as it was: the original text plus one inserted line.
+  const std::string text = ReadTextFile(model), before(kBuiltinWg2ModelYaml);
+  const size_t at = text.find("      smooth: {");
+  ASSERT_NE(at, std::string::npos);
+  const size_t eol = text.find('\n', at);
+  EXPECT_EQ(text.substr(0, at - 1) + text.substr(eol), before.substr(0, before.size()));
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+}
+
+TEST(IdentifyFrictionCommand, PiecewiseFitReplacesTheCoefficientsInPlace) {
+  const std::string model = Dir() + "/original_model.yaml";
+  WriteFileAtomically(model, kBuiltinWg2ModelYaml);
+  const CommandRun run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, FrictionLogs() + " --joint 2 --form original "
+                                                        "--select-form --update-model " + model);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const RobotModel updated = LoadRobotModelFile(model);
+  EXPECT_EQ(updated.friction_form, FrictionForm::kOriginal);
+  const PiecewiseLinearFriction& f = updated.joints[1].friction.original;
+  EXPECT_NEAR(f.intercepts[0], -0.0776, 0.05 * 0.0776);
+  EXPECT_NEAR(f.intercepts[1], 0.0527, 0.05 * 0.0527);
+  EXPECT_NEAR(f.slopes[1], -0.0077, 0.05 * 0.0077);
+  EXPECT_NE(ReadTextFile(model).find("original:                             # paper eq 11"),
+            std::string::npos);
+}
+
+TEST(IdentifyFrictionCommand, BadLogsAreRefusedWithFileLineAndReason) {
+  const RecordedLog good = testing::ConstantVelocityLog(BuiltinWg2Model(), 1, 0.4,
+                                                        TrueFriction::kOriginal, 0.005, 3);
+  RecordedLog nan = good;
+  nan.q(1, 700) = std::nan("");
+  WriteRecordedLog(Dir() + "/nan.csv", nan);
+  CommandRun run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, "--log " + Dir() + "/nan.csv --joint 2");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("nan.csv:702: q2: non-finite value"), std::string::npos) << run.err;
+  // A joint that does not move in its log.
+  WriteRecordedLog(Dir() + "/good.csv", good);
+  run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, "--log " + Dir() + "/good.csv --joint 1");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("dq1: joint 1 does not move"), std::string::npos) << run.err;
+  // Too short.
+  std::string text = ReadTextFile(Dir() + "/good.csv");
+  size_t cut = 0;
+  for (int line = 0; line < 100; ++line) cut = text.find('\n', cut) + 1;
+  WriteFileAtomically(Dir() + "/short.csv", text.substr(0, cut));
+  run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, "--log " + Dir() + "/short.csv --joint 2");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("log too short for friction identification"), std::string::npos) << run.err;
+}
+
+TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill) {
+  const std::string log = Dir() + "/exciting.csv";
+  WriteRecordedLog(log, testing::ExcitingLog(testing::PerturbedWg2(), 30.0,
+                                             TrueFriction::kSimplifiedPlusViscous, 0.005, 8));
+  const std::string model = Dir() + "/inertia_model.yaml";
+  WriteFileAtomically(model, kBuiltinWg2ModelYaml);
+  const std::string png = Dir() + "/inertia.png";
+  CommandRun run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + log + " --update-model " + model +
+                                                     " --plot " + png);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("summary inertia joint1 rms_cad="), std::string::npos) << run.out;
+  const RobotModel updated = LoadRobotModelFile(model);
+  const RobotModel truth = testing::PerturbedWg2();
+  // Link 2's mass moment along x (m2 + 20 m c_x2 with a2 = 0.05 m: what gravity sees of link 2).
+  auto moment = [](const RobotModel& m) {
+    const LinkInertia& l = m.joints[1].link;
+    return l.mass + 20.0 * l.mass * l.com[0];
+  };
+  EXPECT_NEAR(moment(updated), moment(truth), 0.02 * std::abs(moment(truth)));
+  EXPECT_NE(ReadTextFile(model).find("# Paper Table 2, second link."), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+
+  const std::string hold = Dir() + "/hold.csv";
+  WriteRecordedLog(hold, testing::ConstantVelocityLog(BuiltinWg2Model(), 0, 0.5,
+                                                      TrueFriction::kSimplified, 0.0, 4, 2.0, 3));
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + hold);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("hold.csv: q2: joint 2 does not move enough for inertia identification"),
+            std::string::npos)
+      << run.err;
+}
+
+}  // namespace
+}  // namespace wg2
