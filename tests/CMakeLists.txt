@@ -20,4 +20,8 @@ add_subdirectory(drivers)
 add_subdirectory(examples)
 add_subdirectory(design)
 add_subdirectory(verify)
-add_subdirectory(bench)
+# The benchmark binary is built in Release only: ctest does not run it, and timings of a sanitized
+# build mean nothing.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+  add_subdirectory(bench)
+endif()

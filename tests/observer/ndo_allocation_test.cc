@@ -156,19 +156,26 @@ void* operator new[](std::size_t size, std::align_val_t alignment,
                      const std::nothrow_t&) noexcept {
   return AllocateForNew(size, static_cast<std::size_t>(alignment));
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+namespace {
+// Every delete ends here. Not inlined: inlined into a delete-expression, a free() of a pointer from
+// operator new draws g++'s -Wmismatched-new-delete, which does not know that this operator new
+// allocates with malloc.
+[[gnu::noinline]] void FreeBlock(void* p) noexcept { std::free(p); }
+}  // namespace
+
+void operator delete(void* p) noexcept { FreeBlock(p); }
+void operator delete[](void* p) noexcept { FreeBlock(p); }
+void operator delete(void* p, std::size_t) noexcept { FreeBlock(p); }
+void operator delete[](void* p, std::size_t) noexcept { FreeBlock(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
+void operator delete(void* p, std::align_val_t) noexcept { FreeBlock(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { FreeBlock(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { FreeBlock(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  std::free(p);
+  FreeBlock(p);
 }
 
 namespace wg2 {

@@ -22,6 +22,11 @@ if(TARGET wg2-design-gains)
     WG2_DESIGN_CERTIFICATE="${WG2_VERIFY_DESIGN_CERTIFICATE}")
 endif()
 
+# Shared by the test binaries below, compiled once.
+add_library(wg2_verify_test_support STATIC verify_test_support.cc)
+target_link_libraries(wg2_verify_test_support PUBLIC wg2_verify wg2_verify_testing GTest::gtest)
+wg2_target_defaults(wg2_verify_test_support)
+
 # wg2_add_gtest with the design certificate as a fixture of every discovered test.
 function(wg2_verify_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -35,8 +40,8 @@ function(wg2_verify_gtest name)
 endfunction()
 
 wg2_verify_gtest(verify_unit_test
-  SOURCES interval_linalg_test.cc workspace_tree_test.cc branch_and_bound_test.cc verify_test_support.cc
-  LIBS wg2_verify wg2_verify_testing)
+  SOURCES interval_linalg_test.cc workspace_tree_test.cc branch_and_bound_test.cc
+  LIBS wg2_verify_test_support)
 # One file per hypothesis (verify/verify_certificate.h).
 wg2_verify_gtest(verify_hypothesis_test
   SOURCES
@@ -51,17 +56,16 @@ wg2_verify_gtest(verify_hypothesis_test
     hypothesis_alpha_test.cc
     hypothesis_ultimate_bound_test.cc
     hypothesis_discrete_test.cc
-    verify_test_support.cc
-  LIBS wg2_verify wg2_verify_testing)
+  LIBS wg2_verify_test_support)
 wg2_verify_gtest(verify_mutation_test
-  SOURCES mutation_test.cc verify_test_support.cc
-  LIBS wg2_verify wg2_verify_testing)
+  SOURCES mutation_test.cc
+  LIBS wg2_verify_test_support)
 wg2_verify_gtest(verify_simulation_test
-  SOURCES simulation_test.cc verify_test_support.cc
-  LIBS wg2_verify wg2_verify_testing)
+  SOURCES simulation_test.cc
+  LIBS wg2_verify_test_support)
 wg2_verify_gtest(verify_command_test
-  SOURCES command_test.cc verify_test_support.cc
-  LIBS wg2_verify wg2_verify_testing nlohmann_json::nlohmann_json)
+  SOURCES command_test.cc
+  LIBS wg2_verify_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(verify_command_test PRIVATE
   WG2_VERIFY_GAINS_EXE="$<TARGET_FILE:wg2-verify-gains>")
 add_dependencies(verify_command_test wg2-verify-gains)
