@@ -43,6 +43,7 @@ add_subdirectory(observer)
 add_subdirectory(design)
 add_subdirectory(verify)
 add_subdirectory(drivers)
+include(cmake/Wg2Install.cmake)  # cmake --install and find_package(wg2_ndo)
 
 if(WG2_BUILD_TESTS)
   enable_testing()

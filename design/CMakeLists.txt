@@ -23,3 +23,12 @@ wg2_add_command(wg2-design-gains
   SOURCES design_gains_main.cc
   LIBS wg2_design wg2_io CLI11::CLI11)
 add_subdirectory(identification)
+
+# wg2-design-gains --emit-header: the certified gains as a self-contained C header (gain_header.h);
+# its types are observer/wg2_gain_data.h, embedded at build time so the two cannot drift apart.
+wg2_embed_text(${PROJECT_BINARY_DIR}/generated/gain_data_header_text.cc kGainDataHeaderText
+               ${PROJECT_SOURCE_DIR}/observer/wg2_gain_data.h)
+add_library(wg2_gain_header STATIC gain_header.cc ${PROJECT_BINARY_DIR}/generated/gain_data_header_text.cc)
+target_link_libraries(wg2_gain_header PUBLIC wg2_observer PRIVATE wg2_io)
+wg2_target_defaults(wg2_gain_header)
+target_link_libraries(wg2-design-gains PRIVATE wg2_gain_header)

@@ -2,9 +2,10 @@
 // wg2::DesignGains (design/gain_design.h).
 //
 //   wg2-design-gains [--model FILE] [--omega-max W | w1,w2,...] [--objective rate|paper]
-//                    [--out FILE] [--tol T] [--time-budget S]
+//                    [--out FILE] [--emit-header FILE.h] [--tol T] [--time-budget S]
 //
-// Writes the certificate JSON atomically (default wg2-gains.json) and prints a summary on stdout;
+// Writes the certificate JSON atomically (default wg2-gains.json) and, with --emit-header, the same
+// gains as a self-contained C header (design/gain_header.h); prints a summary on stdout;
 // progress goes to stderr. Exit codes: 0 certified; 1 bad input or usage; 2 infeasible or not
 // certifiable (the message says which constraint blocks and the smallest omega_max that works).
 #include <cmath>
@@ -17,9 +18,12 @@
 #include <CLI/CLI.hpp>
 
 #include "design/gain_design.h"
+#include "design/gain_header.h"
+#include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/input_error.h"
+#include "observer/io/model_hash.h"
 
 namespace {
 
@@ -63,7 +67,7 @@ std::vector<double> ParseOmega(const std::string& text, int dof) {
 int main(int argc, char** argv) {
   CLI::App app{"Certified design of the NDO gains (spec section 7): bounds of dM/dt, M_* and m_min "
                "over the workspace, the LMI through Ipopt, and its certification."};
-  std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json";
+  std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json", header;
   double tol = 1e-4, time_budget = 60.0;
   app.add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
   app.add_option("--omega-max", omega_text,
@@ -71,6 +75,8 @@ int main(int argc, char** argv) {
   app.add_option("--objective", objective, "rate (spec section 7) or paper (feasp-like)")
       ->check(CLI::IsMember({"rate", "paper"}));
   app.add_option("--out", out, "certificate file (default wg2-gains.json)");
+  app.add_option("--emit-header", header,
+                 "also write the certified gains as a self-contained C header (wg2_gain_data.h)");
   app.add_option("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
   app.add_option("--time-budget", time_budget,
                  "time limit of each branch-and-bound [s] (default 60)");
@@ -102,6 +108,11 @@ int main(int argc, char** argv) {
     }
     wg2::WriteCertificateFile(out, result.certificate);
     std::cout << "  certificate: " << out << "\n";
+    if (!header.empty()) {
+      // The header names the certificate by the SHA-256 of the file's bytes as written.
+      wg2::WriteGainHeader(header, model, result.certificate, wg2::Sha256Hex(wg2::ReadTextFile(out)));
+      std::cout << "  C header: " << header << "\n";
+    }
     return kExitCertified;
   } catch (const wg2::InputError& e) {
     std::fprintf(stderr, "wg2-design-gains: %s\n", e.what());

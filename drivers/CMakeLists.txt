@@ -29,3 +29,12 @@ wg2_add_command(wg2-simulate SOURCES simulate_main.cc LIBS wg2_driver_commands C
 wg2_add_command(wg2-replay SOURCES replay_main.cc LIBS wg2_driver_commands CLI11::CLI11)
 wg2_add_command(wg2-validate-model SOURCES validate_model_main.cc LIBS wg2_driver_commands CLI11::CLI11)
 
+# The real-time UDP bridge (README.md, "The UDP real-time bridge"): fixed-size datagrams checked by zlib's CRC-32, the
+# bridge (peer locking, drop counters, gaps, timeouts, restarts, statistics) and wg2-observer-udp;
+# wg2-udp-soak is the 1 kHz loopback soak client (examples/udp), not run by ctest.
+add_library(wg2_udp STATIC udp_datagram.cc udp_bridge.cc)
+target_link_libraries(wg2_udp PUBLIC wg2_observer PRIVATE ZLIB::ZLIB)
+wg2_target_defaults(wg2_udp)
+wg2_add_command(wg2-observer-udp SOURCES udp_bridge_main.cc
+  LIBS wg2_udp wg2_driver_commands wg2_observer_certified wg2_io CLI11::CLI11)
+wg2_add_command(wg2-udp-soak SOURCES udp_soak_main.cc LIBS wg2_udp wg2_drivers wg2_io CLI11::CLI11)

@@ -42,3 +42,9 @@ target_sources(wg2_io PRIVATE io/csv.cc)
 add_library(wg2_observer_certified STATIC certified_observer.cc)
 target_link_libraries(wg2_observer_certified PUBLIC wg2_observer wg2_verify PRIVATE wg2_io)
 wg2_target_defaults(wg2_observer_certified)
+# The C interface (wg2_ndo.h, extern "C") for Simulink S-functions, Python ctypes and other
+# languages; it configures observers only through the certificate gate, from files or from the data
+# of a header written by `wg2-design-gains --emit-header` (wg2_gain_data.h).
+add_library(wg2_ndo_c STATIC wg2_ndo.cc)
+target_link_libraries(wg2_ndo_c PRIVATE wg2_observer wg2_observer_certified wg2_io)
+wg2_target_defaults(wg2_ndo_c)

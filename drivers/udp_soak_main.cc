@@ -1,0 +1,209 @@
+// wg2-udp-soak: the robot's side of the UDP bridge for a soak run (examples/udp/soak.sh): sends the
+// joint states of a simulated WG2 run to a running wg2-observer-udp at the loop rate, on an absolute
+// schedule (clock_nanosleep), and measures every answer's round-trip time. An answer later than the
+// deadline (default 1 ms, one period at 1 kHz) or missing is a deadline miss. Not a test: the figures
+// depend on the machine; the tests of the bridge are tests/drivers/udp_*_test.cc.
+//
+//   wg2-udp-soak [--connect HOST:PORT] [--duration S] [--rate HZ] [--deadline-ms MS] [--realtime PRIO]
+//
+// Prints a summary and one JSON line: sent, answered, RTT p50/p99/p99.9/max [us], deadline misses,
+// unanswered, and the send-schedule lateness p99/max [us].
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "drivers/simulated_robot.h"
+#include "drivers/udp_bridge.h"
+#include "drivers/udp_datagram.h"
+#include "observer/io/builtin_models.h"
+#include "observer/io/input_error.h"
+
+namespace {
+
+std::int64_t NowNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
+               "times and deadline misses."};
+  std::string connect = "127.0.0.1:47000";
+  double duration = 60.0, rate_hz = 1000.0, deadline_ms = 1.0;
+  int realtime_priority = 0;
+  app.add_option("--connect", connect, "HOST:PORT of the bridge")->capture_default_str();
+  app.add_option("--duration", duration, "[s]")->capture_default_str();
+  app.add_option("--rate", rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
+  app.add_option("--deadline-ms", deadline_ms, "an answer later than this is a miss [ms]")
+      ->capture_default_str();
+  app.add_option("--realtime", realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
+  }
+  try {
+    if (!(duration > 0.0) || !(rate_hz > 0.0) || !(deadline_ms > 0.0)) {
+      throw wg2::InputError("", 0, "--duration/--rate/--deadline-ms", "must be positive");
+    }
+    const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(connect, "--connect", false);
+    const wg2::UdpPeer bridge = wg2::ResolveUdpEndpoint(endpoint, "--connect");
+
+    // The states, computed before the clock starts so that the simulation cannot disturb the schedule.
+    wg2::SimulatedRobotOptions sim;
+    sim.duration = duration;
+    sim.trajectory.kind = wg2::TrajectoryKind::kExciting;
+    sim.torque_noise = 0.002;
+    wg2::SimulatedRobot robot(wg2::BuiltinWg2Model(), rate_hz, sim);
+    std::vector<wg2::UdpStateBytes> states;
+    states.reserve(static_cast<std::size_t>(robot.sample_count()));
+    wg2::RobotSample sample = wg2::MakeSample(robot);
+    const std::uint32_t session = std::random_device{}();
+    while (robot.Read(&sample)) {
+      wg2::UdpStateDatagram s;
+      s.dof = 2;
+      s.session = session;
+      s.sequence = static_cast<std::uint32_t>(states.size());
+      s.t = sample.t;
+      for (int i = 0; i < 2; ++i) {
+        s.q[i] = sample.q(i);
+        s.dq[i] = sample.dq(i);
+        s.tau[i] = sample.tau(i);
+      }
+      states.emplace_back();
+      wg2::EncodeState(s, &states.back());
+    }
+    const std::size_t n = states.size();
+
+    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_addr.s_addr = htonl(bridge.address);
+    to.sin_port = htons(bridge.port);
+    if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
+      throw wg2::InputError("", 0, "--connect", std::string("cannot connect: ") + std::strerror(errno));
+    }
+    if (realtime_priority > 0) {
+      std::string why;
+      if (!wg2::EnterRealtimeScheduling(realtime_priority, &why)) {
+        std::fprintf(stderr, "wg2-udp-soak: warning: %s\n", why.c_str());
+      }
+    }
+
+    std::vector<std::int64_t> sent_at(n, 0);
+    std::vector<double> rtt(n, -1.0);  // [s]; -1: unanswered
+    std::vector<double> lateness;      // send time after its scheduled time [s]
+    lateness.reserve(n);
+    std::uint64_t bad_answers = 0, not_ok_status = 0;
+    const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+    std::uint8_t buffer[512];
+    auto drain = [&](int timeout_ms) {
+      pollfd pfd{fd, POLLIN, 0};
+      while (::poll(&pfd, 1, timeout_ms) > 0) {
+        const ssize_t got = ::recv(fd, buffer, sizeof buffer, MSG_DONTWAIT);
+        const std::int64_t now = NowNs();
+        if (got < 0) break;
+        wg2::UdpEstimateDatagram e;
+        if (wg2::DecodeEstimate(buffer, static_cast<std::size_t>(got), &e) != wg2::UdpDecodeStatus::kOk ||
+            e.session != session || e.sequence >= n || rtt[e.sequence] >= 0.0) {
+          ++bad_answers;
+        } else {
+          rtt[e.sequence] = 1e-9 * static_cast<double>(now - sent_at[e.sequence]);
+          if (e.status & wg2::NdoStatus::kFaultMask) ++not_ok_status;
+        }
+        timeout_ms = 0;  // after the first, only what is already there
+      }
+    };
+
+    std::fprintf(stderr, "wg2-udp-soak: sending %zu states at %g Hz to %s (%g s)\n", n, rate_hz,
+                 endpoint.ToString().c_str(), duration);
+    const std::int64_t start = NowNs() + 20 * period_ns;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int64_t due = start + static_cast<std::int64_t>(k) * period_ns;
+      timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      }
+      sent_at[k] = NowNs();
+      lateness.push_back(1e-9 * static_cast<double>(sent_at[k] - due));
+      ::send(fd, states[k].data(), states[k].size(), 0);
+      // Wait for the answer until the next period is due (poll's resolution is 1 ms: spin-poll).
+      const std::int64_t next = due + period_ns;
+      pollfd pfd{fd, POLLIN, 0};
+      while (rtt[k] < 0.0 && NowNs() < next - 50000) {
+        if (::poll(&pfd, 1, 0) > 0) {
+          drain(0);
+        } else {
+          timespec nap{0, 10000};  // 10 us
+          nanosleep(&nap, nullptr);
+        }
+      }
+    }
+    drain(100);  // stragglers
+    ::close(fd);
+
+    std::vector<double> answered;
+    answered.reserve(n);
+    const double deadline = deadline_ms * 1e-3;
+    std::uint64_t misses = 0, unanswered = 0;
+    for (double r : rtt) {
+      if (r < 0.0) {
+        ++unanswered;
+        ++misses;
+      } else {
+        answered.push_back(r);
+        if (r > deadline) ++misses;
+      }
+    }
+    const double p50 = Quantile(answered, 0.5), p99 = Quantile(answered, 0.99),
+                 p999 = Quantile(answered, 0.999),
+                 max = answered.empty() ? 0.0 : *std::max_element(answered.begin(), answered.end());
+    const double late99 = Quantile(lateness, 0.99),
+                 late_max = lateness.empty() ? 0.0 : *std::max_element(lateness.begin(), lateness.end());
+    std::printf("soak: %zu sent at %g Hz, %zu answered, %llu unanswered, %llu deadline misses (> %g ms)\n",
+                n, rate_hz, answered.size(), static_cast<unsigned long long>(unanswered),
+                static_cast<unsigned long long>(misses), deadline_ms);
+    std::printf("soak: RTT p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; send lateness p99 %.1f us, "
+                "max %.1f us; %llu answers with fault bits, %llu unexpected datagrams\n",
+                1e6 * p50, 1e6 * p99, 1e6 * p999, 1e6 * max, 1e6 * late99, 1e6 * late_max,
+                static_cast<unsigned long long>(not_ok_status),
+                static_cast<unsigned long long>(bad_answers));
+    std::printf("{\"sent\":%zu,\"answered\":%zu,\"unanswered\":%llu,\"deadline_ms\":%g,"
+                "\"deadline_misses\":%llu,\"rtt_us\":{\"p50\":%.1f,\"p99\":%.1f,\"p999\":%.1f,"
+                "\"max\":%.1f},\"send_lateness_us\":{\"p99\":%.1f,\"max\":%.1f}}\n",
+                n, answered.size(), static_cast<unsigned long long>(unanswered), deadline_ms,
+                static_cast<unsigned long long>(misses), 1e6 * p50, 1e6 * p99, 1e6 * p999, 1e6 * max,
+                1e6 * late99, 1e6 * late_max);
+    return 0;
+  } catch (const wg2::InputError& e) {
+    std::fprintf(stderr, "wg2-udp-soak: %s\n", e.what());
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "wg2-udp-soak: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# wg2-observer-udp as a user runs it (ctest, tests/drivers): refusals with exit 1 and a message naming
+# the problem; a served run on loopback fed by wg2-udp-soak, stopped by SIGTERM, with exit 0, a final
+# statistics line in --stats and every state answered; and a stray sender counted as wrong_peer
+# with --peer. Assertions are on counts only, never on times.
+#   udp_command_test.sh BIN_DIR WORK_DIR
+set -uo pipefail
+bin=$1 work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*" >&2; cat bridge.log >&2 2>/dev/null; exit 1; }
+expect() {  # expect CODE command...
+  local code=$1; shift
+  "$@" > out.txt 2> err.txt
+  local got=$?
+  [ "$got" -eq "$code" ] || { cat out.txt err.txt >&2; fail "exit $got (expected $code): $*"; }
+}
+expect 0 "$bin/wg2-design-gains" --omega-max 20 --out gains.json
+expect 1 "$bin/wg2-observer-udp" --cert gains.json --listen 127.0.0.1:notaport
+grep -q -- "--listen" err.txt || fail "bad --listen not named"
+expect 1 "$bin/wg2-observer-udp" --cert gains.json --peer nosuchhost.invalid:5000
+grep -q -- "--peer" err.txt || fail "bad --peer not named"
+sed 's/"rate_hz": 1000.0/"rate_hz": 10.0/' gains.json > gains10.json
+expect 1 "$bin/wg2-observer-udp" --cert gains10.json
+grep -q "discrete" err.txt || fail "refused certificate: hypothesis not named"
+expect 1 "$bin/wg2-observer-udp" --cert missing.json
+grep -q "missing.json" err.txt || fail "missing certificate not named"
+
+# Serve on a free port, read it from the start line, feed 1 s at 1 kHz (1001 states), stop with SIGTERM.
+serve() {  # serve ARGS...: starts the bridge in the background, sets $pid and $port
+  rm -f bridge.log
+  "$bin/wg2-observer-udp" --cert gains.json --listen 127.0.0.1:0 "$@" 2> bridge.log &
+  pid=$!
+  for _ in $(seq 1 600); do
+    port=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' bridge.log)
+    [ -n "$port" ] && return 0
+    kill -0 "$pid" 2>/dev/null || fail "the bridge did not start"
+    sleep 0.1
+  done
+  fail "the bridge did not report its port"
+}
+stop() {
+  kill -TERM "$pid"
+  wait "$pid"
+  local code=$?
+  [ "$code" -eq 0 ] || fail "exit $code after SIGTERM (expected 0)"
+}
+serve --stats stats.jsonl --timeout-ms 5000
+expect 0 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 1
+grep -q '"sent":1001,"answered":1001,"unanswered":0' out.txt || { cat out.txt >&2; fail "not every state answered"; }
+stop
+last=$(tail -n 1 stats.jsonl)
+echo "$last" | grep -q '"final_t_s"' || fail "no final statistics line: $last"
+echo "$last" | grep -q '"received":1001,"answered":1001' || fail "final counts: $last"
+echo "$last" | grep -q '"streams":1' || fail "final counts: $last"
+grep -q "locked in" bridge.log || fail "the locked-in peer was not logged"
+
+# With --peer set to another port of loopback, the soak client is a stray sender: nothing answered.
+serve --peer 127.0.0.1:9 --stats stats2.jsonl
+expect 0 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 0.2
+grep -q '"answered":0' out.txt || { cat out.txt >&2; fail "a stray sender was answered"; }
+stop
+tail -n 1 stats2.jsonl | grep -q '"wrong_peer":201' || fail "stray datagrams not counted: $(tail -n 1 stats2.jsonl)"
+echo "udp command test: ok"
