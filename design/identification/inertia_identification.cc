@@ -441,18 +441,11 @@ class RegressorEvaluator {
   VectorN<Jet10, Eigen::Dynamic> q_, dq_, ddq_, tau_;
 };
 
-}  // namespace
+// ---- the steps of IdentifyInertia ---------------------------------------------------------------
 
-Eigen::MatrixXd RigidBodyRegressor(const RobotModel& model, const Eigen::VectorXd& q,
-                                   const Eigen::VectorXd& dq, const Eigen::VectorXd& ddq) {
-  Eigen::MatrixXd W(model.dof(), kLinkParameters * model.dof());
-  RegressorEvaluator(model).Evaluate(q, dq, ddq, W.block(0, 0, W.rows(), W.cols()));
-  return W;
-}
-
-InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
-                                      const InertiaIdentificationOptions& options) {
-  options.Validate();
+// The log's rate, once the log is checked to be usable with these options.
+double CheckInertiaLog(const RobotModel& model, const RecordedLog& log,
+                       const InertiaIdentificationOptions& options) {
   const int n = model.dof();
   if (log.dof != n) {
     throw InputError(log.source, 0, "",
@@ -476,27 +469,31 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
     RequireJointMotion(log, i, options.min_range, options.min_speed,
                        "inertia identification (every joint must move; use an exciting trajectory)");
   }
-  InertiaIdentification id;
-  id.theta_cad = StandardParameters(model, options.friction_form, &id.names);
-  const int p = kLinkParameters * n;
-  const int P = static_cast<int>(id.theta_cad.size());
-  const int nf = P - p;
+  return rate;
+}
 
-  // Parallel filtering (Gautier 1997): the regressor is evaluated at every sample from lightly
-  // filtered states (state_filter_hz, enough to differentiate the quantized encoder twice), then
-  // each of its columns and the torque pass through the same zero-phase low-pass (filter_hz).
-  // tau = W theta is linear in theta, so F(tau) = F(W) theta holds exactly for the linear filter F,
-  // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
-  // removes the PD loop's jitter and the noise from both sides alike.
+// Zero-phase q, dq, ddq: one row per joint, one column per sample.
+struct JointStates {
+  Eigen::MatrixXd q, dq, ddq;
+};
+
+JointStates FilteredStates(const RecordedLog& log, int n, double cutoff_hz, double rate) {
   const int count = log.samples();
-  Eigen::MatrixXd q(n, count), dq(n, count), ddq(n, count);
+  JointStates states{Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count)};
   for (int i = 0; i < n; ++i) {
-    const ZeroPhaseStates s =
-        ZeroPhaseDerivatives(log.q.row(i).transpose(), options.state_filter_hz, rate);
-    q.row(i) = s.q.transpose();
-    dq.row(i) = s.dq.transpose();
-    ddq.row(i) = s.ddq.transpose();
+    const ZeroPhaseStates s = ZeroPhaseDerivatives(log.q.row(i).transpose(), cutoff_hz, rate);
+    states.q.row(i) = s.q.transpose();
+    states.dq.row(i) = s.dq.transpose();
+    states.ddq.row(i) = s.ddq.transpose();
   }
+  return states;
+}
+
+// The samples that enter the fit: every decimation-th, away from the filters' transients at the
+// log's ends; enough of them for P parameters.
+std::vector<int> UsedSamples(const RecordedLog& log, const InertiaIdentificationOptions& options,
+                             double rate, int n, int P) {
+  const int count = log.samples();
   const int edge = static_cast<int>(std::ceil(options.edge_seconds * rate));
   std::vector<int> used;
   for (int k = edge; k < count - edge; k += options.decimation) used.push_back(k);
@@ -507,34 +504,53 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
                          " s at each end and decimating by " + std::to_string(options.decimation) +
                          "; needs " + std::to_string((3 * P + n - 1) / n));
   }
-  // Full-rate regressor, one row block per joint: rows [i * count, (i + 1) * count) are joint i.
+  return used;
+}
+
+// Full-rate regressor, one row block per joint: rows [i * count, (i + 1) * count) are joint i.
+Eigen::MatrixXd FullRateRegressor(const RobotModel& model, const JointStates& states,
+                                  FrictionForm form, int P) {
+  const int n = model.dof();
+  const int p = kLinkParameters * n;
+  const int count = static_cast<int>(states.q.cols());
   Eigen::MatrixXd W_full(n * count, P);
-  {
-    RegressorEvaluator evaluator(model);
-    Eigen::MatrixXd block(n, p);
-    std::vector<double> columns;
-    for (int k = 0; k < count; ++k) {
-      evaluator.Evaluate(q.col(k), dq.col(k), ddq.col(k), block.block(0, 0, n, p));
-      for (int i = 0; i < n; ++i) {
-        W_full.row(i * count + k).head(p) = block.row(i);
-        W_full.row(i * count + k).tail(P - p).setZero();
-      }
-      int c = p;
-      for (int i = 0; i < n; ++i) {
-        const JointFriction& f = model.joints[i].friction;
-        const int count_i = FrictionParameterCount(f, options.friction_form);
-        columns.assign(count_i, 0.0);
-        FrictionColumns(f, options.friction_form, dq(i, k), columns.data());
-        for (int j = 0; j < count_i; ++j) W_full(i * count + k, c + j) = columns[j];
-        c += count_i;
-      }
+  RegressorEvaluator evaluator(model);
+  Eigen::MatrixXd block(n, p);
+  std::vector<double> columns;
+  for (int k = 0; k < count; ++k) {
+    evaluator.Evaluate(states.q.col(k), states.dq.col(k), states.ddq.col(k), block.block(0, 0, n, p));
+    for (int i = 0; i < n; ++i) {
+      W_full.row(i * count + k).head(p) = block.row(i);
+      W_full.row(i * count + k).tail(P - p).setZero();
+    }
+    int c = p;
+    for (int i = 0; i < n; ++i) {
+      const JointFriction& f = model.joints[i].friction;
+      const int count_i = FrictionParameterCount(f, form);
+      columns.assign(count_i, 0.0);
+      FrictionColumns(f, form, states.dq(i, k), columns.data());
+      for (int j = 0; j < count_i; ++j) W_full(i * count + k, c + j) = columns[j];
+      c += count_i;
     }
   }
+  return W_full;
+}
+
+// The regressor and the torque after the parallel filter, at the used samples (sample-major: row
+// s * dof + i).
+struct FilteredRegression {
+  Eigen::MatrixXd W;
+  Eigen::VectorXd y;
+};
+
+FilteredRegression ParallelFilter(const RecordedLog& log, const Eigen::MatrixXd& W_full,
+                                  const std::vector<int>& used,
+                                  const InertiaIdentificationOptions& options, double rate) {
+  const int n = log.dof;
+  const int count = log.samples();
   const int N = static_cast<int>(used.size());
-  id.samples = N;
-  for (int k : used) id.t.push_back(log.t[k]);
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(N * n, P);
-  Eigen::VectorXd y(N * n);
+  const int P = static_cast<int>(W_full.cols());
+  FilteredRegression out{Eigen::MatrixXd::Zero(N * n, P), Eigen::VectorXd(N * n)};
   for (int i = 0; i < n; ++i) {
     // A motor torque is held over the sample period after its timestamp (zero-order hold), so it
     // acts on average half a sample later: the mean of consecutive samples is the torque at the
@@ -544,61 +560,88 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
       for (int k = count - 1; k > 0; --k) tau_i(k) = 0.5 * (tau_i(k) + tau_i(k - 1));
     }
     const Eigen::VectorXd tau_f = ZeroPhaseLowPass(tau_i, options.filter_hz, rate);
-    for (int s = 0; s < N; ++s) y(s * n + i) = tau_f(used[s]);
+    for (int s = 0; s < N; ++s) out.y(s * n + i) = tau_f(used[s]);
     for (int c = 0; c < P; ++c) {
       const Eigen::VectorXd column = W_full.block(i * count, c, count, 1);
       if (column.cwiseAbs().maxCoeff() == 0.0) continue;
       const Eigen::VectorXd filtered = ZeroPhaseLowPass(column, options.filter_hz, rate);
-      for (int s = 0; s < N; ++s) W(s * n + i, c) = filtered(used[s]);
+      for (int s = 0; s < N; ++s) out.W(s * n + i, c) = filtered(used[s]);
     }
   }
+  return out;
+}
 
+// The column norms of W, the scales of the base-parameter QR (1 for a column set to zero).
+Eigen::VectorXd ZeroRoundingColumns(Eigen::MatrixXd* W) {
   // Columns at rounding level (a parameter the chain's geometry hides, computed through
   // cos(pi/2) = 6e-17) are exactly zero: no effect on the torque.
-  Eigen::VectorXd scale = W.colwise().norm().transpose();
+  Eigen::VectorXd scale = W->colwise().norm().transpose();
   const double largest = scale.maxCoeff();
-  for (int j = 0; j < P; ++j) {
+  for (int j = 0; j < static_cast<int>(W->cols()); ++j) {
     if (!(scale(j) > kZeroColumn * largest)) {
-      W.col(j).setZero();
+      W->col(j).setZero();
       scale(j) = 1.0;
     }
   }
-  // Base parameters: QR with column pivoting of the column-scaled regressor.
+  return scale;
+}
+
+struct BaseSet {
+  int rank = 0;
+  Eigen::VectorXi perm;      // the columns in pivot order: the first `rank` are the base columns
+  Eigen::MatrixXd base_map;  // rank x P: beta = base_map theta
+  Eigen::MatrixXd W_base;    // the base columns of W
+};
+
+// Base parameters: QR with column pivoting of the column-scaled regressor.
+BaseSet FindBaseParameters(const Eigen::MatrixXd& W, const Eigen::VectorXd& scale,
+                           double rank_tolerance) {
+  const int P = static_cast<int>(W.cols());
   const Eigen::MatrixXd Ws = W * scale.cwiseInverse().asDiagonal();
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ws);
-  qr.setThreshold(options.rank_tolerance);
+  qr.setThreshold(rank_tolerance);
+  BaseSet base;
   const int r = static_cast<int>(qr.rank());
-  id.rank = r;
-  const Eigen::VectorXi perm = qr.colsPermutation().indices();
+  base.rank = r;
+  base.perm = qr.colsPermutation().indices();
+  const Eigen::VectorXi& perm = base.perm;
   const Eigen::MatrixXd R = qr.matrixR().topRows(std::min<Eigen::Index>(P, W.rows()))
                                 .template triangularView<Eigen::Upper>();
   const Eigen::MatrixXd K = R.topLeftCorner(r, r).triangularView<Eigen::Upper>().solve(
       R.block(0, r, r, P - r));
-  id.base_map = Eigen::MatrixXd::Zero(r, P);
+  base.base_map = Eigen::MatrixXd::Zero(r, P);
   for (int j = 0; j < r; ++j) {
     const int b = perm(j);
-    id.base_map(j, b) = 1.0;
+    base.base_map(j, b) = 1.0;
     for (int d = 0; d < P - r; ++d) {
       const int col = perm(r + d);
       const double coefficient = K(j, d) * scale(col) / scale(b);
-      if (std::abs(coefficient) > 1e-10) id.base_map(j, col) = coefficient;
+      if (std::abs(coefficient) > 1e-10) base.base_map(j, col) = coefficient;
     }
   }
-  Eigen::MatrixXd W_base(N * n, r);
-  for (int j = 0; j < r; ++j) W_base.col(j) = W.col(perm(j));
+  base.W_base.resize(W.rows(), r);
+  for (int j = 0; j < r; ++j) base.W_base.col(j) = W.col(perm(j));
+  return base;
+}
 
-  // Physically consistent fit in log-Cholesky coordinates, friction free, weak CAD prior.
-  std::vector<double> x(p), phi(nf > 0 ? nf : 1, 0.0);
+// Log-Cholesky coordinates of the starting model's links.
+std::vector<double> LogCholeskyStart(const Eigen::VectorXd& theta_cad, int n) {
+  std::vector<double> x(kLinkParameters * n);
   for (int l = 0; l < n; ++l) {
-    if (!StandardToLogCholesky(id.theta_cad.data() + kLinkParameters * l, x.data() + kLinkParameters * l)) {
+    if (!StandardToLogCholesky(theta_cad.data() + kLinkParameters * l, x.data() + kLinkParameters * l)) {
       throw InputError("", 0, "joints[" + std::to_string(l) + "].link",
                        "the starting model's link is not physically consistent");
     }
   }
-  for (int j = 0; j < nf; ++j) phi[j] = id.theta_cad(p + j);
+  return x;
+}
+
+// The scales of the CAD prior per link parameter, then its weight lambda (RegressionCost).
+Eigen::VectorXd PriorScale(const Eigen::VectorXd& theta_cad, int n, double lambda) {
+  const int p = kLinkParameters * n;
   Eigen::VectorXd prior_scale(p + 1);
   for (int l = 0; l < n; ++l) {
-    const double* pc = id.theta_cad.data() + kLinkParameters * l;
+    const double* pc = theta_cad.data() + kLinkParameters * l;
     const double m = pc[0];
     const double inertia = std::max({std::abs(pc[4]), std::abs(pc[5]), std::abs(pc[6])});
     for (int j = 0; j < kLinkParameters; ++j) {
@@ -606,29 +649,60 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
       prior_scale(kLinkParameters * l + j) = std::max(std::abs(pc[j]), floor);
     }
   }
-  const double tau_rms = std::sqrt(y.squaredNorm() / y.size());
-  prior_scale(p) = options.prior_weight * tau_rms * std::sqrt(static_cast<double>(N * n));
-  Eigen::VectorXd sqrt_w = Eigen::VectorXd::Ones(N * n);
+  prior_scale(p) = lambda;
+  return prior_scale;
+}
 
-  auto theta_of = [&]() {
-    Eigen::VectorXd t(P);
-    for (int l = 0; l < n; ++l) LogCholeskyToStandard(x.data() + kLinkParameters * l, t.data() + kLinkParameters * l);
-    for (int j = 0; j < nf; ++j) t(p + j) = phi[j];
-    return t;
-  };
+// theta = (pi(x), phi).
+Eigen::VectorXd ThetaOf(const std::vector<double>& x, const std::vector<double>& phi, int n, int nf) {
+  const int p = kLinkParameters * n;
+  Eigen::VectorXd t(p + nf);
+  for (int l = 0; l < n; ++l) LogCholeskyToStandard(x.data() + kLinkParameters * l, t.data() + kLinkParameters * l);
+  for (int j = 0; j < nf; ++j) t(p + j) = phi[j];
+  return t;
+}
+
+ceres::Solver::Options FitSolverOptions(int max_iterations) {
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
+  solver.max_num_iterations = max_iterations;
   solver.function_tolerance = 1e-12;
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
   solver.logging_type = ceres::SILENT;
   solver.num_threads = 1;
-  id.converged = true;
+  return solver;
+}
+
+struct ConsistentFit {
+  Eigen::VectorXd theta;
+  Eigen::VectorXd sqrt_w;  // square roots of the final Huber weights of the rows
+  int iterations = 0;
+  bool converged = true;
+  std::string message;
+};
+
+// Ceres on the links' log-Cholesky coordinates and the friction coefficients from the CAD values,
+// least squares then (robust) Huber weights by iterative reweighting.
+ConsistentFit FitConsistent(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& theta_cad, int n,
+                            const InertiaIdentificationOptions& options) {
+  const int p = kLinkParameters * n;
+  const int nf = static_cast<int>(theta_cad.size()) - p;
+  const int rows = static_cast<int>(W.rows());
+  std::vector<double> x = LogCholeskyStart(theta_cad, n), phi(nf > 0 ? nf : 1, 0.0);
+  for (int j = 0; j < nf; ++j) phi[j] = theta_cad(p + j);
+  const double tau_rms = std::sqrt(y.squaredNorm() / y.size());
+  const Eigen::VectorXd prior_scale =
+      PriorScale(theta_cad, n, options.prior_weight * tau_rms * std::sqrt(static_cast<double>(rows)));
+  ConsistentFit fit;
+  fit.sqrt_w = Eigen::VectorXd::Ones(rows);
+
+  const ceres::Solver::Options solver = FitSolverOptions(options.max_iterations);
   double delta = 0.0;
   for (int round = 0; round <= (options.robust ? kIrlsRounds : 0); ++round) {
     ceres::Problem problem;
-    auto* cost = new RegressionCost(&W, &y, &sqrt_w, n, nf, id.theta_cad.head(p), prior_scale);
+    auto* cost = new RegressionCost(&W, &y, &fit.sqrt_w, n, nf, theta_cad.head(p), prior_scale);
     if (nf > 0) {
       problem.AddResidualBlock(cost, nullptr, x.data(), phi.data());
     } else {
@@ -636,16 +710,16 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
     }
     ceres::Solver::Summary summary;
     ceres::Solve(solver, &problem, &summary);
-    id.iterations += static_cast<int>(summary.iterations.size());
+    fit.iterations += static_cast<int>(summary.iterations.size());
     if (summary.termination_type == ceres::FAILURE) {
-      id.converged = false;
-      id.message += "Ceres failed: " + summary.message + "; ";
+      fit.converged = false;
+      fit.message += "Ceres failed: " + summary.message + "; ";
       break;
     }
-    if (summary.termination_type == ceres::NO_CONVERGENCE) id.converged = false;
+    if (summary.termination_type == ceres::NO_CONVERGENCE) fit.converged = false;
     // Huber weights (iteratively reweighted least squares): scale from the MAD of the first,
     // least-squares residuals, then w = min(1, delta / |r|).
-    const Eigen::VectorXd res = W * theta_of() - y;
+    const Eigen::VectorXd res = W * ThetaOf(x, phi, n, nf) - y;
     if (round == 0) {
       std::vector<double> a(res.size());
       for (int k = 0; k < res.size(); ++k) a[k] = std::abs(res(k));
@@ -653,10 +727,124 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
     }
     for (int k = 0; k < res.size(); ++k) {
       const double ar = std::abs(res(k));
-      sqrt_w(k) = ar > delta ? std::sqrt(delta / ar) : 1.0;
+      fit.sqrt_w(k) = ar > delta ? std::sqrt(delta / ar) : 1.0;
     }
   }
-  id.theta = theta_of();
+  fit.theta = ThetaOf(x, phi, n, nf);
+  return fit;
+}
+
+// The base parameters as combinations of the standard ones, CAD and identified values, standard
+// errors s^2 (W_B^T W_B)^-1 with s from the weighted residuals `res` of `samples` samples.
+std::vector<BaseParameter> BaseParameterReport(const BaseSet& base, const std::vector<std::string>& names,
+                                               const Eigen::VectorXd& theta_cad,
+                                               const Eigen::VectorXd& theta, const Eigen::VectorXd& res,
+                                               const Eigen::VectorXd& sqrt_w, int samples,
+                                               double determined_relative_error) {
+  const int r = base.rank;
+  const int P = static_cast<int>(theta.size());
+  const int rows = static_cast<int>(res.size());
+  const Eigen::MatrixXd& W_base = base.W_base;
+  const double s2 = (sqrt_w.cwiseProduct(res)).squaredNorm() / std::max(1, rows - r);
+  const Eigen::MatrixXd cov = s2 * (W_base.transpose() * W_base).inverse();
+  const Eigen::VectorXd beta_cad = base.base_map * theta_cad, beta = base.base_map * theta;
+  std::vector<BaseParameter> out;
+  for (int j = 0; j < r; ++j) {
+    BaseParameter b;
+    bool first = true;
+    for (int c = 0; c < P; ++c) {
+      const double a = base.base_map(j, c);
+      if (a == 0.0) continue;
+      b.expression += Term(a, names[c], first);
+      first = false;
+    }
+    b.cad = beta_cad(j);
+    b.identified = beta(j);
+    b.std_error = std::sqrt(std::max(0.0, cov(j, j)));
+    b.determined = b.std_error <= determined_relative_error * std::abs(b.identified);
+    b.torque_rms = W_base.col(j).norm() / std::sqrt(static_cast<double>(samples));
+    out.push_back(b);
+  }
+  return out;
+}
+
+// The standard parameters outside the base set, and why.
+std::vector<std::string> UndeterminedParameters(const BaseSet& base, const Eigen::MatrixXd& W,
+                                                const std::vector<std::string>& names) {
+  const int r = base.rank;
+  const int P = static_cast<int>(W.cols());
+  std::vector<std::string> out;
+  for (int d = r; d < P; ++d) {
+    const int c = base.perm(d);
+    if (W.col(c).norm() == 0.0) {
+      out.push_back(names[c] + ": no effect on the joint torques");
+    } else {
+      std::string in;
+      for (int j = 0; j < r; ++j) {
+        if (base.base_map(j, c) != 0.0) in += (in.empty() ? "" : ", ") + std::string("beta") + std::to_string(j + 1);
+      }
+      out.push_back(names[c] + ": only in combination (" + in + ")");
+    }
+  }
+  return out;
+}
+
+// RMS per joint of sample-major residuals of `samples` samples.
+std::vector<double> RmsPerJoint(const Eigen::VectorXd& res, int n, int samples) {
+  std::vector<double> rms;
+  for (int i = 0; i < n; ++i) {
+    double a = 0.0;
+    for (int s = 0; s < samples; ++s) a += res(s * n + i) * res(s * n + i);
+    rms.push_back(std::sqrt(a / samples));
+  }
+  return rms;
+}
+
+}  // namespace
+
+Eigen::MatrixXd RigidBodyRegressor(const RobotModel& model, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& dq, const Eigen::VectorXd& ddq) {
+  Eigen::MatrixXd W(model.dof(), kLinkParameters * model.dof());
+  RegressorEvaluator(model).Evaluate(q, dq, ddq, W.block(0, 0, W.rows(), W.cols()));
+  return W;
+}
+
+InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
+                                      const InertiaIdentificationOptions& options) {
+  options.Validate();
+  const int n = model.dof();
+  const double rate = CheckInertiaLog(model, log, options);
+  InertiaIdentification id;
+  id.theta_cad = StandardParameters(model, options.friction_form, &id.names);
+  const int P = static_cast<int>(id.theta_cad.size());
+
+  // Parallel filtering (Gautier 1997): the regressor is evaluated at every sample from lightly
+  // filtered states (state_filter_hz, enough to differentiate the quantized encoder twice), then
+  // each of its columns and the torque pass through the same zero-phase low-pass (filter_hz).
+  // tau = W theta is linear in theta, so F(tau) = F(W) theta holds exactly for the linear filter F,
+  // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
+  // removes the PD loop's jitter and the noise from both sides alike.
+  const JointStates states = FilteredStates(log, n, options.state_filter_hz, rate);
+  const std::vector<int> used = UsedSamples(log, options, rate, n, P);
+  const Eigen::MatrixXd W_full = FullRateRegressor(model, states, options.friction_form, P);
+  const int N = static_cast<int>(used.size());
+  id.samples = N;
+  for (int k : used) id.t.push_back(log.t[k]);
+  FilteredRegression filtered = ParallelFilter(log, W_full, used, options, rate);
+  Eigen::MatrixXd& W = filtered.W;
+  const Eigen::VectorXd& y = filtered.y;
+
+  const Eigen::VectorXd scale = ZeroRoundingColumns(&W);
+  const BaseSet base = FindBaseParameters(W, scale, options.rank_tolerance);
+  id.rank = base.rank;
+  id.base_map = base.base_map;
+
+  // Physically consistent fit in log-Cholesky coordinates, friction free, weak CAD prior.
+  const ConsistentFit fit = FitConsistent(W, y, id.theta_cad, n, options);
+  id.iterations += fit.iterations;
+  id.converged = fit.converged;
+  id.message += fit.message;
+  id.theta = fit.theta;
   id.W = W;
   id.y = y;
   id.model = ModelFromParameters(model, options.friction_form, id.theta);
@@ -668,48 +856,13 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
 
   // Base parameters with standard errors s^2 (W_B^T W_B)^-1, s from the weighted residuals.
   const Eigen::VectorXd res = W * id.theta - y;
-  const double s2 = (sqrt_w.cwiseProduct(res)).squaredNorm() / std::max(1, N * n - r);
-  const Eigen::MatrixXd cov = s2 * (W_base.transpose() * W_base).inverse();
-  const Eigen::VectorXd beta_cad = id.base_map * id.theta_cad, beta = id.base_map * id.theta;
-  for (int j = 0; j < r; ++j) {
-    BaseParameter b;
-    bool first = true;
-    for (int c = 0; c < P; ++c) {
-      const double a = id.base_map(j, c);
-      if (a == 0.0) continue;
-      b.expression += Term(a, id.names[c], first);
-      first = false;
-    }
-    b.cad = beta_cad(j);
-    b.identified = beta(j);
-    b.std_error = std::sqrt(std::max(0.0, cov(j, j)));
-    b.determined = b.std_error <= options.determined_relative_error * std::abs(b.identified);
-    b.torque_rms = W_base.col(j).norm() / std::sqrt(static_cast<double>(N));
-    id.base.push_back(b);
-  }
-  for (int d = r; d < P; ++d) {
-    const int c = perm(d);
-    if (W.col(c).norm() == 0.0) {
-      id.undetermined.push_back(id.names[c] + ": no effect on the joint torques");
-    } else {
-      std::string in;
-      for (int j = 0; j < r; ++j) {
-        if (id.base_map(j, c) != 0.0) in += (in.empty() ? "" : ", ") + std::string("beta") + std::to_string(j + 1);
-      }
-      id.undetermined.push_back(id.names[c] + ": only in combination (" + in + ")");
-    }
-  }
+  id.base = BaseParameterReport(base, id.names, id.theta_cad, id.theta, res, fit.sqrt_w, N,
+                                options.determined_relative_error);
+  id.undetermined = UndeterminedParameters(base, W, id.names);
   // RMS per joint on this log.
   const Eigen::VectorXd res_cad = W * id.theta_cad - y;
-  for (int i = 0; i < n; ++i) {
-    double a = 0.0, b = 0.0;
-    for (int s = 0; s < N; ++s) {
-      a += res_cad(s * n + i) * res_cad(s * n + i);
-      b += res(s * n + i) * res(s * n + i);
-    }
-    id.rms_cad.push_back(std::sqrt(a / N));
-    id.rms_identified.push_back(std::sqrt(b / N));
-  }
+  id.rms_cad = RmsPerJoint(res_cad, n, N);
+  id.rms_identified = RmsPerJoint(res, n, N);
   return id;
 }
 
