@@ -253,6 +253,355 @@ void RequireIncreasing(const std::vector<double>& b) {
                        ". Add runs at those velocities or change the breakpoints");
 }
 
+// The fit's quality on its points, and the progress line.
+void FinishFit(const std::vector<FrictionPoint>& points, const FrictionFitOptions& options,
+               const char* form, FrictionFit* fit) {
+  const FitQuality q = EvaluateFit(points, [fit](double v) { return fit->Evaluate(v); },
+                                   options.near_zero_speed);
+  fit->rms = q.rms;
+  fit->rms_near_zero = q.rms_near_zero;
+  fit->points_near_zero = q.points_near_zero;
+  if (options.progress) {
+    std::fprintf(stderr, "[identify] %s fit: %d points, %d Ceres iterations, rms %.3g N*m\n", form,
+                 fit->points, fit->iterations, fit->rms);
+  }
+}
+
+// ---- the piecewise fit --------------------------------------------------------------------------
+
+void CheckPiecewiseInputs(const std::vector<FrictionPoint>& points, FrictionForm form,
+                          const PiecewiseStructure& structure, const FrictionFitOptions& options) {
+  options.Validate();
+  if (form == FrictionForm::kSmooth) {
+    throw std::invalid_argument("FitPiecewiseFriction: the smooth form is not piecewise-linear");
+  }
+  RequireIncreasing(structure.breakpoints);
+  for (const FrictionPoint& p : points) {
+    if (!std::isfinite(p.velocity) || !std::isfinite(p.friction)) {
+      throw InputError(p.source, p.line_begin, "", "non-finite friction point");
+    }
+  }
+}
+
+// Every breakpoint other than 0 is free, and starts in the gap nearest its initial guess; which
+// are free.
+std::vector<bool> SnapToGaps(const std::vector<double>& gaps, std::vector<double>* breakpoints) {
+  std::vector<double>& bps = *breakpoints;
+  std::vector<bool> free(bps.size(), false);
+  for (size_t i = 0; i < bps.size(); ++i) {
+    if (bps[i] == 0.0) continue;
+    free[i] = true;
+    // Snap to the gap nearest the initial guess, on the guess's side of zero.
+    double best = kNaN, distance = kInf;
+    for (double g : gaps) {
+      if ((g > 0.0) != (bps[i] > 0.0) || g == 0.0) continue;
+      if (std::abs(g - bps[i]) < distance) distance = std::abs(g - bps[i]), best = g;
+    }
+    if (std::isnan(best)) {
+      throw InputError("", 0, "--breakpoints",
+                       "cannot fit the breakpoint near " + Num(bps[i]) +
+                           ": no friction points on its side of zero");
+    }
+    bps[i] = best;
+  }
+  return free;
+}
+
+// Each free breakpoint in turn moves to the gap (between its neighbours, on its side of zero) with
+// the lowest cost, until a sweep moves none; the Ceres iterations it took.
+int DescendOverGaps(const std::vector<FrictionPoint>& points, const std::vector<double>& gaps,
+                    const std::vector<bool>& free, double delta, const FrictionFitOptions& options,
+                    const std::vector<std::array<double, 2>>& start, std::vector<double>* breakpoints) {
+  std::vector<double>& bps = *breakpoints;
+  int iterations = 0;
+  double current = SolvePieces(points, bps, delta, options, false, &start).cost;
+  for (int sweep = 0; sweep < 20; ++sweep) {
+    bool moved = false;
+    for (size_t i = 0; i < bps.size(); ++i) {
+      if (!free[i]) continue;
+      const double lo = i > 0 ? bps[i - 1] : -kInf;
+      const double hi = i + 1 < bps.size() ? bps[i + 1] : kInf;
+      double best_g = bps[i], best_cost = current;
+      for (double g : gaps) {
+        if (!(g > lo && g < hi) || (g > 0.0) != (bps[i] > 0.0) || g == bps[i]) continue;
+        std::vector<double> trial = bps;
+        trial[i] = g;
+        const PieceSolve s = SolvePieces(points, trial, delta, options, false);
+        iterations += s.iterations;
+        if (s.ok && s.cost < best_cost * (1.0 - 1e-12)) best_cost = s.cost, best_g = g;
+      }
+      if (best_g != bps[i]) {
+        bps[i] = best_g;
+        current = best_cost;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+  return iterations;
+}
+
+// Each free breakpoint at its estimate: where the adjacent lines cross when that is inside its gap
+// between point velocities, else where the descent left it; the fitted breakpoints with their gaps.
+std::vector<FittedBreakpoint> PlaceInGaps(const std::vector<FrictionPoint>& points,
+                                          const std::vector<double>& sorted,
+                                          const std::vector<bool>& free, double delta,
+                                          const FrictionFitOptions& options,
+                                          std::vector<double>* breakpoints) {
+  std::vector<double>& bps = *breakpoints;
+  std::vector<FittedBreakpoint> fitted;
+  const PieceSolve s = SolvePieces(points, bps, delta, options, false);
+  for (size_t i = 0; i < bps.size(); ++i) {
+    if (!free[i]) continue;
+    const double g = bps[i];
+    double a = -kInf, b = kInf;
+    for (double v : sorted) {
+      if (v < g) a = v;
+      if (v > g && b == kInf) b = v;
+    }
+    const auto& left = s.lines[i];
+    const auto& right = s.lines[i + 1];
+    double value = g;
+    if (left[0] != right[0]) {
+      const double cross = (right[1] - left[1]) / (left[0] - right[0]);
+      if (cross > a && cross < b) value = cross;
+    }
+    bps[i] = value;
+    FittedBreakpoint fb;
+    fb.value = value;
+    fb.fitted = true;
+    fb.low = a;
+    fb.high = b;
+    fitted.push_back(fb);
+  }
+  return fitted;
+}
+
+// The fitted breakpoints (in order) merged with the given ones.
+std::vector<FittedBreakpoint> AllBreakpoints(const std::vector<double>& bps,
+                                             const std::vector<bool>& free,
+                                             const std::vector<FittedBreakpoint>& fitted) {
+  std::vector<FittedBreakpoint> all;
+  size_t next_fitted = 0;
+  for (size_t i = 0; i < bps.size(); ++i) {
+    if (free[i]) {
+      all.push_back(fitted[next_fitted++]);
+    } else {
+      FittedBreakpoint fb;
+      fb.value = bps[i];
+      fb.low = fb.high = bps[i];
+      all.push_back(fb);
+    }
+  }
+  return all;
+}
+
+// The law and its coefficients with standard errors sqrt(s^2 (J^T J)^-1); the intercept of the
+// piece through the origin is held.
+void SetPiecewiseLaw(const PieceSolve& final_solve, const std::vector<double>& bps, double s2,
+                     FrictionFit* fit) {
+  const size_t pieces = bps.size() + 1;
+  const int zero_piece = ZeroPiece(bps);
+  fit->piecewise.breakpoints = bps;
+  for (size_t k = 0; k < pieces; ++k) {
+    const auto& line = final_solve.lines[k];
+    fit->piecewise.slopes.push_back(line[0]);
+    fit->piecewise.intercepts.push_back(line[1]);
+    const Eigen::Matrix2d& c = final_solve.covariance[k];
+    FittedCoefficient slope, intercept;
+    slope.name = "slope (" + PieceRange(bps, k) + ")";
+    slope.value = line[0];
+    slope.std_error = final_solve.covariance_ok ? std::sqrt(s2 * c(0, 0)) : kNaN;
+    intercept.name = "intercept (" + PieceRange(bps, k) + ")";
+    intercept.value = line[1];
+    if (static_cast<int>(k) == zero_piece) {
+      intercept.held = true;
+      intercept.std_error = kNaN;
+    } else {
+      intercept.std_error = final_solve.covariance_ok ? std::sqrt(s2 * c(1, 1)) : kNaN;
+    }
+    fit->coefficients.push_back(slope);
+    fit->coefficients.push_back(intercept);
+  }
+}
+
+// ---- the smooth fit -----------------------------------------------------------------------------
+
+// p = {coulomb, stiction, stribeck, smoothing, viscous}.
+using SmoothParameters = std::array<double, 5>;
+constexpr const char* kSmoothNames[5] = {"coulomb", "stiction", "stribeck_velocity",
+                                         "smoothing_velocity", "viscous"};
+
+struct SmoothBounds {
+  std::array<double, 5> lower{}, upper{};
+  std::array<bool, 5> held{};  // held constant at its value
+};
+
+struct SmoothSolve {
+  double cost = 0.0;
+  bool converged = false;
+  int iterations = 0;
+  // With covariance: the unscaled variances of the parameters not held (NaN for the others).
+  std::array<double, 5> cov_diag{};
+  bool cov_ok = false;
+};
+
+void RequireSmoothPoints(const std::vector<FrictionPoint>& points) {
+  int positive = 0, negative = 0;
+  for (const FrictionPoint& p : points) {
+    positive += p.velocity > 0.0;
+    negative += p.velocity < 0.0;
+  }
+  if (points.size() < 5 || positive == 0 || negative == 0) {
+    throw InputError("", 0, "--form",
+                     "the smooth form needs at least 5 friction points with both signs of velocity; "
+                     "got " + std::to_string(positive) + " positive and " + std::to_string(negative) +
+                         " negative");
+  }
+}
+
+struct SmoothStart {
+  double coulomb = 0.0, viscous = 0.0, stiction = 0.0;
+  double min_speed = kInf;  // of the points
+};
+
+SmoothStart SmoothStartingValues(const std::vector<FrictionPoint>& points, double floor) {
+  // Start: f = F sign(dq) + b dq by linear least squares (Eigen) over the points.
+  Eigen::MatrixXd A(points.size(), 2);
+  Eigen::VectorXd y(points.size());
+  SmoothStart s;
+  for (size_t i = 0; i < points.size(); ++i) {
+    A(i, 0) = points[i].velocity > 0.0 ? 1.0 : -1.0;
+    A(i, 1) = points[i].velocity;
+    y(i) = points[i].friction;
+    s.min_speed = std::min(s.min_speed, std::abs(points[i].velocity));
+  }
+  const Eigen::Vector2d start = A.colPivHouseholderQr().solve(y);
+  s.coulomb = std::max(std::abs(start(0)), floor);
+  s.viscous = start(1);
+  s.stiction = s.coulomb;
+  {
+    // The friction of the slowest points, for the stiction level.
+    double best = kInf;
+    for (const FrictionPoint& p : points) {
+      if (std::abs(p.velocity) < best) best = std::abs(p.velocity), s.stiction = std::abs(p.friction);
+    }
+  }
+  return s;
+}
+
+// One Ceres solve of the smooth law from *p (Huber with delta > 0), within the bounds.
+SmoothSolve SolveSmooth(const std::vector<FrictionPoint>& points, const SmoothBounds& bounds,
+                        const FrictionFitOptions& options, double delta, bool covariance,
+                        SmoothParameters* p) {
+  const std::array<double, 5>& lower = bounds.lower;
+  const std::array<double, 5>& upper = bounds.upper;
+  const std::array<bool, 5>& held = bounds.held;
+  ceres::Problem problem;
+  for (int j = 0; j < 5; ++j) {
+    problem.AddParameterBlock(&(*p)[j], 1);
+    if (std::isfinite(lower[j])) problem.SetParameterLowerBound(&(*p)[j], 0, lower[j]);
+    if (std::isfinite(upper[j])) problem.SetParameterUpperBound(&(*p)[j], 0, upper[j]);
+    if (held[j]) problem.SetParameterBlockConstant(&(*p)[j]);
+  }
+  for (const FrictionPoint& pt : points) {
+    auto* cost = new ceres::AutoDiffCostFunction<SmoothResidual, 1, 1, 1, 1, 1, 1>(
+        new SmoothResidual{pt.velocity, pt.friction});
+    problem.AddResidualBlock(cost, delta > 0.0 ? new ceres::HuberLoss(delta) : nullptr, &(*p)[0],
+                             &(*p)[1], &(*p)[2], &(*p)[3], &(*p)[4]);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(options), &problem, &summary);
+  SmoothSolve out;
+  out.iterations = static_cast<int>(summary.iterations.size());
+  if (covariance) {
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::DENSE_SVD;
+    cov_options.null_space_rank = -1;
+    cov_options.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance cov(cov_options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (int j = 0; j < 5; ++j) {
+      if (!held[j]) blocks.emplace_back(&(*p)[j], &(*p)[j]);
+    }
+    out.cov_ok = cov.Compute(blocks, &problem);
+    for (int j = 0; j < 5; ++j) {
+      out.cov_diag[j] = kNaN;
+      if (out.cov_ok && !held[j]) cov.GetCovarianceBlock(&(*p)[j], &(*p)[j], &out.cov_diag[j]);
+    }
+  }
+  out.cost = summary.final_cost;
+  out.converged = Converged(summary);
+  return out;
+}
+
+std::vector<double> SmoothResiduals(const std::vector<FrictionPoint>& points, const SmoothParameters& p) {
+  std::vector<double> r;
+  for (const FrictionPoint& pt : points) {
+    r.push_back(SmoothTorque(p[0], p[1], p[2], p[3], p[4], pt.velocity) - pt.friction);
+  }
+  return r;
+}
+
+// The least-squares solve from each start (v_s, v_e) with the lowest cost; adds the Ceres
+// iterations to *iterations.
+SmoothParameters BestSmoothStart(const std::vector<FrictionPoint>& points, const SmoothBounds& bounds,
+                                 const FrictionFitOptions& options, const SmoothStart& start,
+                                 int* iterations) {
+  const double ve_min = options.min_smoothing_velocity;
+  const std::vector<double> stribeck_starts = {0.05, 0.2, 0.8};
+  std::vector<double> smoothing_starts = {std::max(ve_min, 0.25 * start.min_speed), 0.05};
+  if (options.smoothing_velocity > 0.0) smoothing_starts = {options.smoothing_velocity};
+  SmoothParameters best{};
+  double best_cost = kInf;
+  for (double vs : stribeck_starts) {
+    for (double ve : smoothing_starts) {
+      SmoothParameters p = {start.coulomb, start.stiction, vs, ve, start.viscous};
+      const SmoothSolve s = SolveSmooth(points, bounds, options, 0.0, false, &p);
+      *iterations += s.iterations;
+      const double cost = s.cost;
+      if (cost < best_cost) best_cost = cost, best = p;
+    }
+  }
+  return best;
+}
+
+// Holds each free parameter that ended on a bound (noted in *message); how many it held.
+int HoldAtBounds(const SmoothParameters& p, SmoothBounds* bounds, std::string* message) {
+  const std::array<double, 5>& lower = bounds->lower;
+  const std::array<double, 5>& upper = bounds->upper;
+  int held = 0;
+  for (int j = 0; j < 5; ++j) {
+    if (bounds->held[j]) continue;
+    const double tol = 1e-6 * std::max(1.0, std::abs(p[j]));
+    if ((std::isfinite(lower[j]) && p[j] - lower[j] <= tol) ||
+        (std::isfinite(upper[j]) && upper[j] - p[j] <= tol)) {
+      bounds->held[j] = true;
+      ++held;
+      *message += std::string(kSmoothNames[j]) + " held at its bound " + Num(p[j]) + "; ";
+    }
+  }
+  return held;
+}
+
+// The law and its coefficients with standard errors sqrt(s^2 cov_jj).
+void SetSmoothLaw(const SmoothParameters& p, const std::array<bool, 5>& held,
+                  const SmoothSolve& final_solve, double s2, FrictionFit* fit) {
+  fit->smooth.coulomb = p[0];
+  fit->smooth.stiction = p[1];
+  fit->smooth.stribeck_velocity = p[2];
+  fit->smooth.smoothing_velocity = p[3];
+  fit->smooth.viscous = p[4];
+  for (int j = 0; j < 5; ++j) {
+    FittedCoefficient c;
+    c.name = kSmoothNames[j];
+    c.value = p[j];
+    c.held = held[j];
+    c.std_error = (final_solve.cov_ok && !held[j]) ? std::sqrt(s2 * final_solve.cov_diag[j]) : kNaN;
+    fit->coefficients.push_back(c);
+  }
+}
+
 }  // namespace
 
 void FrictionFitOptions::Validate() const {
@@ -280,16 +629,7 @@ double FrictionFit::Evaluate(double dq) const {
 FrictionFit FitPiecewiseFriction(const std::vector<FrictionPoint>& points, FrictionForm form,
                                  const PiecewiseStructure& structure,
                                  const FrictionFitOptions& options) {
-  options.Validate();
-  if (form == FrictionForm::kSmooth) {
-    throw std::invalid_argument("FitPiecewiseFriction: the smooth form is not piecewise-linear");
-  }
-  RequireIncreasing(structure.breakpoints);
-  for (const FrictionPoint& p : points) {
-    if (!std::isfinite(p.velocity) || !std::isfinite(p.friction)) {
-      throw InputError(p.source, p.line_begin, "", "non-finite friction point");
-    }
-  }
+  CheckPiecewiseInputs(points, form, structure, options);
   FrictionFit fit;
   fit.form = form;
   fit.points = static_cast<int>(points.size());
@@ -301,22 +641,7 @@ FrictionFit FitPiecewiseFriction(const std::vector<FrictionPoint>& points, Frict
   const std::vector<double> gaps = GapMidpoints(sorted);
   std::vector<bool> free(bps.size(), false);
   if (structure.fit_breakpoints) {
-    for (size_t i = 0; i < bps.size(); ++i) {
-      if (bps[i] == 0.0) continue;
-      free[i] = true;
-      // Snap to the gap nearest the initial guess, on the guess's side of zero.
-      double best = kNaN, distance = kInf;
-      for (double g : gaps) {
-        if ((g > 0.0) != (bps[i] > 0.0) || g == 0.0) continue;
-        if (std::abs(g - bps[i]) < distance) distance = std::abs(g - bps[i]), best = g;
-      }
-      if (std::isnan(best)) {
-        throw InputError("", 0, "--breakpoints",
-                         "cannot fit the breakpoint near " + Num(bps[i]) +
-                             ": no friction points on its side of zero");
-      }
-      bps[i] = best;
-    }
+    free = SnapToGaps(gaps, &bps);
     RequireIncreasing(bps);
   }
   PieceSolve ls = SolvePieces(points, bps, 0.0, options, false);
@@ -332,72 +657,12 @@ FrictionFit FitPiecewiseFriction(const std::vector<FrictionPoint>& points, Frict
 
   if (structure.fit_breakpoints) {
     // Coordinate descent over the gaps (see the header), robust cost at a fixed delta.
-    double current = SolvePieces(points, bps, delta, options, false, &ls.lines).cost;
-    for (int sweep = 0; sweep < 20; ++sweep) {
-      bool moved = false;
-      for (size_t i = 0; i < bps.size(); ++i) {
-        if (!free[i]) continue;
-        const double lo = i > 0 ? bps[i - 1] : -kInf;
-        const double hi = i + 1 < bps.size() ? bps[i + 1] : kInf;
-        double best_g = bps[i], best_cost = current;
-        for (double g : gaps) {
-          if (!(g > lo && g < hi) || (g > 0.0) != (bps[i] > 0.0) || g == bps[i]) continue;
-          std::vector<double> trial = bps;
-          trial[i] = g;
-          const PieceSolve s = SolvePieces(points, trial, delta, options, false);
-          fit.iterations += s.iterations;
-          if (s.ok && s.cost < best_cost * (1.0 - 1e-12)) best_cost = s.cost, best_g = g;
-        }
-        if (best_g != bps[i]) {
-          bps[i] = best_g;
-          current = best_cost;
-          moved = true;
-        }
-      }
-      if (!moved) break;
-    }
+    fit.iterations += DescendOverGaps(points, gaps, free, delta, options, ls.lines, &bps);
     // Report each fitted breakpoint inside its gap (where the adjacent lines cross, if inside).
-    const PieceSolve s = SolvePieces(points, bps, delta, options, false);
-    for (size_t i = 0; i < bps.size(); ++i) {
-      if (!free[i]) continue;
-      const double g = bps[i];
-      double a = -kInf, b = kInf;
-      for (double v : sorted) {
-        if (v < g) a = v;
-        if (v > g && b == kInf) b = v;
-      }
-      const auto& left = s.lines[i];
-      const auto& right = s.lines[i + 1];
-      double value = g;
-      if (left[0] != right[0]) {
-        const double cross = (right[1] - left[1]) / (left[0] - right[0]);
-        if (cross > a && cross < b) value = cross;
-      }
-      bps[i] = value;
-      FittedBreakpoint fb;
-      fb.value = value;
-      fb.fitted = true;
-      fb.low = a;
-      fb.high = b;
-      fit.breakpoints.push_back(fb);
-    }
+    fit.breakpoints = PlaceInGaps(points, sorted, free, delta, options, &bps);
   }
   // Breakpoints in order, given ones included.
-  {
-    std::vector<FittedBreakpoint> all;
-    size_t next_fitted = 0;
-    for (size_t i = 0; i < bps.size(); ++i) {
-      if (free[i]) {
-        all.push_back(fit.breakpoints[next_fitted++]);
-      } else {
-        FittedBreakpoint fb;
-        fb.value = bps[i];
-        fb.low = fb.high = bps[i];
-        all.push_back(fb);
-      }
-    }
-    fit.breakpoints = all;
-  }
+  fit.breakpoints = AllBreakpoints(bps, free, fit.breakpoints);
 
   // Final fit at the final breakpoints: delta from its own least-squares residuals.
   ls = SolvePieces(points, bps, 0.0, options, false);
@@ -412,200 +677,56 @@ FrictionFit FitPiecewiseFriction(const std::vector<FrictionPoint>& points, Frict
   fit.loss_scale = delta;
   const double s2 = ResidualVariance(final_solve.residuals, params, delta);
   fit.sigma = std::sqrt(s2);
-  const int zero_piece = ZeroPiece(bps);
-  fit.piecewise.breakpoints = bps;
-  for (size_t k = 0; k < pieces; ++k) {
-    const auto& line = final_solve.lines[k];
-    fit.piecewise.slopes.push_back(line[0]);
-    fit.piecewise.intercepts.push_back(line[1]);
-    const Eigen::Matrix2d& c = final_solve.covariance[k];
-    FittedCoefficient slope, intercept;
-    slope.name = "slope (" + PieceRange(bps, k) + ")";
-    slope.value = line[0];
-    slope.std_error = final_solve.covariance_ok ? std::sqrt(s2 * c(0, 0)) : kNaN;
-    intercept.name = "intercept (" + PieceRange(bps, k) + ")";
-    intercept.value = line[1];
-    if (static_cast<int>(k) == zero_piece) {
-      intercept.held = true;
-      intercept.std_error = kNaN;
-    } else {
-      intercept.std_error = final_solve.covariance_ok ? std::sqrt(s2 * c(1, 1)) : kNaN;
-    }
-    fit.coefficients.push_back(slope);
-    fit.coefficients.push_back(intercept);
-  }
+  SetPiecewiseLaw(final_solve, bps, s2, &fit);
   if (!final_solve.covariance_ok) fit.message += "covariance not available; ";
   if (!fit.converged) fit.message += "Ceres did not converge within the iteration/time limit; ";
-  const FitQuality q = EvaluateFit(points, [&](double v) { return fit.Evaluate(v); },
-                                   options.near_zero_speed);
-  fit.rms = q.rms;
-  fit.rms_near_zero = q.rms_near_zero;
-  fit.points_near_zero = q.points_near_zero;
-  if (options.progress) {
-    std::fprintf(stderr, "[identify] %s fit: %d points, %d Ceres iterations, rms %.3g N*m\n",
-                 ToString(form), fit.points, fit.iterations, fit.rms);
-  }
+  FinishFit(points, options, ToString(form), &fit);
   return fit;
 }
 
 FrictionFit FitSmoothFriction(const std::vector<FrictionPoint>& points,
                               const FrictionFitOptions& options) {
   options.Validate();
-  int positive = 0, negative = 0;
-  for (const FrictionPoint& p : points) {
-    positive += p.velocity > 0.0;
-    negative += p.velocity < 0.0;
-  }
-  if (points.size() < 5 || positive == 0 || negative == 0) {
-    throw InputError("", 0, "--form",
-                     "the smooth form needs at least 5 friction points with both signs of velocity; "
-                     "got " + std::to_string(positive) + " positive and " + std::to_string(negative) +
-                         " negative");
-  }
+  RequireSmoothPoints(points);
   FrictionFit fit;
   fit.form = FrictionForm::kSmooth;
   fit.points = static_cast<int>(points.size());
   const double floor = 1e-12 + 1e-6 * MaxAbsFriction(points);
-
-  // Start: f = F sign(dq) + b dq by linear least squares (Eigen) over the points.
-  Eigen::MatrixXd A(points.size(), 2);
-  Eigen::VectorXd y(points.size());
-  double min_speed = kInf;
-  for (size_t i = 0; i < points.size(); ++i) {
-    A(i, 0) = points[i].velocity > 0.0 ? 1.0 : -1.0;
-    A(i, 1) = points[i].velocity;
-    y(i) = points[i].friction;
-    min_speed = std::min(min_speed, std::abs(points[i].velocity));
-  }
-  const Eigen::Vector2d start = A.colPivHouseholderQr().solve(y);
-  const double coulomb0 = std::max(std::abs(start(0)), floor);
-  const double viscous0 = start(1);
-  double stiction0 = coulomb0;
-  {
-    // The friction of the slowest points, for the stiction level.
-    double best = kInf;
-    for (const FrictionPoint& p : points) {
-      if (std::abs(p.velocity) < best) best = std::abs(p.velocity), stiction0 = std::abs(p.friction);
-    }
-  }
+  const SmoothStart start = SmoothStartingValues(points, floor);
   const bool fixed_smoothing = options.smoothing_velocity > 0.0;
-  const double ve_min = options.min_smoothing_velocity;
-  const std::vector<double> stribeck_starts = {0.05, 0.2, 0.8};
-  std::vector<double> smoothing_starts = {std::max(ve_min, 0.25 * min_speed), 0.05};
-  if (fixed_smoothing) smoothing_starts = {options.smoothing_velocity};
 
   // p = {coulomb, stiction, stribeck, smoothing, viscous}; lower/upper bounds.
-  const std::array<double, 5> lower = {0.0, 0.0, 1e-3, ve_min, -kInf};
-  const std::array<double, 5> upper = {kInf, kInf, 100.0, 1.0, kInf};
-  std::array<bool, 5> held = {false, false, false, fixed_smoothing, false};
-
-  auto solve = [&](std::array<double, 5>* p, double delta, bool covariance,
-                   std::array<double, 5>* cov_diag, bool* cov_ok) {
-    ceres::Problem problem;
-    for (int j = 0; j < 5; ++j) {
-      problem.AddParameterBlock(&(*p)[j], 1);
-      if (std::isfinite(lower[j])) problem.SetParameterLowerBound(&(*p)[j], 0, lower[j]);
-      if (std::isfinite(upper[j])) problem.SetParameterUpperBound(&(*p)[j], 0, upper[j]);
-      if (held[j]) problem.SetParameterBlockConstant(&(*p)[j]);
-    }
-    for (const FrictionPoint& pt : points) {
-      auto* cost = new ceres::AutoDiffCostFunction<SmoothResidual, 1, 1, 1, 1, 1, 1>(
-          new SmoothResidual{pt.velocity, pt.friction});
-      problem.AddResidualBlock(cost, delta > 0.0 ? new ceres::HuberLoss(delta) : nullptr, &(*p)[0],
-                               &(*p)[1], &(*p)[2], &(*p)[3], &(*p)[4]);
-    }
-    ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(options), &problem, &summary);
-    fit.iterations += summary.iterations.size();
-    if (covariance) {
-      ceres::Covariance::Options cov_options;
-      cov_options.algorithm_type = ceres::DENSE_SVD;
-      cov_options.null_space_rank = -1;
-      cov_options.min_reciprocal_condition_number = 1e-14;
-      ceres::Covariance cov(cov_options);
-      std::vector<std::pair<const double*, const double*>> blocks;
-      for (int j = 0; j < 5; ++j) {
-        if (!held[j]) blocks.emplace_back(&(*p)[j], &(*p)[j]);
-      }
-      *cov_ok = cov.Compute(blocks, &problem);
-      for (int j = 0; j < 5; ++j) {
-        (*cov_diag)[j] = kNaN;
-        if (*cov_ok && !held[j]) cov.GetCovarianceBlock(&(*p)[j], &(*p)[j], &(*cov_diag)[j]);
-      }
-    }
-    return std::make_pair(summary.final_cost, Converged(summary));
-  };
-  auto residuals = [&](const std::array<double, 5>& p) {
-    std::vector<double> r;
-    for (const FrictionPoint& pt : points) {
-      r.push_back(SmoothTorque(p[0], p[1], p[2], p[3], p[4], pt.velocity) - pt.friction);
-    }
-    return r;
-  };
+  SmoothBounds bounds;
+  bounds.lower = {0.0, 0.0, 1e-3, options.min_smoothing_velocity, -kInf};
+  bounds.upper = {kInf, kInf, 100.0, 1.0, kInf};
+  bounds.held = {false, false, false, fixed_smoothing, false};
 
   // Least squares from several starts; the best one continues.
-  std::array<double, 5> best{};
-  double best_cost = kInf;
-  for (double vs : stribeck_starts) {
-    for (double ve : smoothing_starts) {
-      std::array<double, 5> p = {coulomb0, stiction0, vs, ve, viscous0};
-      const double cost = solve(&p, 0.0, false, nullptr, nullptr).first;
-      if (cost < best_cost) best_cost = cost, best = p;
-    }
-  }
+  const SmoothParameters best = BestSmoothStart(points, bounds, options, start, &fit.iterations);
   int params = 5 - (fixed_smoothing ? 1 : 0);
   double delta = 0.0;
   if (options.robust) {
-    delta = options.loss_scale > 0.0 ? options.loss_scale : AutoLossScale(residuals(best), params, floor);
+    delta = options.loss_scale > 0.0 ? options.loss_scale
+                                     : AutoLossScale(SmoothResiduals(points, best), params, floor);
   }
-  std::array<double, 5> p = best;
-  bool converged = solve(&p, delta, false, nullptr, nullptr).second;
+  SmoothParameters p = best;
+  const SmoothSolve robust = SolveSmooth(points, bounds, options, delta, false, &p);
+  fit.iterations += robust.iterations;
+  bool converged = robust.converged;
   // Hold what ended on a bound, and solve again for the covariance of the rest.
-  static const char* kNames[5] = {"coulomb", "stiction", "stribeck_velocity", "smoothing_velocity",
-                                  "viscous"};
-  for (int j = 0; j < 5; ++j) {
-    if (held[j]) continue;
-    const double tol = 1e-6 * std::max(1.0, std::abs(p[j]));
-    if ((std::isfinite(lower[j]) && p[j] - lower[j] <= tol) ||
-        (std::isfinite(upper[j]) && upper[j] - p[j] <= tol)) {
-      held[j] = true;
-      --params;
-      fit.message += std::string(kNames[j]) + " held at its bound " + Num(p[j]) + "; ";
-    }
-  }
-  std::array<double, 5> cov_diag{};
-  bool cov_ok = false;
-  const auto final_result = solve(&p, delta, true, &cov_diag, &cov_ok);
-  converged = converged && final_result.second;
-  const std::vector<double> r = residuals(p);
+  params -= HoldAtBounds(p, &bounds, &fit.message);
+  const SmoothSolve final_solve = SolveSmooth(points, bounds, options, delta, true, &p);
+  fit.iterations += final_solve.iterations;
+  converged = converged && final_solve.converged;
+  const std::vector<double> r = SmoothResiduals(points, p);
   const double s2 = ResidualVariance(r, params, delta);
   fit.sigma = std::sqrt(s2);
   fit.loss_scale = delta;
   fit.converged = converged;
-  fit.smooth.coulomb = p[0];
-  fit.smooth.stiction = p[1];
-  fit.smooth.stribeck_velocity = p[2];
-  fit.smooth.smoothing_velocity = p[3];
-  fit.smooth.viscous = p[4];
-  for (int j = 0; j < 5; ++j) {
-    FittedCoefficient c;
-    c.name = kNames[j];
-    c.value = p[j];
-    c.held = held[j];
-    c.std_error = (cov_ok && !held[j]) ? std::sqrt(s2 * cov_diag[j]) : kNaN;
-    fit.coefficients.push_back(c);
-  }
-  if (!cov_ok) fit.message += "covariance not available; ";
+  SetSmoothLaw(p, bounds.held, final_solve, s2, &fit);
+  if (!final_solve.cov_ok) fit.message += "covariance not available; ";
   if (!converged) fit.message += "Ceres did not converge within the iteration/time limit; ";
-  const FitQuality q = EvaluateFit(points, [&](double v) { return fit.Evaluate(v); },
-                                   options.near_zero_speed);
-  fit.rms = q.rms;
-  fit.rms_near_zero = q.rms_near_zero;
-  fit.points_near_zero = q.points_near_zero;
-  if (options.progress) {
-    std::fprintf(stderr, "[identify] smooth fit: %d points, %d Ceres iterations, rms %.3g N*m\n",
-                 fit.points, fit.iterations, fit.rms);
-  }
+  FinishFit(points, options, "smooth", &fit);
   return fit;
 }
 
