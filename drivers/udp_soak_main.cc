@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -47,157 +48,225 @@ double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
-               "times and deadline misses."};
+struct SoakOptions {
   std::string connect = "127.0.0.1:47000";
   double duration = 60.0, rate_hz = 1000.0, deadline_ms = 1.0;
   int realtime_priority = 0;
-  app.add_option("--connect", connect, "HOST:PORT of the bridge")->capture_default_str();
-  app.add_option("--duration", duration, "[s]")->capture_default_str();
-  app.add_option("--rate", rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
-  app.add_option("--deadline-ms", deadline_ms, "an answer later than this is a miss [ms]")
+};
+
+// The command line into *options; an exit code when the program ends here (--help, bad usage).
+std::optional<int> ParseCommandLine(int argc, char** argv, SoakOptions* options) {
+  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
+               "times and deadline misses."};
+  app.add_option("--connect", options->connect, "HOST:PORT of the bridge")->capture_default_str();
+  app.add_option("--duration", options->duration, "[s]")->capture_default_str();
+  app.add_option("--rate", options->rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
+  app.add_option("--deadline-ms", options->deadline_ms, "an answer later than this is a miss [ms]")
       ->capture_default_str();
-  app.add_option("--realtime", realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
+  app.add_option("--realtime", options->realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 1;
   }
+  return std::nullopt;
+}
+
+// The encoded state datagrams of one simulated run, all of one session.
+struct StateStream {
+  std::vector<wg2::UdpStateBytes> states;
+  std::uint32_t session = 0;
+};
+
+StateStream SimulateStates(double duration, double rate_hz) {
+  wg2::SimulatedRobotOptions sim;
+  sim.duration = duration;
+  sim.trajectory.kind = wg2::TrajectoryKind::kExciting;
+  sim.torque_noise = 0.002;
+  wg2::SimulatedRobot robot(wg2::BuiltinWg2Model(), rate_hz, sim);
+  StateStream stream;
+  std::vector<wg2::UdpStateBytes>& states = stream.states;
+  states.reserve(static_cast<std::size_t>(robot.sample_count()));
+  wg2::RobotSample sample = wg2::MakeSample(robot);
+  stream.session = std::random_device{}();
+  while (robot.Read(&sample)) {
+    wg2::UdpStateDatagram s;
+    s.dof = 2;
+    s.session = stream.session;
+    s.sequence = static_cast<std::uint32_t>(states.size());
+    s.t = sample.t;
+    for (int i = 0; i < 2; ++i) {
+      s.q[i] = sample.q(i);
+      s.dq[i] = sample.dq(i);
+      s.tau[i] = sample.tau(i);
+    }
+    states.emplace_back();
+    wg2::EncodeState(s, &states.back());
+  }
+  return stream;
+}
+
+// A UDP socket connected to the bridge.
+int ConnectTo(const wg2::UdpPeer& bridge) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = htonl(bridge.address);
+  to.sin_port = htons(bridge.port);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
+    throw wg2::InputError("", 0, "--connect", std::string("cannot connect: ") + std::strerror(errno));
+  }
+  return fd;
+}
+
+// Per state sent: when it went out and its round-trip time.
+struct Answers {
+  std::vector<std::int64_t> sent_at;
+  std::vector<double> rtt;       // [s]; -1: unanswered
+  std::vector<double> lateness;  // send time after its scheduled time [s]
+  std::uint64_t bad_answers = 0, not_ok_status = 0;
+};
+
+// Takes the answers that have arrived (waiting up to timeout_ms for the first one).
+void Drain(int fd, std::uint32_t session, int timeout_ms, Answers* answers) {
+  std::uint8_t buffer[512];
+  const std::size_t n = answers->rtt.size();
+  pollfd pfd{fd, POLLIN, 0};
+  while (::poll(&pfd, 1, timeout_ms) > 0) {
+    const ssize_t got = ::recv(fd, buffer, sizeof buffer, MSG_DONTWAIT);
+    const std::int64_t now = NowNs();
+    if (got < 0) break;
+    wg2::UdpEstimateDatagram e;
+    if (wg2::DecodeEstimate(buffer, static_cast<std::size_t>(got), &e) != wg2::UdpDecodeStatus::kOk ||
+        e.session != session || e.sequence >= n || answers->rtt[e.sequence] >= 0.0) {
+      ++answers->bad_answers;
+    } else {
+      answers->rtt[e.sequence] = 1e-9 * static_cast<double>(now - answers->sent_at[e.sequence]);
+      if (e.status & wg2::NdoStatus::kFaultMask) ++answers->not_ok_status;
+    }
+    timeout_ms = 0;  // after the first, only what is already there
+  }
+}
+
+// Sends every state on the absolute schedule of the rate and collects the answers.
+Answers RunSchedule(int fd, const StateStream& stream, double rate_hz) {
+  const std::vector<wg2::UdpStateBytes>& states = stream.states;
+  const std::size_t n = states.size();
+  Answers answers;
+  answers.sent_at.assign(n, 0);
+  answers.rtt.assign(n, -1.0);
+  answers.lateness.reserve(n);
+  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+  const std::int64_t start = NowNs() + 20 * period_ns;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int64_t due = start + static_cast<std::int64_t>(k) * period_ns;
+    timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    answers.sent_at[k] = NowNs();
+    answers.lateness.push_back(1e-9 * static_cast<double>(answers.sent_at[k] - due));
+    ::send(fd, states[k].data(), states[k].size(), 0);
+    // Wait for the answer until the next period is due (poll's resolution is 1 ms: spin-poll).
+    const std::int64_t next = due + period_ns;
+    pollfd pfd{fd, POLLIN, 0};
+    while (answers.rtt[k] < 0.0 && NowNs() < next - 50000) {
+      if (::poll(&pfd, 1, 0) > 0) {
+        Drain(fd, stream.session, 0, &answers);
+      } else {
+        timespec nap{0, 10000};  // 10 us
+        nanosleep(&nap, nullptr);
+      }
+    }
+  }
+  Drain(fd, stream.session, 100, &answers);  // stragglers
+  return answers;
+}
+
+struct SoakSummary {
+  std::size_t sent = 0, answered = 0;
+  std::uint64_t unanswered = 0, misses = 0;
+  double p50 = 0.0, p99 = 0.0, p999 = 0.0, max = 0.0;  // RTT [s]
+  double late99 = 0.0, late_max = 0.0;                 // send lateness [s]
+  std::uint64_t not_ok_status = 0, bad_answers = 0;
+};
+
+// A missing answer, or one later than the deadline, is a miss.
+SoakSummary Summarize(const Answers& a, double deadline_ms) {
+  SoakSummary s;
+  s.sent = a.rtt.size();
+  std::vector<double> answered;
+  answered.reserve(s.sent);
+  const double deadline = deadline_ms * 1e-3;
+  for (double r : a.rtt) {
+    if (r < 0.0) {
+      ++s.unanswered;
+      ++s.misses;
+    } else {
+      answered.push_back(r);
+      if (r > deadline) ++s.misses;
+    }
+  }
+  s.answered = answered.size();
+  s.p50 = Quantile(answered, 0.5);
+  s.p99 = Quantile(answered, 0.99);
+  s.p999 = Quantile(answered, 0.999);
+  s.max = answered.empty() ? 0.0 : *std::max_element(answered.begin(), answered.end());
+  s.late99 = Quantile(a.lateness, 0.99);
+  s.late_max = a.lateness.empty() ? 0.0 : *std::max_element(a.lateness.begin(), a.lateness.end());
+  s.not_ok_status = a.not_ok_status;
+  s.bad_answers = a.bad_answers;
+  return s;
+}
+
+// The summary lines and the JSON line on stdout.
+void PrintSummary(const SoakSummary& s, double rate_hz, double deadline_ms) {
+  std::printf("soak: %zu sent at %g Hz, %zu answered, %llu unanswered, %llu deadline misses (> %g ms)\n",
+              s.sent, rate_hz, s.answered, static_cast<unsigned long long>(s.unanswered),
+              static_cast<unsigned long long>(s.misses), deadline_ms);
+  std::printf("soak: RTT p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; send lateness p99 %.1f us, "
+              "max %.1f us; %llu answers with fault bits, %llu unexpected datagrams\n",
+              1e6 * s.p50, 1e6 * s.p99, 1e6 * s.p999, 1e6 * s.max, 1e6 * s.late99, 1e6 * s.late_max,
+              static_cast<unsigned long long>(s.not_ok_status),
+              static_cast<unsigned long long>(s.bad_answers));
+  std::printf("{\"sent\":%zu,\"answered\":%zu,\"unanswered\":%llu,\"deadline_ms\":%g,"
+              "\"deadline_misses\":%llu,\"rtt_us\":{\"p50\":%.1f,\"p99\":%.1f,\"p999\":%.1f,"
+              "\"max\":%.1f},\"send_lateness_us\":{\"p99\":%.1f,\"max\":%.1f}}\n",
+              s.sent, s.answered, static_cast<unsigned long long>(s.unanswered), deadline_ms,
+              static_cast<unsigned long long>(s.misses), 1e6 * s.p50, 1e6 * s.p99, 1e6 * s.p999,
+              1e6 * s.max, 1e6 * s.late99, 1e6 * s.late_max);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SoakOptions options;
+  if (const std::optional<int> code = ParseCommandLine(argc, argv, &options)) return *code;
   try {
-    if (!(duration > 0.0) || !(rate_hz > 0.0) || !(deadline_ms > 0.0)) {
+    if (!(options.duration > 0.0) || !(options.rate_hz > 0.0) || !(options.deadline_ms > 0.0)) {
       throw wg2::InputError("", 0, "--duration/--rate/--deadline-ms", "must be positive");
     }
-    const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(connect, "--connect", false);
+    const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(options.connect, "--connect", false);
     const wg2::UdpPeer bridge = wg2::ResolveUdpEndpoint(endpoint, "--connect");
 
     // The states, computed before the clock starts so that the simulation cannot disturb the schedule.
-    wg2::SimulatedRobotOptions sim;
-    sim.duration = duration;
-    sim.trajectory.kind = wg2::TrajectoryKind::kExciting;
-    sim.torque_noise = 0.002;
-    wg2::SimulatedRobot robot(wg2::BuiltinWg2Model(), rate_hz, sim);
-    std::vector<wg2::UdpStateBytes> states;
-    states.reserve(static_cast<std::size_t>(robot.sample_count()));
-    wg2::RobotSample sample = wg2::MakeSample(robot);
-    const std::uint32_t session = std::random_device{}();
-    while (robot.Read(&sample)) {
-      wg2::UdpStateDatagram s;
-      s.dof = 2;
-      s.session = session;
-      s.sequence = static_cast<std::uint32_t>(states.size());
-      s.t = sample.t;
-      for (int i = 0; i < 2; ++i) {
-        s.q[i] = sample.q(i);
-        s.dq[i] = sample.dq(i);
-        s.tau[i] = sample.tau(i);
-      }
-      states.emplace_back();
-      wg2::EncodeState(s, &states.back());
-    }
-    const std::size_t n = states.size();
+    const StateStream stream = SimulateStates(options.duration, options.rate_hz);
+    const std::size_t n = stream.states.size();
 
-    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_addr.s_addr = htonl(bridge.address);
-    to.sin_port = htons(bridge.port);
-    if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
-      throw wg2::InputError("", 0, "--connect", std::string("cannot connect: ") + std::strerror(errno));
-    }
-    if (realtime_priority > 0) {
+    const int fd = ConnectTo(bridge);
+    if (options.realtime_priority > 0) {
       std::string why;
-      if (!wg2::EnterRealtimeScheduling(realtime_priority, &why)) {
+      if (!wg2::EnterRealtimeScheduling(options.realtime_priority, &why)) {
         std::fprintf(stderr, "wg2-udp-soak: warning: %s\n", why.c_str());
       }
     }
 
-    std::vector<std::int64_t> sent_at(n, 0);
-    std::vector<double> rtt(n, -1.0);  // [s]; -1: unanswered
-    std::vector<double> lateness;      // send time after its scheduled time [s]
-    lateness.reserve(n);
-    std::uint64_t bad_answers = 0, not_ok_status = 0;
-    const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
-    std::uint8_t buffer[512];
-    auto drain = [&](int timeout_ms) {
-      pollfd pfd{fd, POLLIN, 0};
-      while (::poll(&pfd, 1, timeout_ms) > 0) {
-        const ssize_t got = ::recv(fd, buffer, sizeof buffer, MSG_DONTWAIT);
-        const std::int64_t now = NowNs();
-        if (got < 0) break;
-        wg2::UdpEstimateDatagram e;
-        if (wg2::DecodeEstimate(buffer, static_cast<std::size_t>(got), &e) != wg2::UdpDecodeStatus::kOk ||
-            e.session != session || e.sequence >= n || rtt[e.sequence] >= 0.0) {
-          ++bad_answers;
-        } else {
-          rtt[e.sequence] = 1e-9 * static_cast<double>(now - sent_at[e.sequence]);
-          if (e.status & wg2::NdoStatus::kFaultMask) ++not_ok_status;
-        }
-        timeout_ms = 0;  // after the first, only what is already there
-      }
-    };
-
-    std::fprintf(stderr, "wg2-udp-soak: sending %zu states at %g Hz to %s (%g s)\n", n, rate_hz,
-                 endpoint.ToString().c_str(), duration);
-    const std::int64_t start = NowNs() + 20 * period_ns;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::int64_t due = start + static_cast<std::int64_t>(k) * period_ns;
-      timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-      }
-      sent_at[k] = NowNs();
-      lateness.push_back(1e-9 * static_cast<double>(sent_at[k] - due));
-      ::send(fd, states[k].data(), states[k].size(), 0);
-      // Wait for the answer until the next period is due (poll's resolution is 1 ms: spin-poll).
-      const std::int64_t next = due + period_ns;
-      pollfd pfd{fd, POLLIN, 0};
-      while (rtt[k] < 0.0 && NowNs() < next - 50000) {
-        if (::poll(&pfd, 1, 0) > 0) {
-          drain(0);
-        } else {
-          timespec nap{0, 10000};  // 10 us
-          nanosleep(&nap, nullptr);
-        }
-      }
-    }
-    drain(100);  // stragglers
+    std::fprintf(stderr, "wg2-udp-soak: sending %zu states at %g Hz to %s (%g s)\n", n, options.rate_hz,
+                 endpoint.ToString().c_str(), options.duration);
+    const Answers answers = RunSchedule(fd, stream, options.rate_hz);
     ::close(fd);
 
-    std::vector<double> answered;
-    answered.reserve(n);
-    const double deadline = deadline_ms * 1e-3;
-    std::uint64_t misses = 0, unanswered = 0;
-    for (double r : rtt) {
-      if (r < 0.0) {
-        ++unanswered;
-        ++misses;
-      } else {
-        answered.push_back(r);
-        if (r > deadline) ++misses;
-      }
-    }
-    const double p50 = Quantile(answered, 0.5), p99 = Quantile(answered, 0.99),
-                 p999 = Quantile(answered, 0.999),
-                 max = answered.empty() ? 0.0 : *std::max_element(answered.begin(), answered.end());
-    const double late99 = Quantile(lateness, 0.99),
-                 late_max = lateness.empty() ? 0.0 : *std::max_element(lateness.begin(), lateness.end());
-    std::printf("soak: %zu sent at %g Hz, %zu answered, %llu unanswered, %llu deadline misses (> %g ms)\n",
-                n, rate_hz, answered.size(), static_cast<unsigned long long>(unanswered),
-                static_cast<unsigned long long>(misses), deadline_ms);
-    std::printf("soak: RTT p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; send lateness p99 %.1f us, "
-                "max %.1f us; %llu answers with fault bits, %llu unexpected datagrams\n",
-                1e6 * p50, 1e6 * p99, 1e6 * p999, 1e6 * max, 1e6 * late99, 1e6 * late_max,
-                static_cast<unsigned long long>(not_ok_status),
-                static_cast<unsigned long long>(bad_answers));
-    std::printf("{\"sent\":%zu,\"answered\":%zu,\"unanswered\":%llu,\"deadline_ms\":%g,"
-                "\"deadline_misses\":%llu,\"rtt_us\":{\"p50\":%.1f,\"p99\":%.1f,\"p999\":%.1f,"
-                "\"max\":%.1f},\"send_lateness_us\":{\"p99\":%.1f,\"max\":%.1f}}\n",
-                n, answered.size(), static_cast<unsigned long long>(unanswered), deadline_ms,
-                static_cast<unsigned long long>(misses), 1e6 * p50, 1e6 * p99, 1e6 * p999, 1e6 * max,
-                1e6 * late99, 1e6 * late_max);
+    PrintSummary(Summarize(answers, options.deadline_ms), options.rate_hz, options.deadline_ms);
     return 0;
   } catch (const wg2::InputError& e) {
     std::fprintf(stderr, "wg2-udp-soak: %s\n", e.what());
