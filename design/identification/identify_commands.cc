@@ -72,6 +72,229 @@ std::string Describe(const PiecewiseLinearFriction& f) {
   return out.str();
 }
 
+// ---- wg2-identify-friction ----------------------------------------------------------------------
+
+// Points from every log (each run may sit in its own file).
+std::vector<FrictionPoint> CollectFrictionPoints(const RobotModel& model,
+                                                 const IdentifyFrictionArgs& args, int j,
+                                                 std::ostream& out) {
+  std::vector<FrictionPoint> points;
+  for (const std::string& path : args.log_paths) {
+    const RecordedLog log = ReadRecordedLog(path, model.dof());
+    const std::vector<FrictionPoint> p = ExtractFrictionPoints(model, log, j, args.segments);
+    out << path << ": " << p.size() << " constant-velocity segments of joint " << args.joint << "\n";
+    points.insert(points.end(), p.begin(), p.end());
+  }
+  return points;
+}
+
+void PrintFrictionPoints(const std::vector<FrictionPoint>& points, std::ostream& out) {
+  out << "friction points (velocity rad/s, friction N*m, sd N*m, samples, t):\n";
+  for (const FrictionPoint& p : points) {
+    char line[256];
+    std::snprintf(line, sizeof(line), "  %+9.4f  %+9.5f  %8.5f  %6d  %.2f-%.2f s  %s\n", p.velocity,
+                  p.friction, p.friction_sd, p.samples, p.t_begin, p.t_end, p.source.c_str());
+    out << line;
+  }
+}
+
+void WriteFrictionPoints(const std::vector<FrictionPoint>& points, const std::string& path) {
+  CsvWriter csv({"velocity", "friction", "friction_sd", "t_begin", "t_end", "samples"});
+  for (const FrictionPoint& p : points) {
+    csv.AddRow({p.velocity, p.friction, p.friction_sd, p.t_begin, p.t_end,
+                static_cast<double>(p.samples)});
+  }
+  WriteFileAtomically(path, csv.text());
+}
+
+// The fit of `form`; a piecewise form keeps the breakpoints of --breakpoints, else the model's.
+FrictionFit FitJointFriction(const std::vector<FrictionPoint>& points, FrictionForm form,
+                             const JointFriction& before, const IdentifyFrictionArgs& args) {
+  if (form == FrictionForm::kSmooth) return FitSmoothFriction(points, args.fit);
+  PiecewiseStructure structure;
+  structure.breakpoints = args.breakpoints
+                              ? *args.breakpoints
+                              : (form == FrictionForm::kOriginal ? before.original.breakpoints
+                                                                 : before.simplified.breakpoints);
+  structure.fit_breakpoints = args.fit_breakpoints;
+  return FitPiecewiseFriction(points, form, structure, args.fit);
+}
+
+void PrintModelLawOnPoints(const std::vector<FrictionPoint>& points, const JointFriction& before,
+                           FrictionForm form, double near_zero_speed, std::ostream& out) {
+  const FitQuality q = EvaluateFit(
+      points, [&](double v) { return FrictionTorque(before, form, v); }, near_zero_speed);
+  out << "the model's current " << ToString(form) << " law on these points: rms " << Fixed(q.rms, 5)
+      << " N*m, near zero " << Fixed(q.rms_near_zero, 5) << " N*m\n";
+}
+
+void PlotFrictionFit(const std::vector<FrictionPoint>& points, const FrictionFit& fit,
+                     const JointFriction& before, bool have_before, FrictionForm form, int joint,
+                     const std::string& path) {
+  std::vector<FrictionCurve> curves;
+  curves.push_back({std::string("fitted ") + ToString(form), [fit](double v) { return fit.Evaluate(v); }});
+  if (have_before) {
+    curves.push_back({std::string("model's ") + ToString(form) + " (before)",
+                      [before, form](double v) { return FrictionTorque(before, form, v); }});
+  }
+  DrawFrictionPlot(points, curves,
+                   "Joint " + std::to_string(joint) + " friction: points and " + ToString(form) +
+                       " fit (paper Fig. 4)",
+                   path);
+}
+
+// The fitted law, rounded, as joint friction `f`'s law of `form`; marks that field to be written.
+void StoreFittedLaw(const FrictionFit& fit, FrictionForm form, JointFriction* f,
+                    ModelFields::Joint* field) {
+  switch (form) {
+    case FrictionForm::kOriginal:
+      f->original = fit.piecewise;
+      Round(&f->original);
+      field->original = true;
+      break;
+    case FrictionForm::kSimplified:
+      f->simplified = fit.piecewise;
+      Round(&f->simplified);
+      field->simplified = true;
+      break;
+    case FrictionForm::kSmooth:
+      f->has_smooth = true;
+      f->smooth = fit.smooth;
+      Round(&f->smooth);
+      field->smooth = true;
+      break;
+  }
+}
+
+// --update-model: the fitted law of joint j into the model file; the exit code.
+int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionForm form,
+                     const FrictionFit& fit, std::ostream& out) {
+  RobotModel updated = LoadRobotModelFile(args.update_model_path);
+  if (updated.dof() != n) {
+    throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
+                                                              " joints, the logs " + std::to_string(n));
+  }
+  JointFriction& f = updated.joints[j].friction;
+  ModelFields fields;
+  fields.joints.resize(n);
+  StoreFittedLaw(fit, form, &f, &fields.joints[j]);
+  if (args.select_form) {
+    updated.friction_form = form;
+    fields.friction_form = true;
+  }
+  const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
+  if (!problems.empty()) {
+    out << "the fitted law does not make a valid model (" << problems.front().field << ": "
+        << problems.front().reason << "): the model file is left unchanged\n";
+    return 2;
+  }
+  UpdateModelFile(args.update_model_path, updated, fields);
+  out << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
+  if (form != FrictionForm::kSmooth) {
+    out << " = " << Describe(form == FrictionForm::kOriginal ? f.original : f.simplified);
+  }
+  out << (args.select_form ? std::string(", friction.form = ") + ToString(form) : "") << "\n";
+  return 0;
+}
+
+// ---- wg2-identify-inertia -----------------------------------------------------------------------
+
+// The summary lines and the identified links.
+void PrintInertiaSummary(const InertiaIdentification& id, int n, std::ostream& out) {
+  for (int i = 0; i < n; ++i) {
+    out << "summary inertia joint" << i + 1 << " rms_cad=" << Fixed(id.rms_cad[i], 6)
+        << " rms_identified=" << Fixed(id.rms_identified[i], 6) << "\n";
+  }
+  out << "identified links (COM in frame {i} m, inertia about the COM kg*m^2):\n";
+  for (int i = 0; i < n; ++i) {
+    const LinkInertia& l = id.model.joints[i].link;
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "  link %d: mass %.6g kg, com [%.6g, %.6g, %.6g], inertia xx %.6g yy %.6g zz %.6g "
+                  "xy %.6g yz %.6g xz %.6g\n",
+                  i + 1, l.mass, l.com[0], l.com[1], l.com[2], l.ixx, l.iyy, l.izz, l.ixy, l.iyz, l.ixz);
+    out << line;
+  }
+}
+
+// The filtered torque the fit saw against the CAD and the identified models, a panel per joint.
+void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& source,
+                    const std::string& path) {
+  PlotSpec spec;
+  spec.title = "Inertia identification: filtered motor torque against the model (" + source + ")";
+  spec.t = id.t;
+  spec.rows = n;
+  const Eigen::VectorXd cad = id.W * id.theta_cad, identified = id.W * id.theta;
+  for (int i = 0; i < n; ++i) {
+    PlotPanel panel;
+    panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + Fixed(id.rms_cad[i], 4) +
+                  " N m, identified " + Fixed(id.rms_identified[i], 4) + " N m";
+    panel.ylabel = "torque (N m)";
+    std::vector<double> y, c, d;
+    for (int s = 0; s < id.samples; ++s) {
+      y.push_back(id.y(s * n + i));
+      c.push_back(cad(s * n + i));
+      d.push_back(identified(s * n + i));
+    }
+    panel.series = {{"motor torque (filtered)", y}, {"CAD model", c}, {"identified model", d}};
+    spec.panels.push_back(panel);
+  }
+  DrawPlot(spec, path);
+}
+
+// Joint `identified`'s link and friction of `form`, rounded, into `joint`; marks them to be written.
+void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, JointSpec* joint,
+                          ModelFields::Joint* field) {
+  joint->link = identified.link;
+  Round(&joint->link);
+  JointFriction& f = joint->friction;
+  JointFriction g = identified.friction;
+  Round(&g.original);
+  Round(&g.simplified);
+  Round(&g.smooth);
+  switch (form) {
+    case FrictionForm::kOriginal:
+      f.original = g.original;
+      field->original = true;
+      break;
+    case FrictionForm::kSimplified:
+      f.simplified = g.simplified;
+      field->simplified = true;
+      break;
+    case FrictionForm::kSmooth:
+      f.has_smooth = true;
+      f.smooth = g.smooth;
+      field->smooth = true;
+      break;
+  }
+  field->link = true;
+}
+
+// --update-model: every link and the friction of `form` into the model file; the exit code.
+int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
+                           int n, std::ostream& out) {
+  RobotModel updated = LoadRobotModelFile(path);
+  if (updated.dof() != n) {
+    throw InputError(path, 0, "joints", "has " + std::to_string(updated.dof()) +
+                                            " joints, the log " + std::to_string(n));
+  }
+  ModelFields fields;
+  fields.joints.resize(n);
+  for (int i = 0; i < n; ++i) {
+    StoreIdentifiedJoint(id.model.joints[i], form, &updated.joints[i], &fields.joints[i]);
+  }
+  const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
+  if (!problems.empty()) {
+    out << "the identified model is not valid once rounded (" << problems.front().field << ": "
+        << problems.front().reason << "): the model file is left unchanged\n";
+    return 2;
+  }
+  UpdateModelFile(path, updated, fields);
+  out << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
+      << " friction of every joint\n";
+  return 0;
+}
+
 }  // namespace
 
 FrictionForm ParseIdentificationForm(const std::string& text, const std::string& option) {
@@ -95,68 +318,25 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   args.segments.Validate();
   args.fit.Validate();
 
-  // Points from every log (each run may sit in its own file).
-  std::vector<FrictionPoint> points;
-  for (const std::string& path : args.log_paths) {
-    const RecordedLog log = ReadRecordedLog(path, n);
-    const std::vector<FrictionPoint> p = ExtractFrictionPoints(model, log, j, args.segments);
-    out << path << ": " << p.size() << " constant-velocity segments of joint " << args.joint << "\n";
-    points.insert(points.end(), p.begin(), p.end());
-  }
-  out << "friction points (velocity rad/s, friction N*m, sd N*m, samples, t):\n";
-  for (const FrictionPoint& p : points) {
-    char line[256];
-    std::snprintf(line, sizeof(line), "  %+9.4f  %+9.5f  %8.5f  %6d  %.2f-%.2f s  %s\n", p.velocity,
-                  p.friction, p.friction_sd, p.samples, p.t_begin, p.t_end, p.source.c_str());
-    out << line;
-  }
+  const std::vector<FrictionPoint> points = CollectFrictionPoints(model, args, j, out);
+  PrintFrictionPoints(points, out);
   if (!args.points_path.empty()) {
-    CsvWriter csv({"velocity", "friction", "friction_sd", "t_begin", "t_end", "samples"});
-    for (const FrictionPoint& p : points) {
-      csv.AddRow({p.velocity, p.friction, p.friction_sd, p.t_begin, p.t_end,
-                  static_cast<double>(p.samples)});
-    }
-    WriteFileAtomically(args.points_path, csv.text());
+    WriteFrictionPoints(points, args.points_path);
     out << "wrote " << args.points_path << "\n";
   }
 
   const JointFriction& before = model.joints[j].friction;
-  FrictionFit fit;
-  if (form == FrictionForm::kSmooth) {
-    fit = FitSmoothFriction(points, args.fit);
-  } else {
-    PiecewiseStructure structure;
-    structure.breakpoints = args.breakpoints
-                                ? *args.breakpoints
-                                : (form == FrictionForm::kOriginal ? before.original.breakpoints
-                                                                   : before.simplified.breakpoints);
-    structure.fit_breakpoints = args.fit_breakpoints;
-    fit = FitPiecewiseFriction(points, form, structure, args.fit);
-  }
+  const FrictionFit fit = FitJointFriction(points, form, before, args);
   out << "joint " << args.joint << " (" << model.joints[j].name << "), " << DescribeFit(fit);
   // For comparison: the model's current law of this form on the same points.
   const bool have_before = form != FrictionForm::kSmooth || before.has_smooth;
-  if (have_before) {
-    const FitQuality q = EvaluateFit(
-        points, [&](double v) { return FrictionTorque(before, form, v); }, args.fit.near_zero_speed);
-    out << "the model's current " << ToString(form) << " law on these points: rms " << Fixed(q.rms, 5)
-        << " N*m, near zero " << Fixed(q.rms_near_zero, 5) << " N*m\n";
-  }
+  if (have_before) PrintModelLawOnPoints(points, before, form, args.fit.near_zero_speed, out);
   out << "summary friction_fit joint" << args.joint << " form=" << ToString(form)
       << " points=" << fit.points << " rms=" << Fixed(fit.rms, 6)
       << " rms_near_zero=" << Fixed(fit.rms_near_zero, 6) << "\n";
 
   if (!args.plot_path.empty()) {
-    std::vector<FrictionCurve> curves;
-    curves.push_back({std::string("fitted ") + ToString(form), [fit](double v) { return fit.Evaluate(v); }});
-    if (have_before) {
-      curves.push_back({std::string("model's ") + ToString(form) + " (before)",
-                        [before, form](double v) { return FrictionTorque(before, form, v); }});
-    }
-    DrawFrictionPlot(points, curves,
-                     "Joint " + std::to_string(args.joint) + " friction: points and " +
-                         ToString(form) + " fit (paper Fig. 4)",
-                     args.plot_path);
+    PlotFrictionFit(points, fit, before, have_before, form, args.joint, args.plot_path);
     out << "wrote " << args.plot_path << "\n";
   }
 
@@ -164,50 +344,7 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
     out << "not converged: the model file is left unchanged\n";
     return 2;
   }
-  if (!args.update_model_path.empty()) {
-    RobotModel updated = LoadRobotModelFile(args.update_model_path);
-    if (updated.dof() != n) {
-      throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
-                                                                " joints, the logs " + std::to_string(n));
-    }
-    JointFriction& f = updated.joints[j].friction;
-    ModelFields fields;
-    fields.joints.resize(n);
-    switch (form) {
-      case FrictionForm::kOriginal:
-        f.original = fit.piecewise;
-        Round(&f.original);
-        fields.joints[j].original = true;
-        break;
-      case FrictionForm::kSimplified:
-        f.simplified = fit.piecewise;
-        Round(&f.simplified);
-        fields.joints[j].simplified = true;
-        break;
-      case FrictionForm::kSmooth:
-        f.has_smooth = true;
-        f.smooth = fit.smooth;
-        Round(&f.smooth);
-        fields.joints[j].smooth = true;
-        break;
-    }
-    if (args.select_form) {
-      updated.friction_form = form;
-      fields.friction_form = true;
-    }
-    const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
-    if (!problems.empty()) {
-      out << "the fitted law does not make a valid model (" << problems.front().field << ": "
-          << problems.front().reason << "): the model file is left unchanged\n";
-      return 2;
-    }
-    UpdateModelFile(args.update_model_path, updated, fields);
-    out << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
-    if (form != FrictionForm::kSmooth) {
-      out << " = " << Describe(form == FrictionForm::kOriginal ? f.original : f.simplified);
-    }
-    out << (args.select_form ? std::string(", friction.form = ") + ToString(form) : "") << "\n";
-  }
+  if (!args.update_model_path.empty()) return WriteFrictionFit(args, n, j, form, fit, out);
   return 0;
 }
 
@@ -222,41 +359,9 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   const RecordedLog log = ReadRecordedLog(args.log_path, n);
   const InertiaIdentification id = IdentifyInertia(model, log, options);
   out << DescribeIdentification(id);
-  for (int i = 0; i < n; ++i) {
-    out << "summary inertia joint" << i + 1 << " rms_cad=" << Fixed(id.rms_cad[i], 6)
-        << " rms_identified=" << Fixed(id.rms_identified[i], 6) << "\n";
-  }
-  out << "identified links (COM in frame {i} m, inertia about the COM kg*m^2):\n";
-  for (int i = 0; i < n; ++i) {
-    const LinkInertia& l = id.model.joints[i].link;
-    char line[512];
-    std::snprintf(line, sizeof(line),
-                  "  link %d: mass %.6g kg, com [%.6g, %.6g, %.6g], inertia xx %.6g yy %.6g zz %.6g "
-                  "xy %.6g yz %.6g xz %.6g\n",
-                  i + 1, l.mass, l.com[0], l.com[1], l.com[2], l.ixx, l.iyy, l.izz, l.ixy, l.iyz, l.ixz);
-    out << line;
-  }
+  PrintInertiaSummary(id, n, out);
   if (!args.plot_path.empty()) {
-    PlotSpec spec;
-    spec.title = "Inertia identification: filtered motor torque against the model (" + log.source + ")";
-    spec.t = id.t;
-    spec.rows = n;
-    const Eigen::VectorXd cad = id.W * id.theta_cad, identified = id.W * id.theta;
-    for (int i = 0; i < n; ++i) {
-      PlotPanel panel;
-      panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + Fixed(id.rms_cad[i], 4) +
-                    " N m, identified " + Fixed(id.rms_identified[i], 4) + " N m";
-      panel.ylabel = "torque (N m)";
-      std::vector<double> y, c, d;
-      for (int s = 0; s < id.samples; ++s) {
-        y.push_back(id.y(s * n + i));
-        c.push_back(cad(s * n + i));
-        d.push_back(identified(s * n + i));
-      }
-      panel.series = {{"motor torque (filtered)", y}, {"CAD model", c}, {"identified model", d}};
-      spec.panels.push_back(panel);
-    }
-    DrawPlot(spec, args.plot_path);
+    PlotInertiaFit(id, n, log.source, args.plot_path);
     out << "wrote " << args.plot_path << "\n";
   }
   if (!id.converged || !ValidateRobotModel(id.model).empty()) {
@@ -265,47 +370,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
     return 2;
   }
   if (!args.update_model_path.empty()) {
-    RobotModel updated = LoadRobotModelFile(args.update_model_path);
-    if (updated.dof() != n) {
-      throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
-                                                                " joints, the log " + std::to_string(n));
-    }
-    ModelFields fields;
-    fields.joints.resize(n);
-    for (int i = 0; i < n; ++i) {
-      updated.joints[i].link = id.model.joints[i].link;
-      Round(&updated.joints[i].link);
-      JointFriction& f = updated.joints[i].friction;
-      JointFriction g = id.model.joints[i].friction;
-      Round(&g.original);
-      Round(&g.simplified);
-      Round(&g.smooth);
-      switch (options.friction_form) {
-        case FrictionForm::kOriginal:
-          f.original = g.original;
-          fields.joints[i].original = true;
-          break;
-        case FrictionForm::kSimplified:
-          f.simplified = g.simplified;
-          fields.joints[i].simplified = true;
-          break;
-        case FrictionForm::kSmooth:
-          f.has_smooth = true;
-          f.smooth = g.smooth;
-          fields.joints[i].smooth = true;
-          break;
-      }
-      fields.joints[i].link = true;
-    }
-    const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
-    if (!problems.empty()) {
-      out << "the identified model is not valid once rounded (" << problems.front().field << ": "
-          << problems.front().reason << "): the model file is left unchanged\n";
-      return 2;
-    }
-    UpdateModelFile(args.update_model_path, updated, fields);
-    out << "updated " << args.update_model_path << ": every link's mass, com and inertia, and the "
-        << ToString(options.friction_form) << " friction of every joint\n";
+    return WriteIdentifiedInertia(args.update_model_path, id, options.friction_form, n, out);
   }
   return 0;
 }
