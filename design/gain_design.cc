@@ -593,98 +593,77 @@ std::string Joined(const Eigen::VectorXd& v, double factor) {
 
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-}  // namespace
+// The per-joint caps: one --omega-max for every joint, or one per joint.
+Eigen::VectorXd CapsOf(const DesignOptions& options, int n) {
+  return options.omega_max.size() == 1
+             ? Eigen::VectorXd(Eigen::VectorXd::Constant(n, options.omega_max[0]))
+             : Eigen::Map<const Eigen::VectorXd>(options.omega_max.data(), n).eval();
+}
 
-DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) {
-  const Clock::time_point start = Clock::now();
-  const int n = model.dof();
-  options.Validate(n);
-  DesignResult result;
-  result.omega = options.omega_max.size() == 1
-                     ? Eigen::VectorXd(Eigen::VectorXd::Constant(n, options.omega_max[0]))
-                     : Eigen::Map<const Eigen::VectorXd>(options.omega_max.data(), n).eval();
-  const bool uniform = (result.omega.array() == result.omega(0)).all();
+// inf_q lambda_min(W M(q) W): a certified lower bound, and a value attained at a state.
+struct CapMassMinimum {
+  double lower = 0.0, attained = 0.0;
+};
 
-  // Stage 1: bounds.
-  WorkspaceBoundsOptions bound_options;
-  bound_options.tol = options.tol;
-  bound_options.time_budget_seconds = options.time_budget_seconds;
-  bound_options.progress = options.progress;
-  result.bounds = CertifyWorkspaceBounds(model, bound_options);
-  const WorkspaceBounds& b = result.bounds;
-  double cap_attained = 0.0;
+CapMassMinimum CertifyCapMassMinimum(const RobotModel& model, const Eigen::VectorXd& omega,
+                                     bool uniform, const WorkspaceBounds& b,
+                                     const WorkspaceBoundsOptions& bound_options) {
+  CapMassMinimum cap;
   if (uniform) {
-    result.cap_mass_min = (Interval(result.omega(0)) * Interval(b.m_min)).lower();
-    cap_attained = result.omega(0) * b.lambda_min_M.upper;
+    cap.lower = (Interval(omega(0)) * Interval(b.m_min)).lower();
+    cap.attained = omega(0) * b.lambda_min_M.upper;
   } else {
-    const CertifiedBound cap = CertifyWeightedMassMinimum(model, result.omega, b, bound_options);
-    result.cap_mass_min = cap.lower;
-    cap_attained = cap.upper;
+    const CertifiedBound c = CertifyWeightedMassMinimum(model, omega, b, bound_options);
+    cap.lower = c.lower;
+    cap.attained = c.upper;
   }
-  result.omega_scale_needed = b.zeta.upper / (2.0 * result.cap_mass_min);
-  result.seconds_bounds = Seconds(start);
+  return cap;
+}
 
-  auto needed_text = [&]() {
-    std::ostringstream m;
-    m.precision(6);
-    const double s = result.omega_scale_needed;
-    if (uniform) {
-      m << "smallest omega_max that would work: above " << s * result.omega(0)
-        << " rad/s (= zeta / (2 m_min) = " << b.zeta.upper << " / (2 * " << b.m_min
-        << ")); the exact threshold lies in [" << b.zeta.lower / (2.0 * b.lambda_min_M.upper)
-        << ", " << s * result.omega(0) << "] rad/s";
-    } else {
-      m << "smallest caps that would work: the given ones scaled by more than " << s << ", i.e. "
-        << "--omega-max " << Joined(result.omega, s * (1.0 + 1e-3))
-        << " (zeta / (2 inf lambda_min(W M W)) = " << b.zeta.upper << " / (2 * "
-        << result.cap_mass_min << "))";
-    }
-    return m.str();
-  };
-
-  if (!(b.zeta.upper < 2.0 * result.cap_mass_min)) {
-    std::ostringstream m;
-    m.precision(6);
-    m << "infeasible: no gain satisfies the design constraints of spec section 7.\n"
-      << "  blocking constraint: the bandwidth cap " << (uniform ? "omega_max M(q) - Y >= 0" : "W M(q) W - Y >= 0")
-      << " (omega_max = " << Joined(result.omega, 1.0) << " rad/s) against the card's LMI, "
-      << "which needs Y + Y^T - zeta I > 0, i.e. Y > zeta/2 I.\n"
-      << "  zeta = " << b.zeta.upper << " kg*m^2/s (certified sup |dM/dt|_2 over the workspace; "
-      << "attained " << b.zeta.lower << "), so Y needs lambda_min(Y) > " << b.zeta.upper / 2.0
-      << ", but the cap allows at most lambda_min(Y) <= inf_q lambda_min("
-      << (uniform ? "omega_max M(q)" : "W M(q) W") << ") in [" << result.cap_mass_min << ", "
-      << cap_attained << "].\n"
-      << "  " << needed_text() << "; or reduce the workspace (velocity limits) to lower zeta.";
-    result.status = DesignStatus::kInfeasible;
-    result.message = m.str();
-    result.seconds_total = Seconds(start);
-    return result;
+// The smallest caps that would work, from the certified bounds.
+std::string NeededText(const DesignResult& result, bool uniform) {
+  const WorkspaceBounds& b = result.bounds;
+  std::ostringstream m;
+  m.precision(6);
+  const double s = result.omega_scale_needed;
+  if (uniform) {
+    m << "smallest omega_max that would work: above " << s * result.omega(0)
+      << " rad/s (= zeta / (2 m_min) = " << b.zeta.upper << " / (2 * " << b.m_min
+      << ")); the exact threshold lies in [" << b.zeta.lower / (2.0 * b.lambda_min_M.upper)
+      << ", " << s * result.omega(0) << "] rad/s";
+  } else {
+    m << "smallest caps that would work: the given ones scaled by more than " << s << ", i.e. "
+      << "--omega-max " << Joined(result.omega, s * (1.0 + 1e-3))
+      << " (zeta / (2 inf lambda_min(W M W)) = " << b.zeta.upper << " / (2 * "
+      << result.cap_mass_min << "))";
   }
+  return m.str();
+}
 
-  // Stage 2: SDP with cutting planes.
-  const Clock::time_point sdp_start = Clock::now();
-  result.sdp = SolveGainSdp(model, b, result.omega, options);
-  result.seconds_sdp = Seconds(sdp_start);
-  if (!result.sdp.ok) {
-    result.status = DesignStatus::kNotCertifiable;
-    result.message = "not certifiable: " + result.sdp.message + "; " + needed_text();
-    result.seconds_total = Seconds(start);
-    return result;
-  }
+// Why no gain exists when the bandwidth cap leaves no room for Y > zeta/2 I.
+std::string InfeasibleMessage(const DesignResult& result, bool uniform, double cap_attained) {
+  const WorkspaceBounds& b = result.bounds;
+  std::ostringstream m;
+  m.precision(6);
+  m << "infeasible: no gain satisfies the design constraints of spec section 7.\n"
+    << "  blocking constraint: the bandwidth cap " << (uniform ? "omega_max M(q) - Y >= 0" : "W M(q) W - Y >= 0")
+    << " (omega_max = " << Joined(result.omega, 1.0) << " rad/s) against the card's LMI, "
+    << "which needs Y + Y^T - zeta I > 0, i.e. Y > zeta/2 I.\n"
+    << "  zeta = " << b.zeta.upper << " kg*m^2/s (certified sup |dM/dt|_2 over the workspace; "
+    << "attained " << b.zeta.lower << "), so Y needs lambda_min(Y) > " << b.zeta.upper / 2.0
+    << ", but the cap allows at most lambda_min(Y) <= inf_q lambda_min("
+    << (uniform ? "omega_max M(q)" : "W M(q) W") << ") in [" << result.cap_mass_min << ", "
+    << cap_attained << "].\n"
+    << "  " << NeededText(result, uniform) << "; or reduce the workspace (velocity limits) to lower zeta.";
+  return m.str();
+}
 
-  // Stage 3: certification.
-  const Clock::time_point cert_start = Clock::now();
-  result.certification = CertifyGains(model, b, result.omega, result.sdp, options);
-  result.seconds_certification = Seconds(cert_start);
-  result.seconds_total = Seconds(start);
+// The certificate of certified gains (result's bounds, SDP and certification).
+Certificate CertificateOf(const RobotModel& model, const DesignOptions& options,
+                          const DesignResult& result) {
+  const WorkspaceBounds& b = result.bounds;
   const GainCertification& g = result.certification;
-  if (!g.certified) {
-    result.status = DesignStatus::kNotCertifiable;
-    result.message = "not certifiable: " + g.message + "; " + needed_text();
-    return result;
-  }
-
-  Certificate& c = result.certificate;
+  Certificate c;
   c.model_name = model.name;
   c.model_sha256 = ModelSha256(model);
   for (const JointSpec& joint : model.joints) {
@@ -712,6 +691,62 @@ DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) 
   c.solver.status = result.sdp.status;
   c.solver.iterations = result.sdp.iterations;
   c.solver.seconds = result.seconds_total;
+  return c;
+}
+
+}  // namespace
+
+DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const int n = model.dof();
+  options.Validate(n);
+  DesignResult result;
+  result.omega = CapsOf(options, n);
+  const bool uniform = (result.omega.array() == result.omega(0)).all();
+
+  // Stage 1: bounds.
+  WorkspaceBoundsOptions bound_options;
+  bound_options.tol = options.tol;
+  bound_options.time_budget_seconds = options.time_budget_seconds;
+  bound_options.progress = options.progress;
+  result.bounds = CertifyWorkspaceBounds(model, bound_options);
+  const WorkspaceBounds& b = result.bounds;
+  const CapMassMinimum cap = CertifyCapMassMinimum(model, result.omega, uniform, b, bound_options);
+  result.cap_mass_min = cap.lower;
+  result.omega_scale_needed = b.zeta.upper / (2.0 * result.cap_mass_min);
+  result.seconds_bounds = Seconds(start);
+
+  if (!(b.zeta.upper < 2.0 * result.cap_mass_min)) {
+    result.status = DesignStatus::kInfeasible;
+    result.message = InfeasibleMessage(result, uniform, cap.attained);
+    result.seconds_total = Seconds(start);
+    return result;
+  }
+
+  // Stage 2: SDP with cutting planes.
+  const Clock::time_point sdp_start = Clock::now();
+  result.sdp = SolveGainSdp(model, b, result.omega, options);
+  result.seconds_sdp = Seconds(sdp_start);
+  if (!result.sdp.ok) {
+    result.status = DesignStatus::kNotCertifiable;
+    result.message = "not certifiable: " + result.sdp.message + "; " + NeededText(result, uniform);
+    result.seconds_total = Seconds(start);
+    return result;
+  }
+
+  // Stage 3: certification.
+  const Clock::time_point cert_start = Clock::now();
+  result.certification = CertifyGains(model, b, result.omega, result.sdp, options);
+  result.seconds_certification = Seconds(cert_start);
+  result.seconds_total = Seconds(start);
+  const GainCertification& g = result.certification;
+  if (!g.certified) {
+    result.status = DesignStatus::kNotCertifiable;
+    result.message = "not certifiable: " + g.message + "; " + NeededText(result, uniform);
+    return result;
+  }
+
+  result.certificate = CertificateOf(model, options, result);
   result.status = DesignStatus::kCertified;
   return result;
 }
