@@ -36,6 +36,122 @@ double PlateauLevel(std::vector<double> run, const SegmentOptions& options) {
   return run[best_begin + best_count / 2];
 }
 
+// The log's rate, once the log, the joint and the filter are checked to fit together.
+double CheckFrictionLog(const RobotModel& model, const RecordedLog& log, int joint,
+                        const SegmentOptions& options) {
+  const int n = model.dof();
+  if (log.dof != n) {
+    throw InputError(log.source, 0, "", "the log has " + std::to_string(log.dof) +
+                                            " joints, the model " + std::to_string(n));
+  }
+  if (joint < 0 || joint >= n) {
+    throw InputError("", 0, "--joint", "must lie in 1.." + std::to_string(n) + ", got " +
+                                           std::to_string(joint + 1));
+  }
+  LogRequirements req;
+  req.purpose = "friction identification";
+  const double rate = CheckIdentificationLog(log, req);
+  if (!(options.filter_hz < 0.5 * rate)) {
+    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + Num(rate) + " Hz");
+  }
+  return rate;
+}
+
+// Zero-phase q, dq, ddq: one row per joint, one column per sample.
+struct JointStates {
+  Eigen::MatrixXd q, dq, ddq;
+};
+
+JointStates FilteredStates(const RecordedLog& log, int n, double filter_hz, double rate) {
+  const int count = log.samples();
+  JointStates states{Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count)};
+  for (int i = 0; i < n; ++i) {
+    const ZeroPhaseStates s = ZeroPhaseDerivatives(log.q.row(i).transpose(), filter_hz, rate);
+    states.q.row(i) = s.q.transpose();
+    states.dq.row(i) = s.dq.transpose();
+    states.ddq.row(i) = s.ddq.transpose();
+  }
+  return states;
+}
+
+struct Span {
+  int begin = 0, end = 0;  // samples [begin, end)
+};
+
+// The run that starts at `begin` (where |v| > min_speed): from there, the samples of the same sign
+// faster than min_speed (step 1 of the header).
+Span RunFrom(const Eigen::VectorXd& v, int begin, double min_speed) {
+  const int count = static_cast<int>(v.size());
+  const double sign = v(begin) > 0.0 ? 1.0 : -1.0;
+  int k = begin;
+  while (k < count && sign * v(k) > min_speed) ++k;
+  return {begin, k};  // end exclusive
+}
+
+struct Plateau {
+  int begin = 0, length = 0;
+};
+
+// The run's longest stretch within the tolerance of the velocity it dwells at (step 2).
+Plateau FindPlateau(const Eigen::VectorXd& v, const Span& run, const SegmentOptions& options) {
+  std::vector<double> values(v.data() + run.begin, v.data() + run.end);
+  const double v_ref = PlateauLevel(values, options);
+  const double tol = options.velocity_tolerance * std::abs(v_ref) + options.velocity_tolerance_abs;
+  Plateau best{run.begin, 0};
+  for (int j = run.begin; j < run.end;) {
+    if (std::abs(v(j) - v_ref) > tol) {
+      ++j;
+      continue;
+    }
+    const int b = j;
+    while (j < run.end && std::abs(v(j) - v_ref) <= tol) ++j;
+    if (j - b > best.length) best.length = j - b, best.begin = b;
+  }
+  return best;
+}
+
+// The plateau less its trimmed ends and the samples within `edge` of the log's ends (step 3).
+Span TrimmedSegment(const Plateau& plateau, const SegmentOptions& options, double rate, int edge,
+                    int count) {
+  const int trim = std::max(static_cast<int>(std::ceil(options.trim_fraction * plateau.length)),
+                            static_cast<int>(std::ceil(options.trim_seconds * rate)));
+  return {std::max(plateau.begin + trim, edge),
+          std::min(plateau.begin + plateau.length - trim, count - edge)};
+}
+
+// The point of one segment: the means of v and of tau - (M ddq + C dq + G) over it.
+FrictionPoint SegmentPoint(const ChainXd& chain, DynamicsData<double, Eigen::Dynamic>* data,
+                           const JointStates& states, const Eigen::VectorXd& v,
+                           const RecordedLog& log, int joint, const Span& seg) {
+  FrictionPoint p;
+  p.samples = seg.end - seg.begin;
+  double sum_v = 0.0, sum_f = 0.0, sum_f2 = 0.0, sum_rigid = 0.0, sum_inertial2 = 0.0;
+  for (int s = seg.begin; s < seg.end; ++s) {
+    ComputeDynamics(chain, Eigen::VectorXd(states.q.col(s)), Eigen::VectorXd(states.dq.col(s)), data);
+    const double inertial = data->M.row(joint).dot(states.ddq.col(s));
+    const double rigid = inertial + data->C_dq(joint) + data->G(joint);
+    const double f = log.tau(joint, s) - rigid;
+    sum_v += v(s);
+    sum_f += f;
+    sum_f2 += f * f;
+    sum_rigid += rigid;
+    sum_inertial2 += inertial * inertial;
+  }
+  const double m = p.samples;
+  p.velocity = sum_v / m;
+  p.friction = sum_f / m;
+  p.friction_sd = p.samples > 1 ? std::sqrt(std::max(0.0, (sum_f2 - m * p.friction * p.friction) / (m - 1)))
+                                : 0.0;
+  p.rigid_mean = sum_rigid / m;
+  p.inertial_rms = std::sqrt(sum_inertial2 / m);
+  p.t_begin = log.t[seg.begin];
+  p.t_end = log.t[seg.end - 1];
+  p.source = log.source;
+  p.line_begin = seg.begin < static_cast<int>(log.lines.size()) ? log.lines[seg.begin] : 0;
+  p.line_end = seg.end - 1 < static_cast<int>(log.lines.size()) ? log.lines[seg.end - 1] : 0;
+  return p;
+}
+
 }  // namespace
 
 void SegmentOptions::Validate() const {
@@ -66,32 +182,13 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
   options.Validate();
   const int n = model.dof();
   const std::string dq_column = "dq" + std::to_string(joint + 1);
-  if (log.dof != n) {
-    throw InputError(log.source, 0, "", "the log has " + std::to_string(log.dof) +
-                                            " joints, the model " + std::to_string(n));
-  }
-  if (joint < 0 || joint >= n) {
-    throw InputError("", 0, "--joint", "must lie in 1.." + std::to_string(n) + ", got " +
-                                           std::to_string(joint + 1));
-  }
-  LogRequirements req;
-  req.purpose = "friction identification";
-  const double rate = CheckIdentificationLog(log, req);
-  if (!(options.filter_hz < 0.5 * rate)) {
-    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + Num(rate) + " Hz");
-  }
+  const double rate = CheckFrictionLog(model, log, joint, options);
   const int count = log.samples();
   const double h = 1.0 / rate;
 
   // Zero-phase states of every joint: the model term needs them all.
-  Eigen::MatrixXd q(n, count), dq(n, count), ddq(n, count);
-  for (int i = 0; i < n; ++i) {
-    const ZeroPhaseStates s = ZeroPhaseDerivatives(log.q.row(i).transpose(), options.filter_hz, rate);
-    q.row(i) = s.q.transpose();
-    dq.row(i) = s.dq.transpose();
-    ddq.row(i) = s.ddq.transpose();
-  }
-  const Eigen::VectorXd v = dq.row(joint).transpose();
+  const JointStates states = FilteredStates(log, n, options.filter_hz, rate);
+  const Eigen::VectorXd v = states.dq.row(joint).transpose();
   const double peak = v.cwiseAbs().maxCoeff();
   if (!(peak > options.min_speed)) {
     throw InputError(log.source, 0, dq_column,
@@ -110,59 +207,16 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
       ++k;
       continue;
     }
-    const double sign = v(k) > 0.0 ? 1.0 : -1.0;
-    const int run_begin = k;
-    while (k < count && sign * v(k) > options.min_speed) ++k;
-    const int run_end = k;  // exclusive
+    const Span run = RunFrom(v, k, options.min_speed);
+    k = run.end;
     ++runs;
-    std::vector<double> run(v.data() + run_begin, v.data() + run_end);
-    const double v_ref = PlateauLevel(run, options);
-    const double tol = options.velocity_tolerance * std::abs(v_ref) + options.velocity_tolerance_abs;
-    int best_begin = run_begin, best_len = 0;
-    for (int j = run_begin; j < run_end;) {
-      if (std::abs(v(j) - v_ref) > tol) {
-        ++j;
-        continue;
-      }
-      const int b = j;
-      while (j < run_end && std::abs(v(j) - v_ref) <= tol) ++j;
-      if (j - b > best_len) best_len = j - b, best_begin = b;
-    }
-    const int trim = std::max(static_cast<int>(std::ceil(options.trim_fraction * best_len)),
-                              static_cast<int>(std::ceil(options.trim_seconds * rate)));
-    const int seg_begin = std::max(best_begin + trim, edge);
-    const int seg_end = std::min(best_begin + best_len - trim, count - edge);
-    if (seg_end <= seg_begin || (seg_end - seg_begin) * h < options.min_duration) {
+    const Plateau plateau = FindPlateau(v, run, options);
+    const Span seg = TrimmedSegment(plateau, options, rate, edge, count);
+    if (seg.end <= seg.begin || (seg.end - seg.begin) * h < options.min_duration) {
       ++short_plateaus;
       continue;
     }
-    FrictionPoint p;
-    p.samples = seg_end - seg_begin;
-    double sum_v = 0.0, sum_f = 0.0, sum_f2 = 0.0, sum_rigid = 0.0, sum_inertial2 = 0.0;
-    for (int s = seg_begin; s < seg_end; ++s) {
-      ComputeDynamics(chain, Eigen::VectorXd(q.col(s)), Eigen::VectorXd(dq.col(s)), &data);
-      const double inertial = data.M.row(joint).dot(ddq.col(s));
-      const double rigid = inertial + data.C_dq(joint) + data.G(joint);
-      const double f = log.tau(joint, s) - rigid;
-      sum_v += v(s);
-      sum_f += f;
-      sum_f2 += f * f;
-      sum_rigid += rigid;
-      sum_inertial2 += inertial * inertial;
-    }
-    const double m = p.samples;
-    p.velocity = sum_v / m;
-    p.friction = sum_f / m;
-    p.friction_sd = p.samples > 1 ? std::sqrt(std::max(0.0, (sum_f2 - m * p.friction * p.friction) / (m - 1)))
-                                  : 0.0;
-    p.rigid_mean = sum_rigid / m;
-    p.inertial_rms = std::sqrt(sum_inertial2 / m);
-    p.t_begin = log.t[seg_begin];
-    p.t_end = log.t[seg_end - 1];
-    p.source = log.source;
-    p.line_begin = seg_begin < static_cast<int>(log.lines.size()) ? log.lines[seg_begin] : 0;
-    p.line_end = seg_end - 1 < static_cast<int>(log.lines.size()) ? log.lines[seg_end - 1] : 0;
-    points.push_back(p);
+    points.push_back(SegmentPoint(chain, &data, states, v, log, joint, seg));
   }
   if (points.empty()) {
     throw InputError(log.source, 0, dq_column,
