@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <queue>
 
 namespace wg2 {
@@ -136,6 +137,105 @@ bool Splittable(const Node& node, const std::vector<int>& split) {
   return false;
 }
 
+// ---- the search of MaximizeLambdaMax ------------------------------------------------------------
+
+// The open boxes, best first on their upper bound, and what has been taken off the search.
+struct Search {
+  std::priority_queue<Node, std::vector<Node>, NodeLess> heap;
+  double settled = -kInf;  // largest bound of the boxes taken off the search
+  bool resolution_hit = false;
+  CentreValue centre;  // BoundNode's real value at the centre of the box just bounded
+
+  // Every box is either open or settled, so this bounds F over the whole box.
+  double GlobalUpper() const { return std::max(heap.empty() ? -kInf : heap.top().upper, settled); }
+};
+
+BranchAndBoundResult EmptyFamilyResult(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  BranchAndBoundResult result;
+  result.upper = result.lower = -kInf;
+  result.argmax = 0.5 * (lo + hi);
+  result.stop = BoundStop::kConverged;
+  return result;
+}
+
+// The whole box: the split coordinates over [lo, hi], the others held at their midpoint.
+Node RootNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const std::vector<int>& split) {
+  Node root;
+  root.lo = 0.5 * (lo + hi);
+  root.hi = root.lo;
+  for (int k : split) {
+    root.lo(k) = lo(k);
+    root.hi(k) = hi(k);
+  }
+  return root;
+}
+
+// A box centre better than the best state so far becomes the lower bound.
+void UpdateLower(const CentreValue& centre, BranchAndBoundResult* result) {
+  if (centre.value > result->lower) {
+    result->lower = centre.value;
+    result->argmax = centre.q;
+    result->argmax_member = centre.member;
+  }
+}
+
+double Tolerance(const BranchAndBoundOptions& options, const BranchAndBoundResult& result) {
+  return options.rel_tol * std::max(std::fabs(result.lower), options.scale);
+}
+
+void PrintProgress(const char* what, const Search& search, const BranchAndBoundResult& result,
+                   const BranchAndBoundOptions& options, Clock::time_point start) {
+  const double u = search.GlobalUpper();
+  std::fprintf(stderr, "[%s] %s: boxes %ld, upper %.9g, lower %.9g, gap %.3g, %.2f s\n",
+               options.label.c_str(), what, result.boxes, u, result.lower, u - result.lower,
+               Seconds(start));
+}
+
+// The stops that do not depend on the budget (header comment), in this order; nullopt: go on.
+std::optional<BoundStop> StopReason(const Search& search, const BranchAndBoundResult& result,
+                                    const BranchAndBoundOptions& options) {
+  const double upper = search.GlobalUpper();
+  if (upper < options.prove_below) return BoundStop::kProved;
+  if (result.lower > options.refute_above) return BoundStop::kRefuted;
+  if (upper - result.lower <= Tolerance(options, result)) return BoundStop::kConverged;
+  if (search.heap.empty()) return search.resolution_hit ? BoundStop::kResolution : BoundStop::kConverged;
+  return std::nullopt;
+}
+
+// The slot of the coordinate to bisect: the node's choice, or the next one that is still wide enough.
+int BisectionSlot(const Node& node, const std::vector<int>& split) {
+  int slot = node.split_slot;
+  for (std::size_t tries = 0; tries < split.size(); ++tries) {
+    const int k = split[slot];
+    const double scale = std::max({1.0, std::fabs(node.lo(k)), std::fabs(node.hi(k))});
+    if (node.hi(k) - node.lo(k) > kMinRelativeWidth * scale) break;
+    slot = (slot + 1) % static_cast<int>(split.size());
+  }
+  return slot;
+}
+
+// Bisects `node` along split[slot] and bounds both halves; a half that cannot beat the lower bound
+// by more than the tolerance, or is proved, is settled, the other stays open.
+void Branch(MatrixFamily& family, const std::vector<int>& split, const Node& node, int slot,
+            const BranchAndBoundOptions& options, Search* search, BranchAndBoundResult* result) {
+  const int k = split[slot];
+  const double m = 0.5 * (node.lo(k) + node.hi(k));
+  Node left = node, right = node;
+  left.hi(k) = m;
+  right.lo(k) = m;
+  for (Node* child : {&left, &right}) {
+    BoundNode(family, split, child, &search->centre);
+    ++result->boxes;
+    UpdateLower(search->centre, result);
+    if (child->upper <= result->lower + Tolerance(options, *result) ||
+        child->upper < options.prove_below) {
+      search->settled = std::max(search->settled, child->upper);
+    } else {
+      search->heap.push(*child);
+    }
+  }
+}
+
 }  // namespace
 
 const char* ToString(BoundStop stop) {
@@ -153,65 +253,23 @@ BranchAndBoundResult MaximizeLambdaMax(MatrixFamily& family, const Eigen::Vector
                                        const Eigen::VectorXd& hi, const std::vector<int>& split,
                                        const BranchAndBoundOptions& options) {
   const Clock::time_point start = Clock::now();
+  if (family.count() == 0) return EmptyFamilyResult(lo, hi);  // the maximum over an empty family
+  Node root = RootNode(lo, hi, split);
   BranchAndBoundResult result;
-  if (family.count() == 0) {  // the maximum over an empty family
-    result.upper = result.lower = -kInf;
-    result.argmax = 0.5 * (lo + hi);
-    result.stop = BoundStop::kConverged;
-    return result;
-  }
-  Node root;
-  root.lo = 0.5 * (lo + hi);
-  root.hi = root.lo;
-  for (int k : split) {
-    root.lo(k) = lo(k);
-    root.hi(k) = hi(k);
-  }
   const LocalSearchResult local = SearchMaximum(family, root.lo, root.hi, split, options.local_starts);
   result.lower = local.value;
   result.argmax = local.q;
   result.argmax_member = local.member;
-  auto update_lower = [&](const CentreValue& centre) {
-    if (centre.value > result.lower) {
-      result.lower = centre.value;
-      result.argmax = centre.q;
-      result.argmax_member = centre.member;
-    }
-  };
-  auto tolerance = [&]() { return options.rel_tol * std::max(std::fabs(result.lower), options.scale); };
 
-  std::priority_queue<Node, std::vector<Node>, NodeLess> heap;
-  double settled = -kInf;  // largest bound of the boxes taken off the search
-  bool resolution_hit = false;
-  CentreValue centre;
-  BoundNode(family, split, &root, &centre);
-  update_lower(centre);
+  Search search;
+  BoundNode(family, split, &root, &search.centre);
+  UpdateLower(search.centre, &result);
   result.boxes = 1;
-  heap.push(root);
+  search.heap.push(root);
   double last_progress = 0.0;
-  auto global_upper = [&]() { return std::max(heap.empty() ? -kInf : heap.top().upper, settled); };
-  auto print = [&](const char* what) {
-    const double u = global_upper();
-    std::fprintf(stderr, "[%s] %s: boxes %ld, upper %.9g, lower %.9g, gap %.3g, %.2f s\n",
-                 options.label.c_str(), what, result.boxes, u, result.lower, u - result.lower,
-                 Seconds(start));
-  };
   while (true) {
-    const double upper = global_upper();
-    if (upper < options.prove_below) {
-      result.stop = BoundStop::kProved;
-      break;
-    }
-    if (result.lower > options.refute_above) {
-      result.stop = BoundStop::kRefuted;
-      break;
-    }
-    if (upper - result.lower <= tolerance()) {
-      result.stop = BoundStop::kConverged;
-      break;
-    }
-    if (heap.empty()) {
-      result.stop = resolution_hit ? BoundStop::kResolution : BoundStop::kConverged;
+    if (const std::optional<BoundStop> stop = StopReason(search, result, options)) {
+      result.stop = *stop;
       break;
     }
     const double elapsed = Seconds(start);
@@ -221,42 +279,21 @@ BranchAndBoundResult MaximizeLambdaMax(MatrixFamily& family, const Eigen::Vector
     }
     if (options.progress && elapsed - last_progress > kProgressPeriodSeconds) {
       last_progress = elapsed;
-      print("running");
+      PrintProgress("running", search, result, options, start);
     }
-    Node node = heap.top();
-    heap.pop();
+    Node node = search.heap.top();
+    search.heap.pop();
     if (!Splittable(node, split)) {
-      settled = std::max(settled, node.upper);
-      resolution_hit = true;
+      search.settled = std::max(search.settled, node.upper);
+      search.resolution_hit = true;
       continue;
     }
     // Bisect the chosen coordinate (or the next one that is still wide enough).
-    int slot = node.split_slot;
-    for (std::size_t tries = 0; tries < split.size(); ++tries) {
-      const int k = split[slot];
-      const double scale = std::max({1.0, std::fabs(node.lo(k)), std::fabs(node.hi(k))});
-      if (node.hi(k) - node.lo(k) > kMinRelativeWidth * scale) break;
-      slot = (slot + 1) % static_cast<int>(split.size());
-    }
-    const int k = split[slot];
-    const double m = 0.5 * (node.lo(k) + node.hi(k));
-    Node left = node, right = node;
-    left.hi(k) = m;
-    right.lo(k) = m;
-    for (Node* child : {&left, &right}) {
-      BoundNode(family, split, child, &centre);
-      ++result.boxes;
-      update_lower(centre);
-      if (child->upper <= result.lower + tolerance() || child->upper < options.prove_below) {
-        settled = std::max(settled, child->upper);
-      } else {
-        heap.push(*child);
-      }
-    }
+    Branch(family, split, node, BisectionSlot(node, split), options, &search, &result);
   }
-  result.upper = global_upper();
+  result.upper = search.GlobalUpper();
   result.seconds = Seconds(start);
-  if (options.progress) print(ToString(result.stop));
+  if (options.progress) PrintProgress(ToString(result.stop), search, result, options, start);
   return result;
 }
 
