@@ -246,11 +246,8 @@ void SetPiecewise(Editor* ed, const YAML::Node& friction, const std::string& fie
   }
 }
 
-}  // namespace
-
-std::string UpdateModelText(std::string_view text, const std::string& source,
-                            const RobotModel& updated, const ModelFields& fields) {
-  const RobotModel before = ParseRobotModelYaml(text, source);
+void CheckJointCounts(const RobotModel& before, const RobotModel& updated, const ModelFields& fields,
+                      const std::string& source) {
   if (before.dof() != updated.dof()) {
     throw InputError(source, 0, "joints", "the file has " + std::to_string(before.dof()) +
                                               " joints, the identified model " +
@@ -259,80 +256,80 @@ std::string UpdateModelText(std::string_view text, const std::string& source,
   if (!fields.joints.empty() && static_cast<int>(fields.joints.size()) != updated.dof()) {
     throw std::invalid_argument("UpdateModelText: one ModelFields::Joint per joint expected");
   }
-  Editor ed(text, source);
-  const YAML::Node& root = ed.root();
-  if (fields.friction_form) {
-    const std::string form = ToString(updated.friction_form);
-    if (const std::optional<YAML::Node> friction = Editor::Find(root, "friction")) {
-      ed.Set(*friction, "friction", "form", form);
-    } else {
-      ed.Insert(root, "", {"friction:", "  form: " + form});
-    }
+}
+
+void SetFrictionForm(Editor* ed, const YAML::Node& root, FrictionForm friction_form) {
+  const std::string form = ToString(friction_form);
+  if (const std::optional<YAML::Node> friction = Editor::Find(root, "friction")) {
+    ed->Set(*friction, "friction", "form", form);
+  } else {
+    ed->Insert(root, "", {"friction:", "  form: " + form});
   }
-  const YAML::Node joints = ed.Require(root, "joints", "joints");
-  for (size_t i = 0; i < fields.joints.size(); ++i) {
-    const ModelFields::Joint& want = fields.joints[i];
-    const JointSpec& joint = updated.joints[i];
-    const std::string jfield = "joints[" + std::to_string(i) + "]";
-    const YAML::Node node = joints[i];
-    if (want.original || want.simplified || want.smooth) {
-      const std::string ffield = jfield + ".friction";
-      if (const std::optional<YAML::Node> friction = Editor::Find(node, "friction")) {
-        if (want.original) SetPiecewise(&ed, *friction, ffield, "original", joint.friction.original);
-        if (want.simplified) {
-          SetPiecewise(&ed, *friction, ffield, "simplified", joint.friction.simplified);
-        }
-        if (want.smooth) {
-          if (const std::optional<YAML::Node> smooth = Editor::Find(*friction, "smooth")) {
-            const SmoothFriction& s = joint.friction.smooth;
-            const std::string sfield = ffield + ".smooth";
-            ed.SetNumber(*smooth, sfield, "coulomb", s.coulomb);
-            ed.SetNumber(*smooth, sfield, "stiction", s.stiction);
-            ed.SetNumber(*smooth, sfield, "stribeck_velocity", s.stribeck_velocity);
-            ed.SetNumber(*smooth, sfield, "smoothing_velocity", s.smoothing_velocity);
-            ed.SetNumber(*smooth, sfield, "viscous", s.viscous);
-          } else {
-            ed.Insert(*friction, ffield, {"smooth: " + SmoothFlow(joint.friction.smooth)});
-          }
-        }
-      } else {
-        // No friction block yet: the loader then takes zero friction for the forms not written.
-        std::vector<std::string> lines = {"friction:"};
-        if (want.original) lines.push_back("  original: " + PiecewiseFlow(joint.friction.original));
-        if (want.simplified) {
-          lines.push_back("  simplified: " + PiecewiseFlow(joint.friction.simplified));
-        }
-        if (want.smooth) lines.push_back("  smooth: " + SmoothFlow(joint.friction.smooth));
-        ed.Insert(node, jfield, lines);
-      }
-    }
-    if (want.link) {
-      const std::string lfield = jfield + ".link";
-      const YAML::Node link = ed.Require(node, "link", lfield);
-      const LinkInertia& l = joint.link;
-      ed.SetNumber(link, lfield, "mass", l.mass);
-      ed.SetNumbers(link, lfield, "com", {l.com[0], l.com[1], l.com[2]});
-      const YAML::Node inertia = ed.Require(link, "inertia", lfield + ".inertia");
-      const std::string ifield = lfield + ".inertia";
-      ed.SetNumber(inertia, ifield, "xx", l.ixx);
-      ed.SetNumber(inertia, ifield, "yy", l.iyy);
-      ed.SetNumber(inertia, ifield, "zz", l.izz);
-      ed.SetNumber(inertia, ifield, "xy", l.ixy);
-      ed.SetNumber(inertia, ifield, "yz", l.iyz);
-      ed.SetNumber(inertia, ifield, "xz", l.ixz);
-    }
+}
+
+void SetSmooth(Editor* ed, const YAML::Node& friction, const std::string& ffield,
+               const SmoothFriction& s) {
+  if (const std::optional<YAML::Node> smooth = Editor::Find(friction, "smooth")) {
+    const std::string sfield = ffield + ".smooth";
+    ed->SetNumber(*smooth, sfield, "coulomb", s.coulomb);
+    ed->SetNumber(*smooth, sfield, "stiction", s.stiction);
+    ed->SetNumber(*smooth, sfield, "stribeck_velocity", s.stribeck_velocity);
+    ed->SetNumber(*smooth, sfield, "smoothing_velocity", s.smoothing_velocity);
+    ed->SetNumber(*smooth, sfield, "viscous", s.viscous);
+  } else {
+    ed->Insert(friction, ffield, {"smooth: " + SmoothFlow(s)});
   }
-  const std::string out = ed.Apply();
-  // The result must load, and load to exactly the updated model.
-  RobotModel after;
+}
+
+// The wanted friction forms of the joint `node` (field path `jfield`).
+void SetJointFriction(Editor* ed, const YAML::Node& node, const std::string& jfield,
+                      const ModelFields::Joint& want, const JointFriction& f) {
+  const std::string ffield = jfield + ".friction";
+  if (const std::optional<YAML::Node> friction = Editor::Find(node, "friction")) {
+    if (want.original) SetPiecewise(ed, *friction, ffield, "original", f.original);
+    if (want.simplified) {
+      SetPiecewise(ed, *friction, ffield, "simplified", f.simplified);
+    }
+    if (want.smooth) SetSmooth(ed, *friction, ffield, f.smooth);
+  } else {
+    // No friction block yet: the loader then takes zero friction for the forms not written.
+    std::vector<std::string> lines = {"friction:"};
+    if (want.original) lines.push_back("  original: " + PiecewiseFlow(f.original));
+    if (want.simplified) {
+      lines.push_back("  simplified: " + PiecewiseFlow(f.simplified));
+    }
+    if (want.smooth) lines.push_back("  smooth: " + SmoothFlow(f.smooth));
+    ed->Insert(node, jfield, lines);
+  }
+}
+
+void SetLink(Editor* ed, const YAML::Node& node, const std::string& jfield, const LinkInertia& l) {
+  const std::string lfield = jfield + ".link";
+  const YAML::Node link = ed->Require(node, "link", lfield);
+  ed->SetNumber(link, lfield, "mass", l.mass);
+  ed->SetNumbers(link, lfield, "com", {l.com[0], l.com[1], l.com[2]});
+  const YAML::Node inertia = ed->Require(link, "inertia", lfield + ".inertia");
+  const std::string ifield = lfield + ".inertia";
+  ed->SetNumber(inertia, ifield, "xx", l.ixx);
+  ed->SetNumber(inertia, ifield, "yy", l.iyy);
+  ed->SetNumber(inertia, ifield, "zz", l.izz);
+  ed->SetNumber(inertia, ifield, "xy", l.ixy);
+  ed->SetNumber(inertia, ifield, "yz", l.iyz);
+  ed->SetNumber(inertia, ifield, "xz", l.ixz);
+}
+
+RobotModel LoadUpdatedText(const std::string& out, const std::string& source) {
   try {
-    after = ParseRobotModelYaml(out, source);
+    return ParseRobotModelYaml(out, source);
   } catch (const InputError& e) {
     throw InputError(source, e.line(), e.field(),
                      "the updated file would not load (" + e.reason() + "); the file is unchanged");
   }
-  // What was not written must stay as it was: compare against `updated` with the unwritten fields
-  // taken from the file.
+}
+
+// What was not written must stay as it was: compare against `updated` with the unwritten fields
+// taken from the file.
+RobotModel ExpectedModel(const RobotModel& before, const RobotModel& updated, const ModelFields& fields) {
   RobotModel expected = before;
   if (fields.friction_form) expected.friction_form = updated.friction_form;
   for (size_t i = 0; i < fields.joints.size(); ++i) {
@@ -347,7 +344,33 @@ std::string UpdateModelText(std::string_view text, const std::string& source,
     }
     if (want.link) expected.joints[i].link = updated.joints[i].link;
   }
-  if (RobotModelToYaml(after) != RobotModelToYaml(expected)) {
+  return expected;
+}
+
+}  // namespace
+
+std::string UpdateModelText(std::string_view text, const std::string& source,
+                            const RobotModel& updated, const ModelFields& fields) {
+  const RobotModel before = ParseRobotModelYaml(text, source);
+  CheckJointCounts(before, updated, fields, source);
+  Editor ed(text, source);
+  const YAML::Node& root = ed.root();
+  if (fields.friction_form) SetFrictionForm(&ed, root, updated.friction_form);
+  const YAML::Node joints = ed.Require(root, "joints", "joints");
+  for (size_t i = 0; i < fields.joints.size(); ++i) {
+    const ModelFields::Joint& want = fields.joints[i];
+    const JointSpec& joint = updated.joints[i];
+    const std::string jfield = "joints[" + std::to_string(i) + "]";
+    const YAML::Node node = joints[i];
+    if (want.original || want.simplified || want.smooth) {
+      SetJointFriction(&ed, node, jfield, want, joint.friction);
+    }
+    if (want.link) SetLink(&ed, node, jfield, joint.link);
+  }
+  const std::string out = ed.Apply();
+  // The result must load, and load to exactly the updated model.
+  const RobotModel after = LoadUpdatedText(out, source);
+  if (RobotModelToYaml(after) != RobotModelToYaml(ExpectedModel(before, updated, fields))) {
     throw InputError(source, 0, "",
                      "the updated file does not read back to the identified model; the file is "
                      "unchanged (please report this)");
