@@ -38,7 +38,8 @@ find_package(Threads REQUIRED)
 
 include(cmake/Wg2.cmake)
 
-# Include paths are from the repository root: #include "observer/dynamics.h".
+# Includes name the folder: #include "observer/dynamics.h" (cmake/Wg2.cmake: one include root per
+# folder, README.md "Architecture").
 add_subdirectory(observer)
 add_subdirectory(design)
 add_subdirectory(verify)
@@ -49,3 +50,4 @@ if(WG2_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+wg2_check_target_links()  # every link against README.md's folder graph

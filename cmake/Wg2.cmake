@@ -1,15 +1,43 @@
 # Project-wide CMake helpers.
 
-# Warnings and include root for every target of the project.
+# The folder graph (README.md, "Architecture") and one include root per top-level folder: the build
+# tree's include_roots/<folder>/<folder> is a link to the source folder, and a target is given the root
+# of its own folder only, so `#include "design/..."` compiles only in a target that links a design/
+# library. Together with wg2_check_target_links() (every link checked against the graph at configure
+# time) and the ctest tests/layers (every #include of the tree), the README's graph is enforced.
+include(${CMAKE_CURRENT_LIST_DIR}/Wg2Layers.cmake)
+wg2_read_folder_graph(${PROJECT_SOURCE_DIR}/README.md WG2_LAYER)
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/README.md)
+foreach(folder IN LISTS WG2_LAYER_FOLDERS)
+  if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/${folder})
+    file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include_roots/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${PROJECT_BINARY_DIR}/include_roots/${folder}/${folder}
+         SYMBOLIC)
+  endif()
+endforeach()
+
+# Warnings, the folder's include root and its place in the graph, for every target of the project.
 function(wg2_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  wg2_folder_of_path("${relative}/" folder)
+  if(NOT folder IN_LIST WG2_LAYER_FOLDERS)
+    message(FATAL_ERROR "${target}: folder '${relative}' is not in README.md's folder graph")
+  endif()
+  set_target_properties(${target} PROPERTIES WG2_FOLDER ${folder})
+  set_property(GLOBAL APPEND PROPERTY WG2_TARGETS ${target})
   get_target_property(type ${target} TYPE)
+  set(root $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include_roots/${folder}>)
   if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
     return()
   endif()
-  target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(type STREQUAL "EXECUTABLE")
+    target_include_directories(${target} PRIVATE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
 endfunction()
 
 # A command-line tool: a thin main over a library call.

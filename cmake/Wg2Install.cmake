@@ -5,10 +5,11 @@
 # (tests/install builds such a project against the installed tree). Exported targets:
 #   wg2_ndo::observer            everything to run the certified observer: core, files, gate, C API
 #   wg2_ndo::observer_core       model, templated dynamics, friction, the NDO (Eigen only)
-#   wg2_ndo::io                  model YAML, certificate JSON, CSV, model hash, built-in WG2
-#   wg2_ndo::verify              the independent verification; wg2_ndo::interval its interval scalar
+#   wg2_ndo::io                  model YAML, certificate JSON, logs, gain header, model hash, built-in WG2
+#   wg2_ndo::verify              the independent verification; wg2_ndo::interval its interval scalar,
+#                                wg2_ndo::interval_math the interval matrices and mass-matrix evaluators
 #   wg2_ndo::observer_certified  the certificate gate
-#   wg2_ndo::c_api               observer/wg2_ndo.h (extern "C")
+#   wg2_ndo::c_api               drivers/wg2_ndo.h (extern "C")
 #   wg2_ndo::udp                 the UDP bridge's datagrams and protocol (drivers/udp_*.h)
 # Headers keep the repository's layout under include/wg2_ndo (#include "observer/ndo.h").
 include(GNUInstallDirs)
@@ -20,14 +21,15 @@ set(WG2_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/wg2_ndo)
 
 # The umbrella target users link.
 add_library(wg2_ndo_observer INTERFACE)
-target_link_libraries(wg2_ndo_observer INTERFACE wg2_observer_certified wg2_observer wg2_io wg2_ndo_c)
+target_link_libraries(wg2_ndo_observer INTERFACE wg2_certificate_gate wg2_observer wg2_io wg2_ndo_c)
 
 set(wg2_export_names
   wg2_observer observer_core
   wg2_interval interval
+  wg2_interval_math interval_math
   wg2_io io
   wg2_verify verify
-  wg2_observer_certified observer_certified
+  wg2_certificate_gate certificate_gate
   wg2_ndo_c c_api
   wg2_udp udp
   wg2_ndo_observer observer)
@@ -51,6 +53,7 @@ install(EXPORT wg2_ndoTargets NAMESPACE wg2_ndo:: DESTINATION ${WG2_INSTALL_CMAK
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/observer ${PROJECT_SOURCE_DIR}/verify
         DESTINATION ${WG2_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_SOURCE_DIR}/drivers/udp_datagram.h ${PROJECT_SOURCE_DIR}/drivers/udp_bridge.h
+              ${PROJECT_SOURCE_DIR}/drivers/wg2_ndo.h
         DESTINATION ${WG2_INSTALL_INCLUDEDIR}/drivers)
 
 install(TARGETS wg2-model wg2-design-gains wg2-verify-gains wg2-simulate wg2-replay

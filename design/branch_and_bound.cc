@@ -22,8 +22,6 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-double Magnitude(const Interval& x) { return std::max(std::fabs(x.lower()), std::fabs(x.upper())); }
-
 struct Node {
   Eigen::VectorXd lo, hi;
   double upper = kInf;
@@ -64,8 +62,8 @@ void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, 
     // The exact matrices are symmetric, so (i, j) and (j, i) may be intersected; it also makes the
     // midpoint slopes, hence S(delta) and the remainder E, exactly symmetric (the vertex argument
     // is over symmetric matrices).
-    const IntervalMatrix a = Symmetrized(at_centre[l]);
-    for (int s = 0; s < d; ++s) slopes[l][s] = Symmetrized(slopes[l][s]);
+    const IntervalMatrix a = Symmetrized(at_centre[l], "a centred enclosure");
+    for (int s = 0; s < d; ++s) slopes[l][s] = Symmetrized(slopes[l][s], "a slope enclosure");
     const Eigen::Index n = a.rows();
     // First-order enclosure.
     IntervalMatrix first = a;

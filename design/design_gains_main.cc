@@ -5,7 +5,7 @@
 //                    [--out FILE] [--emit-header FILE.h] [--tol T] [--time-budget S]
 //
 // Writes the certificate JSON atomically (default wg2-gains.json) and, with --emit-header, the same
-// gains as a self-contained C header (design/gain_header.h); prints a summary on stdout;
+// gains as a self-contained C header (observer/io/gain_header.h); prints a summary on stdout;
 // progress goes to stderr. Exit codes: 0 certified; 1 bad input or usage; 2 infeasible or not
 // certifiable (the message says which constraint blocks and the smallest omega_max that works).
 #include <cmath>
@@ -18,18 +18,15 @@
 #include <CLI/CLI.hpp>
 
 #include "design/gain_design.h"
-#include "design/gain_header.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
+#include "observer/io/command_main.h"
+#include "observer/io/gain_header.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
 
 namespace {
-
-constexpr int kExitCertified = 0;
-constexpr int kExitBadInput = 1;
-constexpr int kExitNotCertified = 2;
 
 // "20" or "30,60": one cap for every joint or one per joint [rad/s].
 std::vector<double> ParseOmega(const std::string& text, int dof) {
@@ -80,13 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
   app.add_option("--time-budget", time_budget,
                  "time limit of each branch-and-bound [s] (default 60)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitCertified : kExitBadInput;
-  }
-  try {
+  return wg2::RunCommand("wg2-design-gains", app, argc, argv, [&] {
     if (!(tol > 0.0 && tol < 1.0)) throw wg2::InputError("", 0, "--tol", "must be in (0, 1)");
     if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
@@ -104,7 +95,7 @@ int main(int argc, char** argv) {
     std::cout << wg2::DesignSummary(result);
     if (result.status != wg2::DesignStatus::kCertified) {
       std::fprintf(stderr, "wg2-design-gains: %s\n", result.message.c_str());
-      return kExitNotCertified;
+      return wg2::kExitInfeasibleDesign;
     }
     wg2::WriteCertificateFile(out, result.certificate);
     std::cout << "  certificate: " << out << "\n";
@@ -113,12 +104,6 @@ int main(int argc, char** argv) {
       wg2::WriteGainHeader(header, model, result.certificate, wg2::Sha256Hex(wg2::ReadTextFile(out)));
       std::cout << "  C header: " << header << "\n";
     }
-    return kExitCertified;
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-design-gains: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "wg2-design-gains: %s\n", e.what());
-    return kExitBadInput;
-  }
+    return wg2::kExitOk;
+  });
 }

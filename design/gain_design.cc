@@ -17,7 +17,7 @@
 
 #include "design/branch_and_bound.h"
 #include "design/interval_linalg.h"
-#include "design/mass_matrix_eval.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "design/matrix_family.h"
 #include "observer/io/model_hash.h"
 

@@ -18,18 +18,6 @@ constexpr double kShiftGrowth = 8.0;
 // Bisection steps of Refined().
 constexpr int kRefinementSteps = 10;
 
-// max(|lower|, |upper|): an upper bound of |x| for every x in the interval (exact).
-double Magnitude(const Interval& x) { return std::max(std::fabs(x.lower()), std::fabs(x.upper())); }
-
-bool AllFinite(const IntervalMatrix& a) {
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      if (!std::isfinite(a(i, j).lower()) || !std::isfinite(a(i, j).upper())) return false;
-    }
-  }
-  return true;
-}
-
 // Gershgorin: lambda_max(S) <= max_i (S_ii + sum_{j != i} |S_ij|), summed with upward rounding.
 double GershgorinUpper(const IntervalMatrix& s) {
   double best = -kInf;
@@ -71,33 +59,10 @@ double Refined(const IntervalMatrix& s, double estimate, double upper) {
 
 }  // namespace
 
-double AddUp(double a, double b) { return (Interval(a) + Interval(b)).upper(); }
-
-IntervalMatrix ToInterval(const Eigen::MatrixXd& m) {
-  IntervalMatrix out(m.rows(), m.cols());
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out(i, j) = Interval(m(i, j));
-  }
-  return out;
-}
-
-IntervalMatrix Symmetrized(const IntervalMatrix& a) {
-  IntervalMatrix s = a;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = i + 1; j < a.cols(); ++j) {
-      const std::optional<Interval> both = Intersection(a(i, j), a(j, i));
-      const Interval v = both ? *both : Hull(a(i, j), a(j, i));
-      s(i, j) = v;
-      s(j, i) = v;
-    }
-  }
-  return s;
-}
-
 bool CertainlyPositiveDefinite(const IntervalMatrix& a) {
   const Eigen::Index n = a.rows();
   if (n == 0 || a.cols() != n || !AllFinite(a)) return false;
-  const IntervalMatrix p = Symmetrized(a);
+  const IntervalMatrix p = Symmetrized(a, "a symmetric interval matrix");
   // Symmetric pivoting, largest diagonal first: then the error of a large, uncertain block
   // reaches the small pivots only through the (small) multipliers, which keeps the proof tight when
   // the uncertainty is anisotropic. Any order is sound.
@@ -138,7 +103,7 @@ double LambdaMin(const Eigen::MatrixXd& s) {
 double LambdaMaxUpper(const IntervalMatrix& a) {
   const Eigen::Index n = a.rows();
   if (n == 0 || a.cols() != n || !AllFinite(a)) return kInf;
-  const IntervalMatrix s = Symmetrized(a);
+  const IntervalMatrix s = Symmetrized(a, "a symmetric interval matrix");
   Eigen::MatrixXd centre(n, n);
   Interval radius_norm(0.0);  // |Ar|_inf, summed with upward rounding
   double scale = 0.0;

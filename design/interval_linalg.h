@@ -27,25 +27,17 @@
 //   multipliers). Sound for the same reason as 3; it matters when a large, uncertain entry sits
 //   next to a small, sharp one (M of the 3-DOF arm: M_11 ~ 2.6, lambda_min ~ 0.006).
 // Symmetry: the entries (i, j) and (j, i) of A each enclose S_ij = S_ji, so their intersection does
-// too; Symmetrized() uses it (sound; an empty intersection would mean a broken enclosure and
-// falls back to the hull).
+// too; Symmetrized() (observer/math/interval_matrix.h) uses it. The conversions, the intersection
+// policy and the directed rounding are the shared plumbing of observer/math/interval_matrix.h.
 #ifndef WG2_DESIGN_INTERVAL_LINALG_H_
 #define WG2_DESIGN_INTERVAL_LINALG_H_
 
 #include <Eigen/Core>
 
 #include "observer/math/interval.h"
+#include "observer/math/interval_matrix.h"
 
 namespace wg2 {
-
-using IntervalMatrix = Eigen::Matrix<Interval, Eigen::Dynamic, Eigen::Dynamic>;
-using IntervalVector = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
-
-// Point intervals of a double matrix (exact).
-IntervalMatrix ToInterval(const Eigen::MatrixXd& m);
-
-// Entry (i, j) and (j, i) replaced by their intersection (file comment).
-IntervalMatrix Symmetrized(const IntervalMatrix& a);
 
 // Certified: true only if every symmetric matrix enclosed by `a` is positive definite (interval
 // LDL^T with certainly positive pivots; `a` is symmetrized first).
@@ -62,9 +54,6 @@ double SpectralNormUpper(const IntervalMatrix& a);
 // real evaluations and for choosing shifts).
 double LambdaMax(const Eigen::MatrixXd& s);
 double LambdaMin(const Eigen::MatrixXd& s);
-
-// Upward-rounded sum: the exact sum of the inputs is <= the result.
-double AddUp(double a, double b);
 
 }  // namespace wg2
 

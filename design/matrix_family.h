@@ -25,7 +25,7 @@
 #include <Eigen/Core>
 
 #include "design/interval_linalg.h"
-#include "design/mass_matrix_eval.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "observer/robot_model.h"
 
 namespace wg2 {

@@ -1,40 +1,40 @@
 # drivers/: what the observer runs on (README.md in this folder): the driver interface, the simulated
-# WG2, log replay, the CSV files of spec section 8, plots through gnuplot, and the commands
-# wg2-simulate, wg2-replay and wg2-validate-model.
+# WG2, log replay, the commands wg2-simulate, wg2-replay and wg2-validate-model, the UDP real-time
+# bridge and the C interface. Uses observer/ and verify/ (the certificate gate), never design/.
 
-# The plot script is built into the binaries, so that an installed command needs no source tree.
-wg2_embed_text(${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc kPanelsPlotScript
-               ${CMAKE_CURRENT_SOURCE_DIR}/plot/panels.gp)
 add_library(wg2_drivers STATIC
   robot_driver.cc
-  torque_profile.cc
   trajectory.cc
   simulated_robot.cc
-  log_files.cc
   log_replay.cc
   observer_loop.cc
   analysis.cc
-  model_validation.cc
-  plot.cc
-  ${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc)
-target_link_libraries(wg2_drivers PUBLIC wg2_observer wg2_io)
+  model_validation.cc)
+target_link_libraries(wg2_drivers PUBLIC wg2_observer wg2_io wg2_plot)
 wg2_target_defaults(wg2_drivers)
 
 # The commands' library calls; they configure observers only through the certificate gate.
 add_library(wg2_driver_commands STATIC commands.cc)
-target_link_libraries(wg2_driver_commands PUBLIC wg2_drivers wg2_observer_certified PRIVATE wg2_io)
+target_link_libraries(wg2_driver_commands PUBLIC wg2_drivers wg2_certificate_gate PRIVATE wg2_io)
 wg2_target_defaults(wg2_driver_commands)
 
-wg2_add_command(wg2-simulate SOURCES simulate_main.cc LIBS wg2_driver_commands CLI11::CLI11)
-wg2_add_command(wg2-replay SOURCES replay_main.cc LIBS wg2_driver_commands CLI11::CLI11)
-wg2_add_command(wg2-validate-model SOURCES validate_model_main.cc LIBS wg2_driver_commands CLI11::CLI11)
+wg2_add_command(wg2-simulate SOURCES simulate_main.cc LIBS wg2_driver_commands wg2_command)
+wg2_add_command(wg2-replay SOURCES replay_main.cc LIBS wg2_driver_commands wg2_command)
+wg2_add_command(wg2-validate-model SOURCES validate_model_main.cc LIBS wg2_driver_commands wg2_command)
 
-# The real-time UDP bridge (README.md, "The UDP real-time bridge"): fixed-size datagrams checked by zlib's CRC-32, the
-# bridge (peer locking, drop counters, gaps, timeouts, restarts, statistics) and wg2-observer-udp;
-# wg2-udp-soak is the 1 kHz loopback soak client (examples/udp), not run by ctest.
+# The real-time UDP bridge (README.md, "The UDP real-time bridge"): fixed-size datagrams checked by
+# zlib's CRC-32, the bridge (peer locking, drop counters, gaps, timeouts, restarts, statistics) and
+# wg2-observer-udp; wg2-udp-soak is the 1 kHz loopback soak client (examples/udp), not run by ctest.
 add_library(wg2_udp STATIC udp_datagram.cc udp_bridge.cc)
 target_link_libraries(wg2_udp PUBLIC wg2_observer PRIVATE ZLIB::ZLIB)
 wg2_target_defaults(wg2_udp)
 wg2_add_command(wg2-observer-udp SOURCES udp_bridge_main.cc
-  LIBS wg2_udp wg2_driver_commands wg2_observer_certified wg2_io CLI11::CLI11)
-wg2_add_command(wg2-udp-soak SOURCES udp_soak_main.cc LIBS wg2_udp wg2_drivers wg2_io CLI11::CLI11)
+  LIBS wg2_udp wg2_driver_commands wg2_certificate_gate wg2_io wg2_command)
+wg2_add_command(wg2-udp-soak SOURCES udp_soak_main.cc LIBS wg2_udp wg2_drivers wg2_io wg2_command)
+
+# The C interface (wg2_ndo.h, extern "C") for Simulink S-functions, Python ctypes and other
+# languages; it configures observers only through the certificate gate, from files or from the data
+# of a header written by `wg2-design-gains --emit-header` (observer/io/wg2_gain_data.h).
+add_library(wg2_ndo_c STATIC wg2_ndo.cc)
+target_link_libraries(wg2_ndo_c PUBLIC wg2_io PRIVATE wg2_observer wg2_certificate_gate)
+wg2_target_defaults(wg2_ndo_c)

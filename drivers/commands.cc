@@ -5,12 +5,13 @@
 #include <stdexcept>
 
 #include "drivers/analysis.h"
-#include "drivers/log_files.h"
+#include "observer/format.h"
+#include "observer/io/log_files.h"
 #include "drivers/log_replay.h"
 #include "drivers/model_validation.h"
 #include "drivers/observer_loop.h"
-#include "drivers/plot.h"
-#include "observer/certified_observer.h"
+#include "observer/io/plot.h"
+#include "verify/certificate_gate.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/csv.h"
@@ -23,12 +24,6 @@ namespace {
 
 [[noreturn]] void BadOption(const std::string& option, const std::string& text, const std::string& allowed) {
   throw InputError("", 0, option, "'" + text + "' is not one of " + allowed);
-}
-
-std::string Fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
-  return buffer;
 }
 
 // The observer, configured from a certificate that passed the gate.
@@ -49,7 +44,7 @@ std::unique_ptr<NdoXd> MakeObserver(const RobotModel& model, const ObserverArgs&
   }
   const Certificate& c = gains.certificate();
   std::string omega;
-  for (size_t i = 0; i < c.omega_max.size(); ++i) omega += (i ? "," : "") + Fixed(c.omega_max[i], 4);
+  for (size_t i = 0; i < c.omega_max.size(); ++i) omega += (i ? "," : "") + FormatFixed(c.omega_max[i], 4);
   out << "observer: certificate " << args.cert_path << " verified: alpha " << c.alpha
       << " 1/s, omega_max " << omega << " rad/s, rate " << c.rate_hz << " Hz; friction "
       << ToString(ndo->friction_form()) << ", " << ToString(ndo->friction_placement()) << "\n";
@@ -72,8 +67,8 @@ void PrintErrors(const std::string& quantity, const std::string& title,
   out << title << ":\n" << FormatJointErrors(errors, "  ");
   for (size_t i = 0; i < errors.size(); ++i) {
     *summary += "summary " + quantity + " joint" + std::to_string(i + 1) +
-                " rms=" + Fixed(errors[i].rms_error, 6) + " peak=" + Fixed(errors[i].peak_reference, 6) +
-                " percent=" + Fixed(errors[i].percent_of_peak(), 3) + "\n";
+                " rms=" + FormatFixed(errors[i].rms_error, 6) + " peak=" + FormatFixed(errors[i].peak_reference, 6) +
+                " percent=" + FormatFixed(errors[i].percent_of_peak(), 3) + "\n";
   }
 }
 
@@ -94,12 +89,12 @@ void Summarize(const RecordedLog& log, const EstimatesTable& est, std::ostream& 
     PrintErrors("interaction", "tau_int_hat against the log's true tau_int",
                 CompareToReference(est.tau_int_hat, tau_int, &est.status, skip), &summary, out);
     for (const StepResponse& s : StepResponses(est.t, tau_int, est.tau_int_hat)) {
-      out << "  step of joint " << s.joint + 1 << " at " << Fixed(s.t_step, 3) << " s from "
-          << Fixed(s.from, 4) << " to " << Fixed(s.to, 4) << " N*m: rise time (10-90%) "
-          << Fixed(s.rise_time, 4) << " s, 90% after " << Fixed(s.delay, 4) << " s\n";
-      summary += "summary step joint" + std::to_string(s.joint + 1) + " t=" + Fixed(s.t_step, 4) +
-                 " from=" + Fixed(s.from, 6) + " to=" + Fixed(s.to, 6) + " rise=" +
-                 Fixed(s.rise_time, 6) + " delay=" + Fixed(s.delay, 6) + "\n";
+      out << "  step of joint " << s.joint + 1 << " at " << FormatFixed(s.t_step, 3) << " s from "
+          << FormatFixed(s.from, 4) << " to " << FormatFixed(s.to, 4) << " N*m: rise time (10-90%) "
+          << FormatFixed(s.rise_time, 4) << " s, 90% after " << FormatFixed(s.delay, 4) << " s\n";
+      summary += "summary step joint" + std::to_string(s.joint + 1) + " t=" + FormatFixed(s.t_step, 4) +
+                 " from=" + FormatFixed(s.from, 6) + " to=" + FormatFixed(s.to, 6) + " rise=" +
+                 FormatFixed(s.rise_time, 6) + " delay=" + FormatFixed(s.delay, 6) + "\n";
     }
   }
   if (user_torque) {
@@ -158,19 +153,6 @@ RobotModel LoadModel(const std::string& path) { return LoadModelOrBuiltin(path);
 
 }  // namespace
 
-FrictionForm ParseFrictionForm(const std::string& text, const std::string& option) {
-  if (text == "original") return FrictionForm::kOriginal;
-  if (text == "simplified") return FrictionForm::kSimplified;
-  if (text == "smooth") return FrictionForm::kSmooth;
-  BadOption(option, text, "original, simplified, smooth");
-}
-
-FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option) {
-  if (text == "inside") return FrictionPlacement::kInside;
-  if (text == "after") return FrictionPlacement::kAfter;
-  BadOption(option, text, "inside, after");
-}
-
 TrueFriction ParseTrueFriction(const std::string& text, const std::string& option) {
   for (TrueFriction f : {TrueFriction::kSimplifiedPlusViscous, TrueFriction::kSimplified,
                          TrueFriction::kOriginal, TrueFriction::kSmooth, TrueFriction::kNone}) {
@@ -227,9 +209,9 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
       << robot->sample_count() << " samples, RK4 with " << used.substeps << " substeps), "
       << ToString(used.trajectory.kind) << " trajectory, true friction "
       << ToString(used.true_friction) << ", encoder "
-      << (used.quantize ? Fixed(used.counts_per_motor_rev, 0) + " counts/motor rev" : std::string("exact"))
+      << (used.quantize ? FormatFixed(used.counts_per_motor_rev, 0) + " counts/motor rev" : std::string("exact"))
       << ", velocity " << (used.exact_velocity ? std::string("exact")
-                                               : "difference + " + Fixed(used.velocity_filter_hz, 1) + " Hz low-pass")
+                                               : "difference + " + FormatFixed(used.velocity_filter_hz, 1) + " Hz low-pass")
       << ", seed " << used.seed << "\n";
 
   const ObserverRun run = RunObserver(robot.get(), ndo.get());
@@ -328,7 +310,7 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
         const FormPrediction& p = prediction.forms[f];
         PlotPanel panel;
         panel.title = "Joint " + std::to_string(i + 1) + ", " + ToString(p.form) +
-                      " friction model: rms " + Fixed(p.errors[i].rms_error, 4) + " N m";
+                      " friction model: rms " + FormatFixed(p.errors[i].rms_error, 4) + " N m";
         panel.ylabel = "torque (N m)";
         panel.series.push_back({"motor torque", RowValues(log.tau, i)});
         panel.series.push_back({std::string("dynamic model + ") + ToString(p.form) + " friction model",

@@ -23,8 +23,6 @@
 namespace wg2 {
 
 // Option values as the commands spell them; each throws InputError("", 0, option, reason).
-FrictionForm ParseFrictionForm(const std::string& text, const std::string& option);
-FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option);
 TrueFriction ParseTrueFriction(const std::string& text, const std::string& option);
 TrajectoryKind ParseTrajectoryKind(const std::string& text, const std::string& option);
 

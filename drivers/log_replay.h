@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "drivers/robot_driver.h"
 
 namespace wg2 {

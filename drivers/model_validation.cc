@@ -6,11 +6,11 @@
 #include "observer/dynamics.h"
 #include "observer/friction.h"
 #include "observer/io/input_error.h"
+#include "observer/math/constants.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Zero-phase first-order low-pass of each row (forward pass, then backward pass), sample step h.
 void FiltFilt(double cutoff_hz, double h, Eigen::MatrixXd* x) {

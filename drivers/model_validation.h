@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 
 #include "drivers/analysis.h"
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "observer/robot_model.h"
 
 namespace wg2 {

@@ -3,7 +3,7 @@
 #ifndef WG2_DRIVERS_OBSERVER_LOOP_H_
 #define WG2_DRIVERS_OBSERVER_LOOP_H_
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "drivers/robot_driver.h"
 #include "observer/ndo.h"
 

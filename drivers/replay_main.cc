@@ -3,14 +3,13 @@
 //
 //   wg2-replay --cert CERT [--model FILE] --log LOG --out EST [--plot PNG]
 // Exit codes: 0 ok, 1 bad input (a log at another rate or with irregular steps, a refused certificate).
-#include <cstdio>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "drivers/commands.h"
-#include "observer/io/input_error.h"
+#include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a recorded log through the certified nonlinear disturbance observer."};
@@ -26,21 +25,12 @@ int main(int argc, char** argv) {
   app.add_option("--friction-placement", placement, "inside or after (default: the model's)");
   app.add_option("--verify-budget", args.observer.verify_budget_seconds,
                  "time budget of the certificate's verification [s]")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  try {
+  return wg2::RunCommand("wg2-replay", app, argc, argv, [&] {
     if (!form.empty()) args.observer.friction_form = wg2::ParseFrictionForm(form, "--friction-form");
     if (!placement.empty()) {
       args.observer.friction_placement = wg2::ParseFrictionPlacement(placement, "--friction-placement");
     }
     args.plot_quantity = wg2::ParsePlotQuantity(plot_quantity, "--plot-quantity");
     return wg2::RunReplay(args, std::cout);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-replay: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -18,17 +18,9 @@
 #include <Eigen/Core>
 
 #include "observer/ndo.h"
+#include "observer/robot_sample.h"
 
 namespace wg2 {
-
-// One sample of what the robot measures (spec section 8's log columns).
-struct RobotSample {
-  double t = 0.0;         // [s]
-  Eigen::VectorXd q;      // joint positions [rad or m]
-  Eigen::VectorXd dq;     // joint velocities [rad/s or m/s]
-  Eigen::VectorXd tau;    // motor torque at the joints [N*m]
-  Eigen::VectorXd extra;  // values of the driver's extra_columns() (e.g. a simulation's truth)
-};
 
 class RobotDriver {
  public:

@@ -4,7 +4,6 @@
 //   wg2-simulate [--model FILE] [--cert CERT] [--profile CSV] [--duration S] --out LOG
 //                [--estimates EST] [--plot PNG] [simulation options]
 // Exit codes: 0 ok, 1 bad input (including a certificate the verification refuses).
-#include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,7 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "drivers/commands.h"
-#include "observer/io/input_error.h"
+#include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulate the WG2 under PD control (RK4 plant, encoder quantization, filtered velocity, "
@@ -56,13 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--torque-noise", sim.torque_noise, "standard deviation of the recorded torque's noise [N*m]")->capture_default_str();
   app.add_option("--substeps", sim.substeps, "RK4 steps per sample period")->capture_default_str();
   app.add_option("--seed", sim.seed, "random seed (encoder phase, noise, exciting phases)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  try {
+  return wg2::RunCommand("wg2-simulate", app, argc, argv, [&] {
     if (!form.empty()) args.observer.friction_form = wg2::ParseFrictionForm(form, "--friction-form");
     if (!placement.empty()) {
       args.observer.friction_placement = wg2::ParseFrictionPlacement(placement, "--friction-placement");
@@ -72,8 +65,5 @@ int main(int argc, char** argv) {
     args.plot_quantity = wg2::ParsePlotQuantity(plot_quantity, "--plot-quantity");
     sim.quantize = !no_quantization;
     return wg2::RunSimulate(args, std::cout);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-simulate: %s\n", e.what());
-    return 1;
-  }
+  });
 }

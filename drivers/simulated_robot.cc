@@ -9,19 +9,13 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/format.h"
 #include "observer/friction.h"
+#include "observer/math/constants.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
 
 void ResolvePerJoint(const std::string& field, int n, std::vector<double>* values,
                      const std::vector<double>& defaults, bool positive) {
@@ -35,7 +29,7 @@ void ResolvePerJoint(const std::string& field, int n, std::vector<double>* value
     const double v = (*values)[i];
     if (!std::isfinite(v) || v < 0.0 || (positive && v == 0.0)) {
       throw std::invalid_argument(field + "[" + std::to_string(i + 1) + "]: must be " +
-                                  (positive ? "positive" : "non-negative") + ", got " + Num(v));
+                                  (positive ? "positive" : "non-negative") + ", got " + FormatNumber(v, 10));
     }
   }
 }
@@ -145,10 +139,10 @@ SimulatedRobot::SimulatedRobot(const RobotModel& plant, double rate_hz,
       rng_(options.seed) {
   SimulatedRobotOptions& o = options_;
   if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
-    throw std::invalid_argument("rate: must be positive, got " + Num(rate_hz));
+    throw std::invalid_argument("rate: must be positive, got " + FormatNumber(rate_hz, 10));
   }
   if (!(std::isfinite(o.duration) && o.duration >= 0.0 && o.duration <= 1e6)) {
-    throw std::invalid_argument("duration: must lie in [0, 1e6] s, got " + Num(o.duration));
+    throw std::invalid_argument("duration: must lie in [0, 1e6] s, got " + FormatNumber(o.duration, 10));
   }
   if (o.substeps < 1 || o.substeps > 10000) {
     throw std::invalid_argument("substeps: must lie in 1..10000, got " + std::to_string(o.substeps));
@@ -166,16 +160,16 @@ SimulatedRobot::SimulatedRobot(const RobotModel& plant, double rate_hz,
     }
   }
   if (!(std::isfinite(o.pd_bandwidth) && o.pd_bandwidth > 0.0)) {
-    throw std::invalid_argument("pd-bandwidth: must be positive, got " + Num(o.pd_bandwidth));
+    throw std::invalid_argument("pd-bandwidth: must be positive, got " + FormatNumber(o.pd_bandwidth, 10));
   }
   if (!(std::isfinite(o.counts_per_motor_rev) && o.counts_per_motor_rev >= 1.0)) {
-    throw std::invalid_argument("counts-per-rev: must be at least 1, got " + Num(o.counts_per_motor_rev));
+    throw std::invalid_argument("counts-per-rev: must be at least 1, got " + FormatNumber(o.counts_per_motor_rev, 10));
   }
   if (!(std::isfinite(o.velocity_filter_hz) && o.velocity_filter_hz >= 0.0)) {
-    throw std::invalid_argument("velocity-filter: must be non-negative, got " + Num(o.velocity_filter_hz));
+    throw std::invalid_argument("velocity-filter: must be non-negative, got " + FormatNumber(o.velocity_filter_hz, 10));
   }
   if (!(std::isfinite(o.torque_noise) && o.torque_noise >= 0.0)) {
-    throw std::invalid_argument("torque-noise: must be non-negative, got " + Num(o.torque_noise));
+    throw std::invalid_argument("torque-noise: must be non-negative, got " + FormatNumber(o.torque_noise, 10));
   }
 
   // Defaults that depend on the model.

@@ -32,7 +32,7 @@
 #include <Eigen/Core>
 
 #include "drivers/robot_driver.h"
-#include "drivers/torque_profile.h"
+#include "observer/io/torque_profile.h"
 #include "drivers/trajectory.h"
 #include "observer/robot_model.h"
 

@@ -5,17 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "observer/format.h"
+#include "observer/math/constants.h"
+
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
 
 [[noreturn]] void Fail(const std::string& field, int joint, const std::string& reason) {
   throw std::invalid_argument(field + "[" + std::to_string(joint + 1) + "]: " + reason);
@@ -106,25 +101,25 @@ ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const Trajecto
 
   for (int i = 0; i < n; ++i) {
     if (o.kind != TrajectoryKind::kHold && !(o.amplitude[i] >= 0.0)) {
-      Fail("amplitude", i, "must not be negative, got " + Num(o.amplitude[i]));
+      Fail("amplitude", i, "must not be negative, got " + FormatNumber(o.amplitude[i], 10));
     }
     if ((o.kind == TrajectoryKind::kSinusoid || o.kind == TrajectoryKind::kExciting) &&
         !(o.frequency[i] > 0.0)) {
-      Fail("frequency", i, "must be positive, got " + Num(o.frequency[i]));
+      Fail("frequency", i, "must be positive, got " + FormatNumber(o.frequency[i], 10));
     }
     if (o.kind == TrajectoryKind::kConstantVelocity) {
-      if (!(o.velocity[i] >= 0.0)) Fail("velocity", i, "must not be negative, got " + Num(o.velocity[i]));
+      if (!(o.velocity[i] >= 0.0)) Fail("velocity", i, "must not be negative, got " + FormatNumber(o.velocity[i], 10));
       if (o.velocity[i] > 0.0) {
         if (!(o.acceleration[i] > 0.0)) {
-          Fail("acceleration", i, "must be positive, got " + Num(o.acceleration[i]));
+          Fail("acceleration", i, "must be positive, got " + FormatNumber(o.acceleration[i], 10));
         }
         // Both turnarounds fit into the travel 2 * amplitude.
         const double needed = o.velocity[i] * o.velocity[i] / o.acceleration[i];
         if (!(2.0 * o.amplitude[i] > needed)) {
           Fail("amplitude", i,
-               "travel 2 * " + Num(o.amplitude[i]) + " is too short to reach velocity " +
-                   Num(o.velocity[i]) + " at acceleration " + Num(o.acceleration[i]) +
-                   " (needs more than " + Num(needed) + ")");
+               "travel 2 * " + FormatNumber(o.amplitude[i], 10) + " is too short to reach velocity " +
+                   FormatNumber(o.velocity[i], 10) + " at acceleration " + FormatNumber(o.acceleration[i], 10) +
+                   " (needs more than " + FormatNumber(needed, 10) + ")");
         }
       }
     }

@@ -186,53 +186,6 @@ const char* FormatUdpBridgeEvent(const UdpBridgeEvent& e, char* buffer, std::siz
   return buffer;
 }
 
-// ---------------------------------------------------------------------------------------------
-// The observer behind plain arrays: NdoTpl<2> (allocation-free) for WG2, the dynamic-size one else.
-
-class UdpBridgeCore::Observer {
- public:
-  virtual ~Observer() = default;
-  virtual void Reset() noexcept = 0;
-  virtual void Step(const UdpStateDatagram& in, UdpEstimateDatagram* out) noexcept = 0;
-};
-
-namespace {
-
-template <int N>
-class ObserverImpl final : public UdpBridgeCore::Observer {
- public:
-  using Vector = typename NdoTpl<N>::Vector;
-  ObserverImpl(const CertifiedGains& gains, const NdoOptions& options)
-      : ndo_(gains, options),
-        q_(Vector::Zero(gains.dof())),
-        dq_(Vector::Zero(gains.dof())),
-        tau_(Vector::Zero(gains.dof())) {}
-
-  void Reset() noexcept override { ndo_.Reset(); }
-
-  void Step(const UdpStateDatagram& in, UdpEstimateDatagram* out) noexcept override {
-    const int n = ndo_.dof();
-    for (int i = 0; i < n; ++i) {
-      q_(i) = in.q[i];
-      dq_(i) = in.dq[i];
-      tau_(i) = in.tau[i];
-    }
-    const NdoOutputTpl<N>& result = ndo_.Step(in.t, q_, dq_, tau_);
-    for (int i = 0; i < n; ++i) {
-      out->tau_d_hat[i] = result.tau_d_hat(i);
-      out->tau_fri_hat[i] = result.tau_fri_hat(i);
-      out->tau_int_hat[i] = result.tau_int_hat(i);
-    }
-    out->status = result.status;
-  }
-
- private:
-  NdoTpl<N> ndo_;
-  Vector q_, dq_, tau_;
-};
-
-}  // namespace
-
 UdpBridgeCore::UdpBridgeCore(const CertifiedGains& gains, const UdpBridgeOptions& options)
     : dof_(gains.dof()), rate_hz_(gains.rate_hz()), timeout_(options.timeout_seconds) {
   std::string why;
@@ -241,11 +194,7 @@ UdpBridgeCore::UdpBridgeCore(const CertifiedGains& gains, const UdpBridgeOptions
     throw std::invalid_argument("the UDP datagrams carry at most " + std::to_string(kUdpMaxJoints) +
                                 " joints; the certificate has " + std::to_string(dof_));
   }
-  if (dof_ == 2) {
-    observer_ = std::make_unique<ObserverImpl<2>>(gains, options.observer);
-  } else {
-    observer_ = std::make_unique<ObserverImpl<Eigen::Dynamic>>(gains, options.observer);
-  }
+  observer_ = ArrayNdo::Make(gains, options.observer);
   if (options.peer) {
     peer_ = ResolveUdpEndpoint(*options.peer, "--peer");
     peer_configured_ = true;
@@ -354,7 +303,8 @@ bool UdpBridgeCore::Handle(const std::uint8_t* data, std::size_t size, const Udp
   last_sequence_ = s.sequence;
   last_receive_ = now;
 
-  observer_->Step(s, &estimate_);
+  observer_->Step(s.t, s.q.data(), s.dq.data(), s.tau.data(), estimate_.tau_d_hat.data(),
+                  estimate_.tau_fri_hat.data(), estimate_.tau_int_hat.data(), &estimate_.status);
   estimate_.session = s.session;
   estimate_.sequence = s.sequence;
   estimate_.t = s.t;

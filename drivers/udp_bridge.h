@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "drivers/udp_datagram.h"
+#include "observer/array_ndo.h"
 #include "observer/ndo.h"
 
 namespace wg2 {
@@ -126,7 +127,7 @@ const char* FormatUdpBridgeEvent(const UdpBridgeEvent& event, char* buffer,
 
 class UdpBridgeCore {
  public:
-  // Not real-time: configures the observer from certified gains (observer/certified_observer.h);
+  // Not real-time: configures the observer from certified gains (verify/certificate_gate.h);
   // throws std::invalid_argument for invalid options, InputError for a peer that does not resolve.
   UdpBridgeCore(const CertifiedGains& gains, const UdpBridgeOptions& options);
   ~UdpBridgeCore();
@@ -149,14 +150,13 @@ class UdpBridgeCore {
   int dof() const noexcept { return dof_; }
   double rate_hz() const noexcept { return rate_hz_; }
 
-  class Observer;  // the fixed-size (2 joints) or dynamic-size NDO behind plain arrays
 
  private:
   void Drop(UdpDropReason reason) noexcept { ++counters_.dropped[static_cast<int>(reason)]; }
   void Push(const UdpBridgeEvent& event) noexcept;
   bool FromPeer(const UdpPeer& from) const noexcept;
 
-  std::unique_ptr<Observer> observer_;
+  std::unique_ptr<ArrayNdo> observer_;  // fixed-size for 2 joints (observer/array_ndo.h)
   int dof_;
   double rate_hz_;
   double timeout_;

@@ -26,10 +26,11 @@
 
 #include "drivers/commands.h"
 #include "drivers/udp_bridge.h"
-#include "observer/certified_observer.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
+#include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
+#include "verify/certificate_gate.h"
 
 namespace {
 
@@ -47,99 +48,116 @@ void InstallSignalHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// The command's options as parsed.
+struct ServeArgs {
+  std::string cert_path, model_path, listen = "127.0.0.1:47000", peer, stats_path, form, placement;
+  double timeout_ms = 100.0, stats_interval = 1.0, duration = 0.0, verify_budget = 120.0;
+  int realtime_priority = 0;
+};
+
+wg2::UdpBridgeOptions BridgeOptions(const ServeArgs& args) {
+  wg2::UdpBridgeOptions options;
+  options.listen = wg2::ParseUdpEndpoint(args.listen, "--listen", true);
+  if (!args.peer.empty()) options.peer = wg2::ParseUdpEndpoint(args.peer, "--peer", true);
+  if (!(args.timeout_ms > 0.0)) throw wg2::InputError("", 0, "--timeout-ms", "must be positive");
+  if (!(args.stats_interval > 0.0)) throw wg2::InputError("", 0, "--stats-interval", "must be positive");
+  if (args.duration < 0.0) throw wg2::InputError("", 0, "--duration", "must not be negative");
+  if (args.realtime_priority < 0 || args.realtime_priority > 99) {
+    throw wg2::InputError("", 0, "--realtime", "priority must be in 1..99");
+  }
+  options.timeout_seconds = args.timeout_ms * 1e-3;
+  options.stats_interval_seconds = args.stats_interval;
+  if (!args.form.empty()) {
+    options.observer.friction_form = wg2::ParseFrictionForm(args.form, "--friction-form");
+  }
+  if (!args.placement.empty()) {
+    options.observer.friction_placement =
+        wg2::ParseFrictionPlacement(args.placement, "--friction-placement");
+  }
+  return options;
+}
+
+// The certificate's gains, which must pass the gate, and the bridge serving them.
+struct ServedObserver {
+  wg2::CertifiedGains gains;
+  std::unique_ptr<wg2::UdpBridge> bridge;
+};
+
+ServedObserver MakeBridge(const ServeArgs& args, const wg2::UdpBridgeOptions& options) {
+  const wg2::RobotModel model = wg2::LoadModelOrBuiltin(args.model_path);
+  const wg2::Certificate certificate = wg2::LoadCertificateFile(args.cert_path);
+  wg2::VerifyOptions verify;
+  verify.time_budget_seconds = args.verify_budget;
+  const wg2::CertifiedGains gains = wg2::RequireCertifiedGains(model, certificate, args.cert_path, verify);
+  try {
+    return {gains, std::make_unique<wg2::UdpBridge>(gains, options)};
+  } catch (const std::invalid_argument& e) {
+    throw wg2::InputError(args.cert_path, 0, "", e.what());
+  }
+}
+
+int Serve(const ServeArgs& args) {
+  const wg2::UdpBridgeOptions options = BridgeOptions(args);
+  const ServedObserver served = MakeBridge(args, options);
+  const wg2::CertifiedGains& gains = served.gains;
+  wg2::UdpBridge* bridge = served.bridge.get();
+  int stats_fd = 2;
+  if (!args.stats_path.empty()) {
+    stats_fd = ::open(args.stats_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (stats_fd < 0) {
+      throw wg2::InputError(args.stats_path, 0, "--stats", std::string("cannot open: ") + std::strerror(errno));
+    }
+  }
+  if (args.realtime_priority > 0) {
+    std::string why;
+    if (!wg2::EnterRealtimeScheduling(args.realtime_priority, &why)) {
+      std::fprintf(stderr, "wg2-observer-udp: warning: real-time scheduling not fully set up: %s\n",
+                   why.c_str());
+    }
+  }
+  InstallSignalHandlers();
+  std::fprintf(stderr,
+               "wg2-observer-udp: certificate %s verified (alpha %g 1/s, rate %g Hz, %d joints); "
+               "listening on %s, answering %s\n",
+               args.cert_path.c_str(), gains.certificate().alpha, gains.rate_hz(), gains.dof(),
+               bridge->local_endpoint().ToString().c_str(),
+               options.peer ? options.peer->ToString().c_str() : "the first valid sender");
+  wg2::UdpBridgeRunOptions run;
+  run.stats_fd = stats_fd;
+  run.duration_seconds = args.duration;
+  bridge->Run(g_stop, run);
+  const wg2::UdpBridgeCounters& c = bridge->core().counters();
+  std::fprintf(stderr, "wg2-observer-udp: stopped: %llu received, %llu answered, %llu dropped\n",
+               static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.answered),
+               static_cast<unsigned long long>(c.dropped_total()));
+  if (stats_fd != 2) ::close(stats_fd);
+  return wg2::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Serve the certified nonlinear disturbance observer over UDP: joint-state datagrams in, "
                "estimate datagrams out (README.md, section \"The UDP real-time bridge\")."};
-  std::string cert_path, model_path, listen = "127.0.0.1:47000", peer, stats_path, form, placement;
-  double timeout_ms = 100.0, stats_interval = 1.0, duration = 0.0, verify_budget = 120.0;
-  int realtime_priority = 0;
-  app.add_option("--cert", cert_path, "gain certificate JSON")->required();
-  app.add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
-  app.add_option("--listen", listen, "HOST:PORT to bind (port 0: any free port)")->capture_default_str();
-  app.add_option("--peer", peer,
+  ServeArgs args;
+  app.add_option("--cert", args.cert_path, "gain certificate JSON")->required();
+  app.add_option("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
+  app.add_option("--listen", args.listen, "HOST:PORT to bind (port 0: any free port)")->capture_default_str();
+  app.add_option("--peer", args.peer,
                  "HOST:PORT of the only sender answered (port 0: any port of HOST); default: the first "
                  "valid sender is locked in");
-  app.add_option("--timeout-ms", timeout_ms, "silence after which the stream times out [ms]")
+  app.add_option("--timeout-ms", args.timeout_ms, "silence after which the stream times out [ms]")
       ->capture_default_str();
-  app.add_option("--stats", stats_path, "append the statistics lines (JSON) to this file instead of stderr");
-  app.add_option("--stats-interval", stats_interval, "statistics interval [s]")->capture_default_str();
-  app.add_option("--duration", duration, "stop after this many seconds (default: run until SIGINT/SIGTERM)");
-  app.add_option("--friction-form", form, "original, simplified, smooth (default: the model's)");
-  app.add_option("--friction-placement", placement, "inside or after (default: the model's)");
-  app.add_option("--verify-budget", verify_budget, "time budget of the certificate's verification [s]")
+  app.add_option("--stats", args.stats_path,
+                 "append the statistics lines (JSON) to this file instead of stderr");
+  app.add_option("--stats-interval", args.stats_interval, "statistics interval [s]")->capture_default_str();
+  app.add_option("--duration", args.duration,
+                 "stop after this many seconds (default: run until SIGINT/SIGTERM)");
+  app.add_option("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
+  app.add_option("--friction-placement", args.placement, "inside or after (default: the model's)");
+  app.add_option("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")
       ->capture_default_str();
-  app.add_option("--realtime", realtime_priority,
+  app.add_option("--realtime", args.realtime_priority,
                  "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  int stats_fd = 2;
-  try {
-    wg2::UdpBridgeOptions options;
-    options.listen = wg2::ParseUdpEndpoint(listen, "--listen", true);
-    if (!peer.empty()) options.peer = wg2::ParseUdpEndpoint(peer, "--peer", true);
-    if (!(timeout_ms > 0.0)) throw wg2::InputError("", 0, "--timeout-ms", "must be positive");
-    if (!(stats_interval > 0.0)) throw wg2::InputError("", 0, "--stats-interval", "must be positive");
-    if (duration < 0.0) throw wg2::InputError("", 0, "--duration", "must not be negative");
-    if (realtime_priority < 0 || realtime_priority > 99) {
-      throw wg2::InputError("", 0, "--realtime", "priority must be in 1..99");
-    }
-    options.timeout_seconds = timeout_ms * 1e-3;
-    options.stats_interval_seconds = stats_interval;
-    if (!form.empty()) options.observer.friction_form = wg2::ParseFrictionForm(form, "--friction-form");
-    if (!placement.empty()) {
-      options.observer.friction_placement = wg2::ParseFrictionPlacement(placement, "--friction-placement");
-    }
-
-    const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
-    const wg2::Certificate certificate = wg2::LoadCertificateFile(cert_path);
-    wg2::VerifyOptions verify;
-    verify.time_budget_seconds = verify_budget;
-    const wg2::CertifiedGains gains =
-        wg2::RequireCertifiedGains(model, certificate, cert_path, verify);
-    std::unique_ptr<wg2::UdpBridge> bridge;
-    try {
-      bridge = std::make_unique<wg2::UdpBridge>(gains, options);
-    } catch (const std::invalid_argument& e) {
-      throw wg2::InputError(cert_path, 0, "", e.what());
-    }
-    if (!stats_path.empty()) {
-      stats_fd = ::open(stats_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-      if (stats_fd < 0) {
-        throw wg2::InputError(stats_path, 0, "--stats", std::string("cannot open: ") + std::strerror(errno));
-      }
-    }
-    if (realtime_priority > 0) {
-      std::string why;
-      if (!wg2::EnterRealtimeScheduling(realtime_priority, &why)) {
-        std::fprintf(stderr, "wg2-observer-udp: warning: real-time scheduling not fully set up: %s\n",
-                     why.c_str());
-      }
-    }
-    InstallSignalHandlers();
-    std::fprintf(stderr,
-                 "wg2-observer-udp: certificate %s verified (alpha %g 1/s, rate %g Hz, %d joints); "
-                 "listening on %s, answering %s\n",
-                 cert_path.c_str(), gains.certificate().alpha, gains.rate_hz(), gains.dof(),
-                 bridge->local_endpoint().ToString().c_str(),
-                 options.peer ? options.peer->ToString().c_str() : "the first valid sender");
-    wg2::UdpBridgeRunOptions run;
-    run.stats_fd = stats_fd;
-    run.duration_seconds = duration;
-    bridge->Run(g_stop, run);
-    const wg2::UdpBridgeCounters& c = bridge->core().counters();
-    std::fprintf(stderr, "wg2-observer-udp: stopped: %llu received, %llu answered, %llu dropped\n",
-                 static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.answered),
-                 static_cast<unsigned long long>(c.dropped_total()));
-    if (stats_fd != 2) ::close(stats_fd);
-    return 0;
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-observer-udp: %s\n", e.what());
-    return 1;
-  }
+  return wg2::RunCommand("wg2-observer-udp", app, argc, argv, [&] { return Serve(args); });
 }

@@ -31,6 +31,7 @@
 #include "drivers/udp_bridge.h"
 #include "drivers/udp_datagram.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
 
 namespace {
@@ -53,25 +54,6 @@ struct SoakOptions {
   double duration = 60.0, rate_hz = 1000.0, deadline_ms = 1.0;
   int realtime_priority = 0;
 };
-
-// The command line into *options; an exit code when the program ends here (--help, bad usage).
-std::optional<int> ParseCommandLine(int argc, char** argv, SoakOptions* options) {
-  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
-               "times and deadline misses."};
-  app.add_option("--connect", options->connect, "HOST:PORT of the bridge")->capture_default_str();
-  app.add_option("--duration", options->duration, "[s]")->capture_default_str();
-  app.add_option("--rate", options->rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
-  app.add_option("--deadline-ms", options->deadline_ms, "an answer later than this is a miss [ms]")
-      ->capture_default_str();
-  app.add_option("--realtime", options->realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  return std::nullopt;
-}
 
 // The encoded state datagrams of one simulated run, all of one session.
 struct StateStream {
@@ -237,42 +219,45 @@ void PrintSummary(const SoakSummary& s, double rate_hz, double deadline_ms) {
               1e6 * s.max, 1e6 * s.late99, 1e6 * s.late_max);
 }
 
+int Soak(const SoakOptions& options) {
+  if (!(options.duration > 0.0) || !(options.rate_hz > 0.0) || !(options.deadline_ms > 0.0)) {
+    throw wg2::InputError("", 0, "--duration/--rate/--deadline-ms", "must be positive");
+  }
+  const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(options.connect, "--connect", false);
+  const wg2::UdpPeer bridge = wg2::ResolveUdpEndpoint(endpoint, "--connect");
+
+  // The states, computed before the clock starts so that the simulation cannot disturb the schedule.
+  const StateStream stream = SimulateStates(options.duration, options.rate_hz);
+  const std::size_t n = stream.states.size();
+
+  const int fd = ConnectTo(bridge);
+  if (options.realtime_priority > 0) {
+    std::string why;
+    if (!wg2::EnterRealtimeScheduling(options.realtime_priority, &why)) {
+      std::fprintf(stderr, "wg2-udp-soak: warning: %s\n", why.c_str());
+    }
+  }
+
+  std::fprintf(stderr, "wg2-udp-soak: sending %zu states at %g Hz to %s (%g s)\n", n, options.rate_hz,
+               endpoint.ToString().c_str(), options.duration);
+  const Answers answers = RunSchedule(fd, stream, options.rate_hz);
+  ::close(fd);
+
+  PrintSummary(Summarize(answers, options.deadline_ms), options.rate_hz, options.deadline_ms);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
+               "times and deadline misses."};
   SoakOptions options;
-  if (const std::optional<int> code = ParseCommandLine(argc, argv, &options)) return *code;
-  try {
-    if (!(options.duration > 0.0) || !(options.rate_hz > 0.0) || !(options.deadline_ms > 0.0)) {
-      throw wg2::InputError("", 0, "--duration/--rate/--deadline-ms", "must be positive");
-    }
-    const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(options.connect, "--connect", false);
-    const wg2::UdpPeer bridge = wg2::ResolveUdpEndpoint(endpoint, "--connect");
-
-    // The states, computed before the clock starts so that the simulation cannot disturb the schedule.
-    const StateStream stream = SimulateStates(options.duration, options.rate_hz);
-    const std::size_t n = stream.states.size();
-
-    const int fd = ConnectTo(bridge);
-    if (options.realtime_priority > 0) {
-      std::string why;
-      if (!wg2::EnterRealtimeScheduling(options.realtime_priority, &why)) {
-        std::fprintf(stderr, "wg2-udp-soak: warning: %s\n", why.c_str());
-      }
-    }
-
-    std::fprintf(stderr, "wg2-udp-soak: sending %zu states at %g Hz to %s (%g s)\n", n, options.rate_hz,
-                 endpoint.ToString().c_str(), options.duration);
-    const Answers answers = RunSchedule(fd, stream, options.rate_hz);
-    ::close(fd);
-
-    PrintSummary(Summarize(answers, options.deadline_ms), options.rate_hz, options.deadline_ms);
-    return 0;
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-udp-soak: %s\n", e.what());
-    return 1;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "wg2-udp-soak: %s\n", e.what());
-    return 1;
-  }
+  app.add_option("--connect", options.connect, "HOST:PORT of the bridge")->capture_default_str();
+  app.add_option("--duration", options.duration, "[s]")->capture_default_str();
+  app.add_option("--rate", options.rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
+  app.add_option("--deadline-ms", options.deadline_ms, "an answer later than this is a miss [ms]")
+      ->capture_default_str();
+  app.add_option("--realtime", options.realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
+  return wg2::RunCommand("wg2-udp-soak", app, argc, argv, [&] { return Soak(options); });
 }

@@ -3,13 +3,12 @@
 //
 //   wg2-validate-model --log LOG [--model FILE] [--out CSV] [--plot PNG] [--filter-hz F]
 // Exit codes: 0 ok, 1 bad input.
-#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "drivers/commands.h"
-#include "observer/io/input_error.h"
+#include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Compare a log's motor torque with M ddq + C dq + G + friction model (paper Fig. 5)."};
@@ -21,16 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--plot", args.plot_path, "PNG in the layout of the paper's Figure 5");
   app.add_option("--filter-hz", args.acceleration_filter_hz,
                  "zero-phase low-pass of the differentiated velocity [Hz]")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  try {
+  return wg2::RunCommand("wg2-validate-model", app, argc, argv, [&] {
     return wg2::RunValidateModel(args, std::cout);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-validate-model: %s\n", e.what());
-    return 1;
-  }
+  });
 }

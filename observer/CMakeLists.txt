@@ -1,9 +1,13 @@
-# observer/: the run-time library (model data, templated dynamics, friction, the NDO; Eigen only,
-# real-time safe), the interval scalar shared by design/ and verify/, and the file I/O at the edge.
+# observer/: the bottom of the folder graph (README.md, "Architecture"). The run-time core (model data,
+# templated dynamics, friction, the NDO; Eigen only, real-time safe), the scalar adapters and interval
+# plumbing of observer/math/, and in observer/io/ every file format of the project.
 
 add_library(wg2_observer STATIC
   robot_model.cc
-  model_summary.cc)
+  model_summary.cc
+  ndo.cc  # the run-time NDO (paper eqs 3-7, backward Euler; observer/ndo.h)
+  array_ndo.cc
+  format.cc)
 target_link_libraries(wg2_observer PUBLIC Eigen3::Eigen)
 wg2_target_defaults(wg2_observer)
 
@@ -13,38 +17,58 @@ wg2_target_defaults(wg2_observer)
 add_library(wg2_interval INTERFACE)
 target_link_libraries(wg2_interval INTERFACE wg2_observer Boost::headers)
 target_compile_options(wg2_interval INTERFACE -frounding-math)
+wg2_target_defaults(wg2_interval)
 
-# File formats: robot model YAML, model hash, certificate JSON, built-in models.
+# What design/ and verify/ share below their proofs (observer/math/interval_matrix.h): interval
+# matrices, the intersection policy, directed rounding, and the mass-matrix evaluators of the one
+# dynamics, each (scalar, joint count) instantiated once in its own translation unit.
+add_library(wg2_interval_math STATIC
+  math/interval_matrix.cc
+  math/mass_matrix_eval_double.cc
+  math/mass_matrix_eval_interval.cc
+  math/mass_matrix_eval_jet_interval.cc)
+target_link_libraries(wg2_interval_math PUBLIC wg2_interval Ceres::ceres)
+wg2_target_defaults(wg2_interval_math)
+
+# File formats: robot model YAML, model hash, certificate JSON, CSV tables and the logs, estimates and
+# torque profiles made of them, the C gain header (its types are observer/io/wg2_gain_data.h,
+# embedded at build time so the header written and the header read cannot drift apart), atomic
+# writes, the built-in models.
 wg2_embed_text(${PROJECT_BINARY_DIR}/generated/builtin_wg2_model_text.cc kBuiltinWg2ModelYaml
                ${PROJECT_SOURCE_DIR}/examples/wg2/wg2.yaml)
+wg2_embed_text(${PROJECT_BINARY_DIR}/generated/gain_data_header_text.cc kGainDataHeaderText
+               ${CMAKE_CURRENT_SOURCE_DIR}/io/wg2_gain_data.h)
 add_library(wg2_io STATIC
   io/model_yaml.cc
   io/model_hash.cc
   io/builtin_models.cc
   io/certificate_json.cc
   io/atomic_file.cc
-  ${PROJECT_BINARY_DIR}/generated/builtin_wg2_model_text.cc)
+  io/csv.cc
+  io/log_files.cc
+  io/torque_profile.cc
+  io/gain_header.cc
+  ${PROJECT_BINARY_DIR}/generated/builtin_wg2_model_text.cc
+  ${PROJECT_BINARY_DIR}/generated/gain_data_header_text.cc)
 target_link_libraries(wg2_io
   PUBLIC wg2_observer
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
 wg2_target_defaults(wg2_io)
 
+# Plots through gnuplot with an atomic PNG write; the script is built into the binaries, so that an
+# installed command needs no source tree.
+wg2_embed_text(${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc kPanelsPlotScript
+               ${CMAKE_CURRENT_SOURCE_DIR}/io/plot/panels.gp)
+add_library(wg2_plot STATIC io/plot.cc ${PROJECT_BINARY_DIR}/generated/panels_plot_script.cc)
+target_link_libraries(wg2_plot PUBLIC wg2_io)
+wg2_target_defaults(wg2_plot)
+
+
+# The commands' exit codes and main() frame (observer/io/command_main.h).
+add_library(wg2_command STATIC io/command_main.cc)
+target_link_libraries(wg2_command PUBLIC wg2_io CLI11::CLI11)
+wg2_target_defaults(wg2_command)
+
 wg2_add_command(wg2-model
   SOURCES wg2_model_main.cc
-  LIBS wg2_io CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-# The run-time NDO (paper eqs 3-7, backward Euler; observer/ndo.h): part of the Eigen-only core.
-target_sources(wg2_observer PRIVATE ndo.cc)
-# CSV tables of numbers (logs, estimates, torque profiles; spec section 8), at the edge.
-target_sources(wg2_io PRIVATE io/csv.cc)
-# The gate from a certificate to CertifiedGains: the model's SHA-256 and the independent verification.
-# Its own target, so that the observer core stays below verify/ in the dependency order.
-add_library(wg2_observer_certified STATIC certified_observer.cc)
-target_link_libraries(wg2_observer_certified PUBLIC wg2_observer wg2_verify PRIVATE wg2_io)
-wg2_target_defaults(wg2_observer_certified)
-# The C interface (wg2_ndo.h, extern "C") for Simulink S-functions, Python ctypes and other
-# languages; it configures observers only through the certificate gate, from files or from the data
-# of a header written by `wg2-design-gains --emit-header` (wg2_gain_data.h).
-add_library(wg2_ndo_c STATIC wg2_ndo.cc)
-target_link_libraries(wg2_ndo_c PRIVATE wg2_observer wg2_observer_certified wg2_io)
-wg2_target_defaults(wg2_ndo_c)
+  LIBS wg2_io wg2_command nlohmann_json::nlohmann_json)

@@ -4,15 +4,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "observer/format.h"
+
 namespace wg2 {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
 
 bool AllFinite(const std::vector<double>& v) {
   for (double x : v) {
@@ -73,7 +68,7 @@ CertifiedGains::CertifiedGains(RobotModel model, Certificate certificate)
     }
   }
   if (!(std::isfinite(c.rate_hz) && c.rate_hz > 0.0)) {
-    fail("rate_hz must be positive, got " + Num(c.rate_hz));
+    fail("rate_hz must be positive, got " + FormatNumber(c.rate_hz, 17));
   }
   if (c.Y.rows() != n || c.Y.cols() != n || !c.Y.allFinite()) {
     fail("Y must be a finite " + std::to_string(n) + " x " + std::to_string(n) + " matrix");
@@ -86,17 +81,17 @@ bool NdoOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!(std::isfinite(velocity_sanity_factor) && velocity_sanity_factor >= 1.0)) {
-    return bad("velocity_sanity_factor must be at least 1, got " + Num(velocity_sanity_factor));
+    return bad("velocity_sanity_factor must be at least 1, got " + FormatNumber(velocity_sanity_factor, 17));
   }
   if (!(std::isfinite(torque_sanity_factor) && torque_sanity_factor >= 1.0)) {
-    return bad("torque_sanity_factor must be at least 1, got " + Num(torque_sanity_factor));
+    return bad("torque_sanity_factor must be at least 1, got " + FormatNumber(torque_sanity_factor, 17));
   }
   if (!(std::isfinite(position_sanity_margin) && position_sanity_margin >= 0.0)) {
-    return bad("position_sanity_margin must be non-negative, got " + Num(position_sanity_margin));
+    return bad("position_sanity_margin must be non-negative, got " + FormatNumber(position_sanity_margin, 17));
   }
   if (!(std::isfinite(time_step_tolerance) && time_step_tolerance > 0.0 &&
         time_step_tolerance < 1.0)) {
-    return bad("time_step_tolerance must lie in (0, 1), got " + Num(time_step_tolerance));
+    return bad("time_step_tolerance must lie in (0, 1), got " + FormatNumber(time_step_tolerance, 17));
   }
   return true;
 }

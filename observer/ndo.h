@@ -29,7 +29,7 @@
 // Every input is checked; see NdoStatus for what the status bits mean and what the output is then.
 //
 // Gating: the observer runs only certified gains. NdoTpl is constructed from a CertifiedGains token,
-// which ordinary code cannot make from raw numbers: observer/certified_observer.h makes it from a model
+// which ordinary code cannot make from raw numbers: verify/certificate_gate.h makes it from a model
 // and a certificate after the model's SHA-256 and every hypothesis (verify/verify_certificate.h) check
 // out. The token holds the verified model, so the observer cannot be paired with another one.
 //
@@ -95,9 +95,9 @@ namespace testing {
 struct NdoTestAccess;
 }  // namespace testing
 
-// The gains of a certificate that passed the gate (observer/certified_observer.h), with the model it
+// The gains of a certificate that passed the gate (verify/certificate_gate.h), with the model it
 // was verified against. Copyable; not constructible from raw numbers outside the gate (and the
-// test-only accessor of tests/observer/ndo_test_support.h).
+// test-only accessor of tests/testing/ndo_test_support.h).
 class CertifiedGains {
  public:
   const RobotModel& model() const { return model_; }

@@ -5,15 +5,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "observer/format.h"
+#include "observer/io/input_error.h"
+
 namespace wg2 {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
 
 class ProblemList {
  public:
@@ -23,7 +19,7 @@ class ProblemList {
   // True when v is finite; records a problem otherwise.
   bool Finite(const std::string& field, double v) {
     if (std::isfinite(v)) return true;
-    Add(field, "must be a finite number, got " + Num(v));
+    Add(field, "must be a finite number, got " + FormatNumber(v, 17));
     return false;
   }
   std::vector<ModelProblem> Take() { return std::move(problems_); }
@@ -45,7 +41,7 @@ void CheckInertia(const std::string& field, const LinkInertia& link, ProblemList
   }
   if (!finite) return;
   if (!(link.mass > 0.0)) {
-    problems->Add(field + ".mass", "must be positive, got " + Num(link.mass) + " kg");
+    problems->Add(field + ".mass", "must be positive, got " + FormatNumber(link.mass, 17) + " kg");
   }
   Eigen::Matrix3d inertia;
   inertia << link.ixx, link.ixy, link.ixz,  //
@@ -55,7 +51,7 @@ void CheckInertia(const std::string& field, const LinkInertia& link, ProblemList
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia, Eigen::EigenvaluesOnly).eigenvalues();
   if (!(principal(0) > 0.0)) {
     problems->Add(field + ".inertia", "must be positive definite; its smallest principal moment is " +
-                                          Num(principal(0)) + " kg*m^2");
+                                          FormatNumber(principal(0), 17) + " kg*m^2");
     return;
   }
   // A rigid body's principal moments satisfy I_a + I_b >= I_c (each is an integral of a sum of two
@@ -63,8 +59,8 @@ void CheckInertia(const std::string& field, const LinkInertia& link, ProblemList
   const double slack = 1e-12 * principal(2);
   if (principal(0) + principal(1) < principal(2) - slack) {
     problems->Add(field + ".inertia",
-                  "principal moments " + Num(principal(0)) + ", " + Num(principal(1)) + ", " +
-                      Num(principal(2)) + " kg*m^2 violate the triangle inequality I1 + I2 >= I3");
+                  "principal moments " + FormatNumber(principal(0), 17) + ", " + FormatNumber(principal(1), 17) + ", " +
+                      FormatNumber(principal(2), 17) + " kg*m^2 violate the triangle inequality I1 + I2 >= I3");
   }
 }
 
@@ -86,8 +82,8 @@ void CheckPiecewise(const std::string& field, const PiecewiseLinearFriction& fri
     if (!problems->Finite(name, friction.breakpoints[k])) continue;
     if (k > 0 && !(friction.breakpoints[k] > friction.breakpoints[k - 1])) {
       problems->Add(name, "breakpoints must be strictly increasing, got " +
-                              Num(friction.breakpoints[k - 1]) + " then " +
-                              Num(friction.breakpoints[k]));
+                              FormatNumber(friction.breakpoints[k - 1], 17) + " then " +
+                              FormatNumber(friction.breakpoints[k], 17));
     }
   }
   for (size_t k = 0; k < friction.slopes.size(); ++k) {
@@ -104,12 +100,12 @@ void CheckSmooth(const std::string& field, const SmoothFriction& s, ProblemList*
   problems->Finite(field + ".viscous", s.viscous);
   if (problems->Finite(field + ".stribeck_velocity", s.stribeck_velocity) &&
       !(s.stribeck_velocity > 0.0)) {
-    problems->Add(field + ".stribeck_velocity", "must be positive, got " + Num(s.stribeck_velocity));
+    problems->Add(field + ".stribeck_velocity", "must be positive, got " + FormatNumber(s.stribeck_velocity, 17));
   }
   if (problems->Finite(field + ".smoothing_velocity", s.smoothing_velocity) &&
       !(s.smoothing_velocity > 0.0)) {
     problems->Add(field + ".smoothing_velocity",
-                  "must be positive, got " + Num(s.smoothing_velocity));
+                  "must be positive, got " + FormatNumber(s.smoothing_velocity, 17));
   }
 }
 
@@ -119,7 +115,7 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
   ProblemList problems;
   if (model.name.empty()) problems.Add("name", "must not be empty");
   if (problems.Finite("rate_hz", model.rate_hz) && !(model.rate_hz > 0.0)) {
-    problems.Add("rate_hz", "must be positive, got " + Num(model.rate_hz));
+    problems.Add("rate_hz", "must be positive, got " + FormatNumber(model.rate_hz, 17));
   }
   for (int k = 0; k < 3; ++k) problems.Finite("gravity[" + std::to_string(k) + "]", model.gravity[k]);
   if (model.joints.empty()) problems.Add("joints", "must list at least one joint");
@@ -139,23 +135,23 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
     problems.Finite(field + ".dh.d", joint.dh.d);
     problems.Finite(field + ".dh.theta", joint.dh.theta);
     if (joint.direction != 1.0 && joint.direction != -1.0) {
-      problems.Add(field + ".direction", "must be 1 or -1, got " + Num(joint.direction));
+      problems.Add(field + ".direction", "must be 1 or -1, got " + FormatNumber(joint.direction, 17));
     }
     if (problems.Finite(field + ".gear_ratio", joint.gear_ratio) && !(joint.gear_ratio > 0.0)) {
-      problems.Add(field + ".gear_ratio", "must be positive, got " + Num(joint.gear_ratio));
+      problems.Add(field + ".gear_ratio", "must be positive, got " + FormatNumber(joint.gear_ratio, 17));
     }
     const bool limits_finite = problems.Finite(field + ".position_limits[0]", joint.q_min) &
                                problems.Finite(field + ".position_limits[1]", joint.q_max);
     if (limits_finite && !(joint.q_min < joint.q_max)) {
       problems.Add(field + ".position_limits", "must be an increasing range [min, max], got [" +
-                                                   Num(joint.q_min) + ", " + Num(joint.q_max) + "]");
+                                                   FormatNumber(joint.q_min, 17) + ", " + FormatNumber(joint.q_max, 17) + "]");
     }
     if (problems.Finite(field + ".velocity_limit", joint.dq_max) && !(joint.dq_max > 0.0)) {
-      problems.Add(field + ".velocity_limit", "must be positive, got " + Num(joint.dq_max));
+      problems.Add(field + ".velocity_limit", "must be positive, got " + FormatNumber(joint.dq_max, 17));
     }
     if (problems.Finite(field + ".torque_limit", joint.torque_limit) &&
         !(joint.torque_limit > 0.0)) {
-      problems.Add(field + ".torque_limit", "must be positive, got " + Num(joint.torque_limit));
+      problems.Add(field + ".torque_limit", "must be positive, got " + FormatNumber(joint.torque_limit, 17));
     }
     CheckInertia(field + ".link", joint.link, &problems);
     CheckPiecewise(field + ".friction.original", joint.friction.original, &problems);
@@ -188,6 +184,34 @@ const char* ToString(FrictionForm form) {
 
 const char* ToString(FrictionPlacement placement) {
   return placement == FrictionPlacement::kInside ? "inside" : "after";
+}
+
+std::optional<FrictionForm> FrictionFormFromString(std::string_view text) {
+  for (FrictionForm form : {FrictionForm::kOriginal, FrictionForm::kSimplified, FrictionForm::kSmooth}) {
+    if (text == ToString(form)) return form;
+  }
+  return std::nullopt;
+}
+
+std::optional<FrictionPlacement> FrictionPlacementFromString(std::string_view text) {
+  for (FrictionPlacement placement : {FrictionPlacement::kInside, FrictionPlacement::kAfter}) {
+    if (text == ToString(placement)) return placement;
+  }
+  return std::nullopt;
+}
+
+FrictionForm ParseFrictionForm(const std::string& text, const std::string& option) {
+  const std::optional<FrictionForm> form = FrictionFormFromString(text);
+  if (!form) throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionFormNames);
+  return *form;
+}
+
+FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option) {
+  const std::optional<FrictionPlacement> placement = FrictionPlacementFromString(text);
+  if (!placement) {
+    throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionPlacementNames);
+  }
+  return *placement;
 }
 
 }  // namespace wg2

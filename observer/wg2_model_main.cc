@@ -17,6 +17,7 @@
 #include "observer/dynamics.h"
 #include "observer/friction.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
 #include "observer/model_summary.h"
@@ -106,18 +107,9 @@ int main(int argc, char** argv) {
   eval->add_option("--dq", dq, "joint velocities, comma-separated [rad/s or m/s]")
       ->required()
       ->delimiter(',');
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  try {
+  return wg2::RunCommand("wg2-model", app, argc, argv, [&] {
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     if (check->parsed()) return Check(model, model_path.empty() ? wg2::kBuiltinWg2Source : model_path);
     return Eval(model, q, dq);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-model: %s\n", e.what());
-    return 1;
-  }
+  });
 }

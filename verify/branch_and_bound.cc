@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-IMatrix Transposed(const IMatrix& a) { return a.transpose(); }
+IntervalMatrix Transposed(const IntervalMatrix& a) { return a.transpose(); }
 
 }  // namespace
 
@@ -34,11 +34,11 @@ EigenEstimate AffineObjective::Estimate(const Eigen::MatrixXd& M,
   return GeneralizedLambdaMinEstimate(a, b_is_identity_ ? Eigen::MatrixXd() : b_.At(M, dM, v));
 }
 
-double AffineObjective::UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>& dM,
+double AffineObjective::UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
                                      const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
   *state_dq = v;
-  const IMatrix a = a_.At(M, dM, v);
-  const IMatrix b = b_is_identity_ ? IntervalIdentity(static_cast<int>(M.rows())) : b_.At(M, dM, v);
+  const IntervalMatrix a = a_.At(M, dM, v);
+  const IntervalMatrix b = b_is_identity_ ? IntervalIdentity(static_cast<int>(M.rows())) : b_.At(M, dM, v);
   const EigenEstimate e = GeneralizedLambdaMinEstimate(
       Midpoint(a), b_is_identity_ ? Eigen::MatrixXd() : Eigen::MatrixXd(Midpoint(b)));
   if (!e.ok) return kInf;
@@ -70,10 +70,10 @@ DiscreteObjective::DiscreteObjective(const Eigen::MatrixXd& Y, const Interval& h
       root_slopes_(root.dM_slope),
       branch_(branch_joints) {}
 
-IMatrix DiscreteObjective::Remainder(const IMatrix& M, const IMatrix& D) const {
-  const IMatrix Minv = InverseEnclosure(M);
-  const IMatrix YtMinv = Transposed(Yi_) * Minv;
-  const IMatrix MinvY = Minv * Yi_;
+IntervalMatrix DiscreteObjective::Remainder(const IntervalMatrix& M, const IntervalMatrix& D) const {
+  const IntervalMatrix Minv = InverseEnclosure(M);
+  const IntervalMatrix YtMinv = Transposed(Yi_) * Minv;
+  const IntervalMatrix MinvY = Minv * Yi_;
   return half_h_ * (YtMinv * Yi_ - YtMinv * D - D * MinvY) - half_h2_ * (YtMinv * D * MinvY);
 }
 
@@ -85,9 +85,9 @@ double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::Vec
   mdot.mdot_coefficient = 1.0;
   // dM/dt at positions up to one step away: D(q') = D(q) + sum_b (d dM/dt / dq_b)(xi) (q'_b - q_b),
   // xi in the q-box, |q'_b - q_b| <= h dq_max_b.
-  IMatrix spread = IMatrix::Zero(n, n);
+  IntervalMatrix spread = IntervalMatrix::Zero(n, n);
   for (size_t b = 0; b < branch_.size(); ++b) {
-    IMatrix slope = IMatrix::Zero(n, n);
+    IntervalMatrix slope = IntervalMatrix::Zero(n, n);
     for (int k = 0; k < n; ++k) {
       if (v(k) != 0.0) slope += Interval(v(k)) * root_slopes_[b][k];
     }
@@ -101,8 +101,8 @@ double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::Vec
   first.constant = Interval(0.5) * Ysum_;
   first.mdot_coefficient = -0.5;
   CentredEnclosure a = first.EncloseCentred(cell, v);
-  const IMatrix D = mdot.Enclose(cell, v) + spread;
-  const IMatrix flat = Remainder(m.Flat(), D) - Interval(0.5) * spread;
+  const IntervalMatrix D = mdot.Enclose(cell, v) + spread;
+  const IntervalMatrix flat = Remainder(m.Flat(), D) - Interval(0.5) * spread;
   a.centre += flat;
   if (a.naive.size()) a.naive += flat;
   return GeneralizedLambdaMinLowerBound(a, m);
@@ -124,12 +124,12 @@ EigenEstimate DiscreteObjective::Estimate(const Eigen::MatrixXd& M,
   return GeneralizedLambdaMinEstimate(a, M);
 }
 
-double DiscreteObjective::UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>&,
+double DiscreteObjective::UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>&,
                                        const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
   // At rest: q_k = q_{k-1}, D = 0 exactly.
   *state_dq = Eigen::VectorXd::Zero(v.size());
-  const IMatrix D = IMatrix::Zero(M.rows(), M.cols());
-  const IMatrix a = Interval(0.5) * Ysum_ + Remainder(M, D);
+  const IntervalMatrix D = IntervalMatrix::Zero(M.rows(), M.cols());
+  const IntervalMatrix a = Interval(0.5) * Ysum_ + Remainder(M, D);
   const EigenEstimate e = GeneralizedLambdaMinEstimate(Midpoint(a), Midpoint(M));
   if (!e.ok) return kInf;
   return RayleighQuotientUpperBound(a, M, e.vector);
@@ -242,8 +242,8 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     open.push({bound(b, lower), b});
   }
   if (best_vertex >= 0) {
-    IMatrix M;
-    std::vector<IMatrix> dM;
+    IntervalMatrix M;
+    std::vector<IntervalMatrix> dM;
     tree->EnclosePoint(result.argmin_q, &M, &dM);
     result.upper = objective.UpperBoundAt(M, dM, vertices[best_vertex], &result.argmin_dq);
     // q_1 does not matter (workspace_tree.h); report the point the bound was computed at.

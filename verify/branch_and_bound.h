@@ -36,7 +36,7 @@ class Objective {
   // Rigorous upper bound of f at a concrete state, from point enclosures of M and dM/dq_k at q and
   // the sample's velocity v; *state_dq is the velocity of the state the bound is about (v itself,
   // except for objectives whose samples are not states: see DiscreteObjective).
-  virtual double UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>& dM,
+  virtual double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
                               const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const = 0;
   // The size of f's values near a point (the largest |eigenvalue| of the pencil), for gaps.
   virtual double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
@@ -51,7 +51,7 @@ class AffineObjective final : public Objective {
   double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
   EigenEstimate Estimate(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
                          const Eigen::VectorXd& v) const override;
-  double UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>& dM, const Eigen::VectorXd& v,
+  double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v,
                       Eigen::VectorXd* state_dq) const override;
   double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
                const Eigen::VectorXd& v) const override;
@@ -80,7 +80,7 @@ class DiscreteObjective final : public Objective {
   double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
   EigenEstimate Estimate(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
                          const Eigen::VectorXd& v) const override;
-  double UpperBoundAt(const IMatrix& M, const std::vector<IMatrix>& dM, const Eigen::VectorXd& v,
+  double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v,
                       Eigen::VectorXd* state_dq) const override;
   double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
                const Eigen::VectorXd& v) const override;
@@ -88,12 +88,12 @@ class DiscreteObjective final : public Objective {
  private:
   // The terms of A beyond the zeroth order in h: h/2 (Y^T M^-1 Y - Y^T M^-1 D - D M^-1 Y) -
   // h^2/2 Y^T M^-1 D M^-1 Y.
-  IMatrix Remainder(const IMatrix& M, const IMatrix& D) const;
+  IntervalMatrix Remainder(const IntervalMatrix& M, const IntervalMatrix& D) const;
   Eigen::MatrixXd Y_;
-  IMatrix Yi_, Ysum_;
+  IntervalMatrix Yi_, Ysum_;
   Interval h_, half_h_, half_h2_;
   Eigen::VectorXd dq_max_;
-  std::vector<std::vector<IMatrix>> root_slopes_;  // [b][k] over the whole q-box
+  std::vector<std::vector<IntervalMatrix>> root_slopes_;  // [b][k] over the whole q-box
   std::vector<int> branch_;
 };
 

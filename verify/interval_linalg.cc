@@ -31,90 +31,12 @@ constexpr double kRefineTolerance = 1e-9;
 
 }  // namespace
 
-double AddUp(double a, double b) { return (Interval(a) + Interval(b)).upper(); }
-double SubDown(double a, double b) { return (Interval(a) - Interval(b)).lower(); }
-double DivDown(double a, double b) { return (Interval(a) / Interval(b)).lower(); }
-double DivUp(double a, double b) { return (Interval(a) / Interval(b)).upper(); }
-double SqrtDown(double a) { return a <= 0.0 ? 0.0 : sqrt(Interval(a)).lower(); }
 
-IMatrix ToInterval(const Eigen::MatrixXd& m) {
-  IMatrix out(m.rows(), m.cols());
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out(i, j) = Interval(m(i, j));
-  }
-  return out;
-}
-
-IMatrix IntervalIdentity(int n) { return ToInterval(Eigen::MatrixXd::Identity(n, n)); }
-
-IMatrix SymmetricPart(const IMatrix& a) {
-  const Eigen::Index n = a.rows();
-  IMatrix s(n, n);
-  const Interval half(0.5);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    s(i, i) = a(i, i);
-    for (Eigen::Index j = 0; j < i; ++j) {
-      // Interval addition is commutative bit for bit, so s is exactly symmetric.
-      s(i, j) = half * (a(i, j) + a(j, i));
-      s(j, i) = s(i, j);
-    }
-  }
-  return s;
-}
-
-Eigen::MatrixXd Midpoint(const IMatrix& a) {
-  Eigen::MatrixXd m(a.rows(), a.cols());
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) m(i, j) = a(i, j).mid();
-  }
-  return m;
-}
-
-IMatrix Intersect(const IMatrix& a, const IMatrix& b, const char* what) {
-  IMatrix out(a.rows(), a.cols());
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      const std::optional<Interval> x = Intersection(a(i, j), b(i, j));
-      if (!x) {
-        std::ostringstream message;
-        message << "wg2::verify: two enclosures of " << what << "(" << i << "," << j
-                << ") are disjoint: " << a(i, j) << " and " << b(i, j)
-                << " (an enclosure is unsound; no proof can be trusted)";
-        throw std::logic_error(message.str());
-      }
-      out(i, j) = *x;
-    }
-  }
-  return out;
-}
-
-double MaxMagnitude(const IMatrix& a) {
-  double m = 0.0;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      m = std::max({m, std::fabs(a(i, j).lower()), std::fabs(a(i, j).upper())});
-    }
-  }
-  return m;
-}
-
-double MaxMignitude(const IMatrix& a) {
-  double m = 0.0;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      const Interval& x = a(i, j);
-      if (CertainlyPositive(x)) m = std::max(m, x.lower());
-      if (CertainlyNegative(x)) m = std::max(m, -x.upper());
-    }
-  }
-  return m;
-}
-
-bool CertainlyPositiveDefinite(const IMatrix& a) {
+bool CertainlyPositiveDefinite(const IntervalMatrix& a) {
   const Eigen::Index n = a.rows();
   if (n == 0 || a.cols() != n) return false;
-  IMatrix l = IMatrix::Zero(n, n);
-  IVector d(n);
+  IntervalMatrix l = IntervalMatrix::Zero(n, n);
+  IntervalVector d(n);
   for (Eigen::Index j = 0; j < n; ++j) {
     Interval dj = a(j, j);
     for (Eigen::Index k = 0; k < j; ++k) dj -= square(l(j, k)) * d(k);
@@ -131,18 +53,9 @@ bool CertainlyPositiveDefinite(const IMatrix& a) {
 
 namespace {
 
-bool AllFinite(const IMatrix& a) {
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      if (!std::isfinite(a(i, j).lower()) || !std::isfinite(a(i, j).upper())) return false;
-    }
-  }
-  return true;
-}
-
 // Argument 2 of the header: lambda_min(c) > t proven on the point matrix c - t I, minus the radius
 // of s about c (Weyl). -inf when the point test fails.
-double WeylLowerBound(const IMatrix& s, const Eigen::MatrixXd& c, double estimate) {
+double WeylLowerBound(const IntervalMatrix& s, const Eigen::MatrixXd& c, double estimate) {
   const Eigen::Index n = s.rows();
   double radius = 0.0, scale = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -157,11 +70,11 @@ double WeylLowerBound(const IMatrix& s, const Eigen::MatrixXd& c, double estimat
     radius = std::max(radius, row.upper());
     scale = std::max(scale, row_scale);
   }
-  const IMatrix ci = ToInterval(c);
+  const IntervalMatrix ci = ToInterval(c);
   double slack = kInitialSlackEps * static_cast<double>(n) * kEps * std::max(scale, 1e-300);
   for (int attempt = 0; attempt < kShiftTries; ++attempt, slack *= kSlackGrowth) {
     const double t = SubDown(estimate, slack);
-    IMatrix shifted = ci;
+    IntervalMatrix shifted = ci;
     for (Eigen::Index i = 0; i < n; ++i) shifted(i, i) -= Interval(t);
     if (CertainlyPositiveDefinite(shifted)) return SubDown(t, radius);
   }
@@ -170,10 +83,10 @@ double WeylLowerBound(const IMatrix& s, const Eigen::MatrixXd& c, double estimat
 
 // The lower end of the last LDL^T pivot of a symmetric enclosure, or -inf when an earlier pivot
 // is not certainly positive: the enclosure is certainly positive definite exactly when this is > 0.
-double LastPivotLower(const IMatrix& a) {
+double LastPivotLower(const IntervalMatrix& a) {
   const Eigen::Index n = a.rows();
-  IMatrix l = IMatrix::Zero(n, n);
-  IVector d(n);
+  IntervalMatrix l = IntervalMatrix::Zero(n, n);
+  IntervalVector d(n);
   for (Eigen::Index j = 0; j < n; ++j) {
     Interval dj = a(j, j);
     for (Eigen::Index k = 0; k < j; ++k) dj -= square(l(j, k)) * d(k);
@@ -238,8 +151,8 @@ double Refine(double lo, double hi, const CentredEnclosure& a, const CentredEncl
 }
 
 // Argument 2 of the header alone (no refinement): a cheap first bound.
-double WeylOnly(const IMatrix& a) {
-  const IMatrix s = SymmetricPart(a);
+double WeylOnly(const IntervalMatrix& a) {
+  const IntervalMatrix s = SymmetricPart(a);
   if (!AllFinite(s)) return -kInf;
   const Eigen::MatrixXd c = Midpoint(s);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c, Eigen::EigenvaluesOnly);
@@ -248,7 +161,7 @@ double WeylOnly(const IMatrix& a) {
 }
 
 // The T-congruence bound of the header on flat enclosures (no refinement).
-double CongruenceLowerBound(const IMatrix& as, const IMatrix& bs, const Eigen::MatrixXd& bm) {
+double CongruenceLowerBound(const IntervalMatrix& as, const IntervalMatrix& bs, const Eigen::MatrixXd& bm) {
   const Eigen::Index n = as.rows();
   const Eigen::LLT<Eigen::MatrixXd> llt(bm);
   if (llt.info() != Eigen::Success) return -kInf;
@@ -256,32 +169,32 @@ double CongruenceLowerBound(const IMatrix& as, const IMatrix& bs, const Eigen::M
   // and lambda_min(A, B) >= c / d with c <= lambda_min(T A T^T) and d bounding T B T^T.
   const Eigen::MatrixXd t = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
   if (!t.allFinite()) return -kInf;
-  const IMatrix ti = ToInterval(t);
-  const IMatrix c = ti * as * ti.transpose();
-  const IMatrix d = ti * bs * ti.transpose();
+  const IntervalMatrix ti = ToInterval(t);
+  const IntervalMatrix c = ti * as * ti.transpose();
+  const IntervalMatrix d = ti * bs * ti.transpose();
   const double c_lo = WeylOnly(c);
   const double d_lo = WeylOnly(d);
-  const double d_hi = -WeylOnly(IMatrix(-d));
+  const double d_hi = -WeylOnly(IntervalMatrix(-d));
   if (!(d_lo > 0.0) || !std::isfinite(c_lo) || !std::isfinite(d_hi)) return -kInf;
   return c_lo >= 0.0 ? DivDown(c_lo, d_hi) : DivDown(c_lo, d_lo);
 }
 
 }  // namespace
 
-IMatrix CentredEnclosure::Flat() const {
-  IMatrix f = centre;
+IntervalMatrix CentredEnclosure::Flat() const {
+  IntervalMatrix f = centre;
   for (size_t b = 0; b < slopes.size(); ++b) f += offsets[b] * slopes[b];
   if (naive.size() == 0) return f;
   return Intersect(f, naive, "a centred form");
 }
 
 CentredEnclosure CentredEnclosure::Congruent(const Eigen::MatrixXd& p) const {
-  const IMatrix pi = ToInterval(p);
-  const IMatrix pt = pi.transpose();
+  const IntervalMatrix pi = ToInterval(p);
+  const IntervalMatrix pt = pi.transpose();
   CentredEnclosure out;
   out.centre = pt * centre * pi;
   out.offsets = offsets;
-  for (const IMatrix& s : slopes) out.slopes.push_back(pt * s * pi);
+  for (const IntervalMatrix& s : slopes) out.slopes.push_back(pt * s * pi);
   if (naive.size()) out.naive = pt * naive * pi;
   return out;
 }
@@ -293,33 +206,33 @@ CentredEnclosure CentredEnclosure::Minus(const Interval& mu, const CentredEnclos
   const size_t count = std::max(slopes.size(), g.slopes.size());
   for (size_t b = 0; b < count; ++b) {
     const Eigen::Index n = centre.rows();
-    IMatrix s = b < slopes.size() ? slopes[b] : IMatrix(IMatrix::Zero(n, n));
+    IntervalMatrix s = b < slopes.size() ? slopes[b] : IntervalMatrix(IntervalMatrix::Zero(n, n));
     if (b < g.slopes.size()) s -= mu * g.slopes[b];
     out.slopes.push_back(s);
     if (b >= offsets.size()) out.offsets.push_back(g.offsets[b]);
   }
   if (naive.size() || g.naive.size()) {
-    const IMatrix fa = naive.size() ? naive : Flat();
-    const IMatrix fg = g.naive.size() ? g.naive : g.Flat();
+    const IntervalMatrix fa = naive.size() ? naive : Flat();
+    const IntervalMatrix fg = g.naive.size() ? g.naive : g.Flat();
     out.naive = fa - mu * fg;
   }
   return out;
 }
 
-CentredEnclosure CentredEnclosure::Constant(const IMatrix& a) {
+CentredEnclosure CentredEnclosure::Constant(const IntervalMatrix& a) {
   CentredEnclosure out;
   out.centre = a;
   return out;
 }
 
-double LambdaMinLowerBound(const IMatrix& a) {
+double LambdaMinLowerBound(const IntervalMatrix& a) {
   return LambdaMinLowerBound(CentredEnclosure::Constant(a));
 }
 
 double LambdaMinLowerBound(const CentredEnclosure& a) {
   const Eigen::Index n = a.centre.rows();
   if (n == 0 || a.centre.cols() != n) return -kInf;
-  const IMatrix s = SymmetricPart(a.Flat());
+  const IntervalMatrix s = SymmetricPart(a.Flat());
   if (!AllFinite(s)) return -kInf;
   const Eigen::MatrixXd c = Midpoint(s);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> flat(c, Eigen::EigenvaluesOnly);
@@ -333,18 +246,18 @@ double LambdaMinLowerBound(const CentredEnclosure& a) {
                 solver.eigenvectors());
 }
 
-double LambdaMaxUpperBound(const IMatrix& a) {
-  const IMatrix minus = -a;
+double LambdaMaxUpperBound(const IntervalMatrix& a) {
+  const IntervalMatrix minus = -a;
   return -LambdaMinLowerBound(minus);
 }
 
-double GeneralizedLambdaMinLowerBound(const IMatrix& a, const IMatrix& b) {
+double GeneralizedLambdaMinLowerBound(const IntervalMatrix& a, const IntervalMatrix& b) {
   return GeneralizedLambdaMinLowerBound(CentredEnclosure::Constant(a), CentredEnclosure::Constant(b));
 }
 
 double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b) {
-  const IMatrix as = SymmetricPart(a.Flat());
-  const IMatrix bs = SymmetricPart(b.Flat());
+  const IntervalMatrix as = SymmetricPart(a.Flat());
+  const IntervalMatrix bs = SymmetricPart(b.Flat());
   if (!AllFinite(as) || !AllFinite(bs)) return -kInf;
   // B > 0 for every B' in b is what makes "A - mu B > 0" mean lambda_min(A, B) > mu.
   if (!(WeylOnly(bs) > 0.0) && !(LambdaMinLowerBound(b) > 0.0)) return -kInf;
@@ -382,10 +295,10 @@ EigenEstimate GeneralizedLambdaMinEstimate(const Eigen::MatrixXd& a, const Eigen
   return out;
 }
 
-double RayleighQuotientUpperBound(const IMatrix& a, const IMatrix& b, const Eigen::VectorXd& u) {
-  const IVector ui = ToInterval(u);
-  const IMatrix as = SymmetricPart(a);
-  const IMatrix bs = SymmetricPart(b);
+double RayleighQuotientUpperBound(const IntervalMatrix& a, const IntervalMatrix& b, const Eigen::VectorXd& u) {
+  const IntervalVector ui = ToInterval(u);
+  const IntervalMatrix as = SymmetricPart(a);
+  const IntervalMatrix bs = SymmetricPart(b);
   const Interval num = (ui.transpose() * as * ui)(0, 0);
   const Interval den = (ui.transpose() * bs * ui)(0, 0);
   if (!CertainlyPositive(den)) return kInf;
@@ -393,9 +306,9 @@ double RayleighQuotientUpperBound(const IMatrix& a, const IMatrix& b, const Eige
   return std::isfinite(q) ? q : kInf;
 }
 
-IMatrix InverseEnclosure(const IMatrix& a) {
+IntervalMatrix InverseEnclosure(const IntervalMatrix& a) {
   const Eigen::Index n = a.rows();
-  IMatrix whole(n, n);
+  IntervalMatrix whole(n, n);
   whole.setConstant(Interval::Whole());
   const Eigen::MatrixXd m = Midpoint(a);
   if (!m.allFinite()) return whole;
@@ -403,8 +316,8 @@ IMatrix InverseEnclosure(const IMatrix& a) {
   if (!lu.isInvertible()) return whole;
   const Eigen::MatrixXd r = lu.inverse();
   if (!r.allFinite()) return whole;
-  const IMatrix ri = ToInterval(r);
-  const IMatrix e = ri * a - IntervalIdentity(static_cast<int>(n));
+  const IntervalMatrix ri = ToInterval(r);
+  const IntervalMatrix e = ri * a - IntervalIdentity(static_cast<int>(n));
   double norm = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     Interval row(0.0);
@@ -414,9 +327,9 @@ IMatrix InverseEnclosure(const IMatrix& a) {
   if (!(norm < 1.0)) return whole;
   const Interval en(norm);
   const double delta = (en / (Interval(1.0) - en)).upper();
-  IMatrix correction(n, n);
+  IntervalMatrix correction(n, n);
   correction.setConstant(Interval(-delta, delta));
-  IMatrix inverse = ri + correction * ri;
+  IntervalMatrix inverse = ri + correction * ri;
   return inverse;
 }
 

@@ -1,5 +1,5 @@
-// Rigorous linear algebra on interval matrices (observer/math/interval.h), the primitives verify/'s
-// proofs rest on. An interval matrix A stands for the set of real matrices A' with A'_ij in A_ij; a
+// Rigorous linear algebra on interval matrices (observer/math/interval_matrix.h), the primitives
+// verify/'s proofs rest on. An interval matrix A stands for the set of real matrices A' with A'_ij in A_ij; a
 // "symmetric enclosure" is an interval matrix that contains the symmetric matrix of interest.
 //
 // Positive definiteness, two arguments:
@@ -31,38 +31,22 @@
 #include <Eigen/Core>
 
 #include "observer/math/interval.h"
+#include "observer/math/interval_matrix.h"
 
 namespace wg2::verify {
 
-using IMatrix = Eigen::Matrix<Interval, Eigen::Dynamic, Eigen::Dynamic>;
-using IVector = Eigen::Matrix<Interval, Eigen::Dynamic, 1>;
-
-// Point intervals of the doubles of `m` (exact).
-IMatrix ToInterval(const Eigen::MatrixXd& m);
-IMatrix IntervalIdentity(int n);
-// (A + A^T) / 2, which is exactly symmetric and contains A' whenever A' = A'^T is in A; for any A'
-// in A it contains the symmetric part, which is what "A' >= 0" means for a quadratic form.
-IMatrix SymmetricPart(const IMatrix& a);
-Eigen::MatrixXd Midpoint(const IMatrix& a);
-// Entry-wise intersection of two enclosures of the same matrix. Throws std::logic_error when an
-// entry's intersection is empty, which only an unsound enclosure can produce.
-IMatrix Intersect(const IMatrix& a, const IMatrix& b, const char* what);
-// Largest |entry| over the matrix, as a rigorous upper bound (mag) or lower bound (mig).
-double MaxMagnitude(const IMatrix& a);
-double MaxMignitude(const IMatrix& a);
-
 // Argument 1 of the file comment: true when every symmetric matrix in `a` is positive definite.
-bool CertainlyPositiveDefinite(const IMatrix& a);
+bool CertainlyPositiveDefinite(const IntervalMatrix& a);
 
 // A rigorous lower bound of lambda_min(A') over the symmetric A' in SymmetricPart(a) (argument 2),
 // or -inf when none could be proven.
-double LambdaMinLowerBound(const IMatrix& a);
+double LambdaMinLowerBound(const IntervalMatrix& a);
 // A rigorous upper bound of lambda_max, or +inf.
-double LambdaMaxUpperBound(const IMatrix& a);
+double LambdaMaxUpperBound(const IntervalMatrix& a);
 
 // A rigorous lower bound of min_u u^T A' u / u^T B' u over A' in a, B' in b (symmetric parts), or
 // -inf when B cannot be shown positive definite (see the file comment).
-double GeneralizedLambdaMinLowerBound(const IMatrix& a, const IMatrix& b);
+double GeneralizedLambdaMinLowerBound(const IntervalMatrix& a, const IntervalMatrix& b);
 
 // Double estimate of lambda_min(A, B) and its eigenvector (B symmetric positive definite; B = I
 // when b is empty). ok = false when the eigensolver fails (B not positive definite).
@@ -75,12 +59,12 @@ EigenEstimate GeneralizedLambdaMinEstimate(const Eigen::MatrixXd& a, const Eigen
 
 // Rigorous upper bound of u^T A' u / u^T B' u over A' in a, B' in b (so of lambda_min(A', B') for
 // every such pair, by the Rayleigh principle), or +inf when u^T B u is not certainly positive.
-double RayleighQuotientUpperBound(const IMatrix& a, const IMatrix& b, const Eigen::VectorXd& u);
+double RayleighQuotientUpperBound(const IntervalMatrix& a, const IntervalMatrix& b, const Eigen::VectorXd& u);
 
 // An enclosure of A'^-1 for every A' in a: with R = mid(a)^-1 and E = R a - I, ||E||_inf <= e < 1
 // gives A'^-1 = (I + E')^-1 R with |(I + E')^-1 - I| <= e / (1 - e) entry-wise. Entries are the
 // whole line when e >= 1 (not provably invertible).
-IMatrix InverseEnclosure(const IMatrix& a);
+IntervalMatrix InverseEnclosure(const IntervalMatrix& a);
 
 // A centred (mean-value) form of a matrix function F over a cell of parameters q (verify/
 // workspace_tree.h): for every q in the cell, F(q) is in
@@ -91,30 +75,23 @@ IMatrix InverseEnclosure(const IMatrix& a);
 // u^T (dF/dq_b) u that a summed interval matrix has already lost: in the eigenbasis of F(c) the
 // diagonal entry of the smallest eigenvalue then varies at second order at an interior extremum.
 struct CentredEnclosure {
-  IMatrix centre;
-  std::vector<IMatrix> slopes;
+  IntervalMatrix centre;
+  std::vector<IntervalMatrix> slopes;
   std::vector<Interval> offsets;
-  IMatrix naive;  // empty: none
+  IntervalMatrix naive;  // empty: none
 
   // The enclosure as one interval matrix (the centred sum, intersected with `naive`).
-  IMatrix Flat() const;
+  IntervalMatrix Flat() const;
   // P^T F P in the same form (P a point matrix).
   CentredEnclosure Congruent(const Eigen::MatrixXd& p) const;
   // F - mu G for another form G over the same cell (same offsets).
   CentredEnclosure Minus(const Interval& mu, const CentredEnclosure& g) const;
-  static CentredEnclosure Constant(const IMatrix& a);
+  static CentredEnclosure Constant(const IntervalMatrix& a);
 };
 
 // The same bounds for centred forms; LambdaMinLowerBound(a) above is the constant case.
 double LambdaMinLowerBound(const CentredEnclosure& a);
 double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b);
-
-// Rounded-outward helpers on doubles.
-double AddUp(double a, double b);
-double SubDown(double a, double b);
-double DivDown(double a, double b);
-double DivUp(double a, double b);
-double SqrtDown(double a);
 
 }  // namespace wg2::verify
 

@@ -23,8 +23,11 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "observer/format.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
+#include "observer/math/constants.h"
+#include "observer/math/interval_matrix.h"
 #include "verify/branch_and_bound.h"
 #include "verify/interval_linalg.h"
 #include "verify/workspace_tree.h"
@@ -34,15 +37,11 @@ namespace {
 
 using verify::AffineMatrixFunction;
 using verify::AffineObjective;
-using verify::IMatrix;
-using verify::Midpoint;
 using verify::SearchOptions;
 using verify::SearchResult;
-using verify::ToInterval;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = 3.14159265358979323846;
 // "To rounding": X Y = I within kInverseToleranceEps n cond(Y) eps (an inverse computed in double has
 // a residual of a few n cond eps), Gamma symmetric within kSymmetryToleranceEps eps max|Gamma|, the
 // stated lmi_min_eigenvalue within kLmiClaimToleranceEps n eps |LMI| of verify's bound.
@@ -76,12 +75,6 @@ const char* const kTitleBound = "claim: ultimate bound per unit kappa not below 
 const char* const kTitleDiscrete =
     "the backward-Euler observer at rate_hz contracts V_k and delivers alpha and omega_max within 5%";
 
-std::string Num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(6) << x;
-  return s.str();
-}
-
 std::string Vec(const Eigen::VectorXd& v) {
   std::ostringstream s;
   s << std::setprecision(9) << "(";
@@ -94,15 +87,6 @@ std::string State(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
   std::string s = "q = " + Vec(q);
   if (dq.size()) s += ", dq = " + Vec(dq);
   return s;
-}
-
-double WidenUp(double x) {
-  for (int i = 0; i < kTranscendentalUlps; ++i) x = std::nextafter(x, kInf);
-  return x;
-}
-double WidenDown(double x) {
-  for (int i = 0; i < kTranscendentalUlps; ++i) x = std::nextafter(x, -kInf);
-  return x;
 }
 
 double Condition(const Eigen::MatrixXd& a) {
@@ -210,7 +194,7 @@ void ValidateInputs(const RobotModel& model, const Certificate& c) {
   CheckNumber(c.ultimate_bound_per_kappa, "ultimate_bound_per_kappa");
 }
 
-IMatrix Sym(const IMatrix& a) { return verify::SymmetricPart(a); }
+IntervalMatrix Sym(const IntervalMatrix& a) { return SymmetricPart(a); }
 
 // ---- the stages ----
 // Each hypothesis is one stage: a function of the inputs (Context, fixed before the first stage
@@ -230,7 +214,7 @@ struct Context {
         deadline(Deadline(start, options)),
         Y(cert.Y),
         Yi(ToInterval(cert.Y)),
-        Ysum(Sym(Yi + IMatrix(Yi.transpose()))),
+        Ysum(Sym(Yi + IntervalMatrix(Yi.transpose()))),
         q_min(Eigen::Map<const Eigen::VectorXd>(cert.q_min.data(), n)),
         q_max(Eigen::Map<const Eigen::VectorXd>(cert.q_max.data(), n)),
         dq_max(Eigen::Map<const Eigen::VectorXd>(cert.dq_max.data(), n)) {}
@@ -248,7 +232,7 @@ struct Context {
   // budget is not a positive number).
   const std::chrono::steady_clock::time_point start, deadline;
   const Eigen::MatrixXd Y;  // the gain the observer runs
-  const IMatrix Yi, Ysum;   // Y and Sym(Y + Y^T) as intervals
+  const IntervalMatrix Yi, Ysum;   // Y and Sym(Y + Y^T) as intervals
   const Eigen::VectorXd q_min, q_max, dq_max;
 
  private:
@@ -293,10 +277,10 @@ void Add(const Context& ctx, HypothesisResult h, VerifyReport* report) {
 
 // Rigorous upper bound of lambda_min of a symmetric enclosure (Rayleigh quotient of the double
 // eigenvector of its midpoint).
-double LambdaMinUpperBound(const IMatrix& a) {
+double LambdaMinUpperBound(const IntervalMatrix& a) {
   const verify::EigenEstimate e = verify::GeneralizedLambdaMinEstimate(Midpoint(a), {});
   if (!e.ok) return kInf;
-  return verify::RayleighQuotientUpperBound(a, verify::IntervalIdentity(static_cast<int>(a.rows())),
+  return verify::RayleighQuotientUpperBound(a, IntervalIdentity(static_cast<int>(a.rows())),
                                             e.vector);
 }
 
@@ -331,13 +315,13 @@ XStage CheckX(const Context& ctx) {
   HypothesisResult& h = s.hypothesis;
   h = Make("x_invertible", kTitleX);
   const int n = ctx.n;
-  const IMatrix Xi = ToInterval(ctx.cert.X);
-  const IMatrix I = verify::IntervalIdentity(n);
-  const double lb = verify::LambdaMinLowerBound(IMatrix(Xi.transpose() * Xi));
-  const double sigma = lb > 0.0 ? verify::SqrtDown(lb) : 0.0;
-  const IMatrix r1 = Xi * ctx.Yi - I, r2 = ctx.Yi * Xi - I;
-  const double res_hi = std::max(verify::MaxMagnitude(r1), verify::MaxMagnitude(r2));
-  const double res_lo = std::max(verify::MaxMignitude(r1), verify::MaxMignitude(r2));
+  const IntervalMatrix Xi = ToInterval(ctx.cert.X);
+  const IntervalMatrix I = IntervalIdentity(n);
+  const double lb = verify::LambdaMinLowerBound(IntervalMatrix(Xi.transpose() * Xi));
+  const double sigma = lb > 0.0 ? SqrtDown(lb) : 0.0;
+  const IntervalMatrix r1 = Xi * ctx.Yi - I, r2 = ctx.Yi * Xi - I;
+  const double res_hi = std::max(MaxMagnitude(r1), MaxMagnitude(r2));
+  const double res_lo = std::max(MaxMignitude(r1), MaxMignitude(r2));
   const double cond = Condition(ctx.cert.Y);
   const double tol = kInverseToleranceEps * n * kEps * (std::isfinite(cond) ? std::max(1.0, cond) : 1.0);
   s.sigma_min = sigma;
@@ -346,16 +330,16 @@ XStage CheckX(const Context& ctx) {
   const double sigma_estimate = svd.singularValues()(n - 1);
   if (sigma > 0.0 && res_hi <= tol) {
     Prove(&h, sigma,
-          "sigma_min(X) >= " + Num(sigma) + " (rigorous); max |XY - I|, |YX - I| <= " + Num(res_hi) +
-              " <= " + Num(tol) + " (64 n cond(Y) eps)");
+          "sigma_min(X) >= " + FormatNumber(sigma) + " (rigorous); max |XY - I|, |YX - I| <= " + FormatNumber(res_hi) +
+              " <= " + FormatNumber(tol) + " (64 n cond(Y) eps)");
   } else if (res_lo > tol) {
     Refute(&h, -res_lo,
-           "the certificate is inconsistent: X is not Y^-1, max |XY - I| >= " + Num(res_lo) +
-               " > " + Num(tol) + " (sigma_min(X) ~ " + Num(sigma_estimate) +
+           "the certificate is inconsistent: X is not Y^-1, max |XY - I| >= " + FormatNumber(res_lo) +
+               " > " + FormatNumber(tol) + " (sigma_min(X) ~ " + FormatNumber(sigma_estimate) +
                " in double); the other hypotheses are checked for the gain Y the observer runs");
   } else {
-    Undecide(&h, "could not prove sigma_min(X) > 0 (estimate " + Num(sigma_estimate) +
-                     ") with max |XY - I| <= " + Num(res_hi));
+    Undecide(&h, "could not prove sigma_min(X) > 0 (estimate " + FormatNumber(sigma_estimate) +
+                     ") with max |XY - I| <= " + FormatNumber(res_hi));
   }
   return s;
 }
@@ -368,13 +352,13 @@ HypothesisResult CheckGamma(const Context& ctx) {
   const double asym = std::max(MaxAbs(G - G.transpose()) / std::max(MaxAbs(G), 1e-300),
                                MaxAbs(Gi - Gi.transpose()) / std::max(MaxAbs(Gi), 1e-300));
   const double sym_tol = kSymmetryToleranceEps * kEps;
-  const IMatrix Gs = Sym(ToInterval(G)), Gis = Sym(ToInterval(Gi));
+  const IntervalMatrix Gs = Sym(ToInterval(G)), Gis = Sym(ToInterval(Gi));
   const double lb = verify::LambdaMinLowerBound(Gs);
   const double lb_inv = verify::LambdaMinLowerBound(Gis);
-  const IMatrix I = verify::IntervalIdentity(ctx.n);
-  const IMatrix r1 = ToInterval(G) * ToInterval(Gi) - I, r2 = ToInterval(Gi) * ToInterval(G) - I;
-  const double res_hi = std::max(verify::MaxMagnitude(r1), verify::MaxMagnitude(r2));
-  const double res_lo = std::max(verify::MaxMignitude(r1), verify::MaxMignitude(r2));
+  const IntervalMatrix I = IntervalIdentity(ctx.n);
+  const IntervalMatrix r1 = ToInterval(G) * ToInterval(Gi) - I, r2 = ToInterval(Gi) * ToInterval(G) - I;
+  const double res_hi = std::max(MaxMagnitude(r1), MaxMagnitude(r2));
+  const double res_lo = std::max(MaxMignitude(r1), MaxMignitude(r2));
   const double cond = Condition(G);
   const double tol = kInverseToleranceEps * ctx.n * kEps * (std::isfinite(cond) ? std::max(1.0, cond) : 1.0);
   // Gamma not positive definite: a direction with u^T Gamma u <= 0, certainly.
@@ -382,16 +366,16 @@ HypothesisResult CheckGamma(const Context& ctx) {
   const double rq = e.ok ? verify::RayleighQuotientUpperBound(Gs, I, e.vector) : kInf;
   if (asym <= sym_tol && lb > 0.0 && lb_inv > 0.0 && res_hi <= tol) {
     Prove(&h, lb,
-          "lambda_min(Gamma) >= " + Num(lb) + ", lambda_min(Gamma_inv) >= " + Num(lb_inv) +
-              "; max |Gamma Gamma_inv - I| <= " + Num(res_hi) + "; asymmetry " + Num(asym) +
+          "lambda_min(Gamma) >= " + FormatNumber(lb) + ", lambda_min(Gamma_inv) >= " + FormatNumber(lb_inv) +
+              "; max |Gamma Gamma_inv - I| <= " + FormatNumber(res_hi) + "; asymmetry " + FormatNumber(asym) +
               " relative");
   } else if (asym > sym_tol) {
-    Refute(&h, -asym, "Gamma or Gamma_inv is not symmetric: relative asymmetry " + Num(asym));
+    Refute(&h, -asym, "Gamma or Gamma_inv is not symmetric: relative asymmetry " + FormatNumber(asym));
   } else if (rq <= 0.0) {
-    Refute(&h, rq, "Gamma is not positive definite: lambda_min(Gamma) <= " + Num(rq));
+    Refute(&h, rq, "Gamma is not positive definite: lambda_min(Gamma) <= " + FormatNumber(rq));
   } else if (res_lo > tol) {
-    Refute(&h, -res_lo, "Gamma_inv is not Gamma^-1: max |Gamma Gamma_inv - I| >= " + Num(res_lo) +
-                            " > " + Num(tol));
+    Refute(&h, -res_lo, "Gamma_inv is not Gamma^-1: max |Gamma Gamma_inv - I| >= " + FormatNumber(res_lo) +
+                            " > " + FormatNumber(tol));
   } else {
     Undecide(&h, "could not prove Gamma and Gamma_inv positive definite and inverse to rounding");
   }
@@ -440,23 +424,23 @@ ZetaStage CheckZeta(const Context& ctx, verify::WorkspaceTree* tree) {
   s.lower = std::max(0.0, -r.upper);
   s.state_q = r.argmin_q;
   s.state_dq = r.argmin_dq;
-  const std::string figures = "verify: sup |dM/dt|_2 in [" + Num(s.lower) + ", " + Num(s.upper) +
+  const std::string figures = "verify: sup |dM/dt|_2 in [" + FormatNumber(s.lower) + ", " + FormatNumber(s.upper) +
                               "] (the lower end attained at " + State(r.argmin_q, r.argmin_dq) +
                               "; " + SearchNote(r) + ")";
   const double zu = ctx.cert.zeta_upper, zl = ctx.cert.zeta_lower;
   if (s.lower > zu) {
     Refute(&h, zu - s.lower,
-           "zeta.upper = " + Num(zu) + " is below |dM/dt|_2 >= " + Num(s.lower) + " at " +
+           "zeta.upper = " + FormatNumber(zu) + " is below |dM/dt|_2 >= " + FormatNumber(s.lower) + " at " +
                State(r.argmin_q, r.argmin_dq) + "; " + figures,
            r.argmin_q, r.argmin_dq);
   } else if (zl > s.upper || zl > zu) {
     Refute(&h, s.upper - zl,
-           "zeta.lower = " + Num(zl) + " exceeds the supremum (<= " + Num(s.upper) +
+           "zeta.lower = " + FormatNumber(zl) + " exceeds the supremum (<= " + FormatNumber(s.upper) +
                ") or zeta.upper: no state reaches it; " + figures);
   } else if (s.upper <= zu) {
-    Prove(&h, zu - s.upper, "zeta.upper = " + Num(zu) + " >= " + Num(s.upper) + "; " + figures);
+    Prove(&h, zu - s.upper, "zeta.upper = " + FormatNumber(zu) + " >= " + FormatNumber(s.upper) + "; " + figures);
   } else {
-    Undecide(&h, "zeta.upper = " + Num(zu) + " is inside verify's bracket; " + figures);
+    Undecide(&h, "zeta.upper = " + FormatNumber(zu) + " is inside verify's bracket; " + figures);
   }
   return s;
 }
@@ -482,25 +466,25 @@ MassStage CheckMass(const Context& ctx, verify::WorkspaceTree* tree) {
   const SearchResult rm = Search(ctx, tree, AffineObjective(mass, true), {cert.m_min}, kFigureGap);
   s.m_lower = rm.lower;
   s.m_star_proven = rs.lower >= 0.0;
-  const std::string figures = "lambda_min(M_star - M(q)) >= " + Num(rs.lower) + " (" + SearchNote(rs) +
-                              "); lambda_min(M(q)) in [" + Num(rm.lower) + ", " + Num(rm.upper) +
+  const std::string figures = "lambda_min(M_star - M(q)) >= " + FormatNumber(rs.lower) + " (" + SearchNote(rs) +
+                              "); lambda_min(M(q)) in [" + FormatNumber(rm.lower) + ", " + FormatNumber(rm.upper) +
                               "] (" + SearchNote(rm) + ")";
-  const double m_margin = verify::SubDown(rm.lower, cert.m_min);
+  const double m_margin = SubDown(rm.lower, cert.m_min);
   if (rs.upper < 0.0) {
     Refute(&h, rs.upper, "M_star >= M(q) fails at q = " + Vec(rs.argmin_q) +
-                             ": lambda_min(M_star - M(q)) <= " + Num(rs.upper) + "; " + figures,
+                             ": lambda_min(M_star - M(q)) <= " + FormatNumber(rs.upper) + "; " + figures,
            rs.argmin_q);
   } else if (rm.upper < cert.m_min) {
     Refute(&h, rm.upper - cert.m_min,
-           "m_min = " + Num(cert.m_min) + " exceeds lambda_min(M(q)) <= " + Num(rm.upper) +
+           "m_min = " + FormatNumber(cert.m_min) + " exceeds lambda_min(M(q)) <= " + FormatNumber(rm.upper) +
                " at q = " + Vec(rm.argmin_q) + "; " + figures,
            rm.argmin_q);
   } else if (!(cert.m_min > 0.0)) {
-    Refute(&h, cert.m_min, "m_min = " + Num(cert.m_min) +
+    Refute(&h, cert.m_min, "m_min = " + FormatNumber(cert.m_min) +
                                " must be positive (the ultimate bound divides by it); " + figures);
   } else if (s.m_star_proven && m_margin >= 0.0) {
     Prove(&h, std::min(rs.lower, m_margin),
-          "M_star - M(q) >= " + Num(rs.lower) + " I and lambda_min(M(q)) - m_min >= " + Num(m_margin) +
+          "M_star - M(q) >= " + FormatNumber(rs.lower) + " I and lambda_min(M(q)) - m_min >= " + FormatNumber(m_margin) +
               "; " + figures);
   } else {
     Undecide(&h, "the claims are within verify's brackets; " + figures);
@@ -514,10 +498,10 @@ struct LmiStage {
   double margin = 0.0;  // figures.lmi_margin (0 when no zeta was proven)
 };
 
-IMatrix Lmi(const Context& ctx, const Interval& zeta) {
+IntervalMatrix Lmi(const Context& ctx, const Interval& zeta) {
   const int n = ctx.n;
-  IMatrix lmi(2 * n, 2 * n);
-  IMatrix top = ctx.Ysum;
+  IntervalMatrix lmi(2 * n, 2 * n);
+  IntervalMatrix top = ctx.Ysum;
   for (int i = 0; i < n; ++i) top(i, i) -= zeta;
   lmi.topLeftCorner(n, n) = top;
   lmi.topRightCorner(n, n) = ctx.Yi.transpose();
@@ -539,20 +523,20 @@ LmiStage CheckLmi(const Context& ctx, const ZetaStage& zeta) {
   const double ub_at_lower = LambdaMinUpperBound(Lmi(ctx, Interval(zeta.lower)));
   s.margin = lb;
   // The stated lmi_min_eigenvalue: a lower bound of lambda_min of the LMI at the certificate's zeta.
-  const IMatrix at_claim = Lmi(ctx, Interval(cert.zeta_upper));
+  const IntervalMatrix at_claim = Lmi(ctx, Interval(cert.zeta_upper));
   const double claim_lb = verify::LambdaMinLowerBound(at_claim);
   const double claim_ub = LambdaMinUpperBound(at_claim);
-  const double claim_tol = kLmiClaimToleranceEps * 2 * ctx.n * kEps * verify::MaxMagnitude(at_claim);
-  const std::string figures = "lambda_min(LMI(zeta = " + Num(zeta.upper) + ")) >= " + Num(lb) +
-                              "; stated lmi_min_eigenvalue " + Num(cert.lmi_min_eigenvalue) +
-                              ", verify's at zeta.upper in [" + Num(claim_lb) + ", " + Num(claim_ub) + "]";
+  const double claim_tol = kLmiClaimToleranceEps * 2 * ctx.n * kEps * MaxMagnitude(at_claim);
+  const std::string figures = "lambda_min(LMI(zeta = " + FormatNumber(zeta.upper) + ")) >= " + FormatNumber(lb) +
+                              "; stated lmi_min_eigenvalue " + FormatNumber(cert.lmi_min_eigenvalue) +
+                              ", verify's at zeta.upper in [" + FormatNumber(claim_lb) + ", " + FormatNumber(claim_ub) + "]";
   if (ub_at_lower < 0.0) {
     Refute(&h, ub_at_lower,
-           "the LMI fails for every zeta >= sup |dM/dt|_2 >= " + Num(zeta.lower) +
-               ": lambda_min(LMI(" + Num(zeta.lower) + ")) <= " + Num(ub_at_lower) + "; " + figures);
+           "the LMI fails for every zeta >= sup |dM/dt|_2 >= " + FormatNumber(zeta.lower) +
+               ": lambda_min(LMI(" + FormatNumber(zeta.lower) + ")) <= " + FormatNumber(ub_at_lower) + "; " + figures);
   } else if (claim_ub < cert.lmi_min_eigenvalue - claim_tol) {
     Refute(&h, claim_ub - cert.lmi_min_eigenvalue,
-           "lmi_min_eigenvalue = " + Num(cert.lmi_min_eigenvalue) +
+           "lmi_min_eigenvalue = " + FormatNumber(cert.lmi_min_eigenvalue) +
                " exceeds the LMI's smallest eigenvalue at zeta.upper; " + figures);
   } else if (lb > 0.0 && cert.lmi_min_eigenvalue <= claim_lb + claim_tol) {
     Prove(&h, lb, figures + " (Schur complement: eq 8 holds with this zeta)");
@@ -589,32 +573,32 @@ Eq8Stage CheckEq8(const Context& ctx, verify::WorkspaceTree* tree) {
   Eq8Stage s;
   HypothesisResult& h = s.hypothesis;
   h = Make("eq8", kTitleEq8);
-  const IMatrix& Yi = ctx.Yi;
-  const IMatrix G = Sym(ToInterval(ctx.cert.Gamma));
+  const IntervalMatrix& Yi = ctx.Yi;
+  const IntervalMatrix G = Sym(ToInterval(ctx.cert.Gamma));
   AffineMatrixFunction f;
-  f.constant = Sym(Yi + IMatrix(Yi.transpose()) - IMatrix(Yi.transpose() * G * Yi));
+  f.constant = Sym(Yi + IntervalMatrix(Yi.transpose()) - IntervalMatrix(Yi.transpose() * G * Yi));
   f.mdot_coefficient = -1.0;
   const SearchResult r = Search(ctx, tree, AffineObjective(f, true), {0.0}, kEq8Gap);
-  const IMatrix YtY = Yi.transpose() * Yi;
+  const IntervalMatrix YtY = Yi.transpose() * Yi;
   const double y_lo = verify::LambdaMinLowerBound(YtY);
   const double y_hi = verify::LambdaMaxUpperBound(YtY);
-  const std::string figures = "lambda_min(Y + Y^T - dM/dt - Y^T Gamma Y) in [" + Num(r.lower) + ", " +
-                              Num(r.upper) + "] (" + SearchNote(r) + ")";
+  const std::string figures = "lambda_min(Y + Y^T - dM/dt - Y^T Gamma Y) in [" + FormatNumber(r.lower) + ", " +
+                              FormatNumber(r.upper) + "] (" + SearchNote(r) + ")";
   if (r.upper < 0.0) {
     // The negative eigenvalue of eq 8 itself at the counterexample, in double.
     const double lambda = Eq8EigenvalueAt(ctx, *tree, r.argmin_q, r.argmin_dq);
     Refute(&h, lambda,
            "eq 8 fails at " + State(r.argmin_q, r.argmin_dq) +
-               ": X + X^T - X^T dM/dt X - Gamma has the eigenvalue " + Num(lambda) +
+               ": X + X^T - X^T dM/dt X - Gamma has the eigenvalue " + FormatNumber(lambda) +
                " there (double, X = Y^-1), confirmed by an interval Rayleigh quotient <= " +
-               Num(r.upper) + " < 0 of the congruent form; " + figures,
+               FormatNumber(r.upper) + " < 0 of the congruent form; " + figures,
            r.argmin_q, r.argmin_dq);
   } else if (r.lower > 0.0 && y_lo > 0.0) {
-    const double margin = verify::DivDown(r.lower, y_hi);
+    const double margin = DivDown(r.lower, y_hi);
     s.margin = margin;
     Prove(&h, margin,
-          "lambda_min(X + X^T - X^T dM/dt X - Gamma) >= " + Num(margin) + " on the workspace (" +
-              figures + "; sigma_max(Y)^2 <= " + Num(y_hi) + ")");
+          "lambda_min(X + X^T - X^T dM/dt X - Gamma) >= " + FormatNumber(margin) + " on the workspace (" +
+              figures + "; sigma_max(Y)^2 <= " + FormatNumber(y_hi) + ")");
   } else {
     Undecide(&h, "no proof within the budget; " + figures);
   }
@@ -654,7 +638,7 @@ struct BandwidthSearches {
 bool BandwidthPrecondition(const Context& ctx, HypothesisResult* h) {
   const Certificate& cert = ctx.cert;
   if (!(cert.Y == cert.Y.transpose())) {
-    Undecide(h, "Y is not symmetric (max |Y - Y^T| = " + Num(MaxAbs(cert.Y - cert.Y.transpose())) +
+    Undecide(h, "Y is not symmetric (max |Y - Y^T| = " + FormatNumber(MaxAbs(cert.Y - cert.Y.transpose())) +
                     "): the eigenvalues of Y M^-1 are then not known to be real");
     return false;
   }
@@ -662,7 +646,7 @@ bool BandwidthPrecondition(const Context& ctx, HypothesisResult* h) {
   if (!(y_lo > 0.0)) {
     const double y_ub = LambdaMinUpperBound(ctx.Yi);
     if (y_ub <= 0.0) {
-      Refute(h, y_ub, "Y is not positive definite (lambda_min(Y) <= " + Num(y_ub) +
+      Refute(h, y_ub, "Y is not positive definite (lambda_min(Y) <= " + FormatNumber(y_ub) +
                           "): L = Y M^-1 has an eigenvalue <= 0 at every q");
     } else {
       Undecide(h, "could not prove Y positive definite");
@@ -702,33 +686,33 @@ void DecideBandwidth(const Context& ctx, const BandwidthSearches& b, BandwidthSt
   const StatedLRange range(cert);
   HypothesisResult* h = &s->hypothesis;
   const std::string figures =
-      "eig(Y M(q)^-1) in [" + Num(fmin.lower) + ", " + Num(s->lambda_max_upper) + "], reaching " +
-      Num(fmin.estimate) + " and " + Num(1.0 / fmax.estimate) + "; lambda_min(W M W, Y) >= " +
-      Num(cap.lower) + " (" + SearchNote(cap) + ")";
+      "eig(Y M(q)^-1) in [" + FormatNumber(fmin.lower) + ", " + FormatNumber(s->lambda_max_upper) + "], reaching " +
+      FormatNumber(fmin.estimate) + " and " + FormatNumber(1.0 / fmax.estimate) + "; lambda_min(W M W, Y) >= " +
+      FormatNumber(cap.lower) + " (" + SearchNote(cap) + ")";
   const bool range_proven =
       !range.stated || (s->lambda_max_upper <= range.hi && fmin.lower >= range.lo);
   if (cap.upper < 1.0) {
     Refute(h, cap.upper - 1.0,
            "the cap fails at q = " + Vec(cap.argmin_q) + ": W M W - Y has a negative direction (" +
-               "lambda_min(W M W, Y) <= " + Num(cap.upper) + " < 1" +
+               "lambda_min(W M W, Y) <= " + FormatNumber(cap.upper) + " < 1" +
                (AllEqual(cert.omega_max) ? ", an eigenvalue of L above omega_max = " +
-                                               Num(cert.omega_max[0])
+                                               FormatNumber(cert.omega_max[0])
                                          : std::string()) +
                "); " + figures,
            cap.argmin_q);
   } else if (range.stated && fmax.upper < 1.0 / range.hi) {
     Refute(h, -1.0,
-           "at q = " + Vec(fmax.argmin_q) + " L has an eigenvalue >= " + Num(s->lambda_max_lower) +
-               " above the stated L_eigenvalues.max = " + Num(cert.L_eigenvalue_max) + "; " + figures,
+           "at q = " + Vec(fmax.argmin_q) + " L has an eigenvalue >= " + FormatNumber(s->lambda_max_lower) +
+               " above the stated L_eigenvalues.max = " + FormatNumber(cert.L_eigenvalue_max) + "; " + figures,
            fmax.argmin_q);
   } else if (range.stated && fmin.upper < range.lo) {
     Refute(h, -1.0,
-           "at q = " + Vec(fmin.argmin_q) + " L has an eigenvalue <= " + Num(fmin.upper) +
-               " below the stated L_eigenvalues.min = " + Num(cert.L_eigenvalue_min) + "; " + figures,
+           "at q = " + Vec(fmin.argmin_q) + " L has an eigenvalue <= " + FormatNumber(fmin.upper) +
+               " below the stated L_eigenvalues.min = " + FormatNumber(cert.L_eigenvalue_min) + "; " + figures,
            fmin.argmin_q);
   } else if (cap.lower >= 1.0 && range_proven) {
     Prove(h, cap.lower - 1.0,
-          "W M(q) W - Y >= 0 (lambda_min(W M W, Y) - 1 >= " + Num(cap.lower - 1.0) + "), Y > 0; " +
+          "W M(q) W - Y >= 0 (lambda_min(W M W, Y) - 1 >= " + FormatNumber(cap.lower - 1.0) + "), Y > 0; " +
               figures + (range.stated ? "; inside the stated range" : ""));
   } else {
     Undecide(h, "within verify's brackets; " + figures);
@@ -741,9 +725,9 @@ BandwidthStage CheckBandwidth(const Context& ctx, verify::WorkspaceTree* tree) {
   if (!BandwidthPrecondition(ctx, &s.hypothesis)) return s;
   const BandwidthSearches b = SearchBandwidth(ctx, tree);
   const SearchResult &fmax = b.fmax, &fmin = b.fmin;
-  s.lambda_max_upper = fmax.lower > 0.0 ? verify::DivUp(1.0, fmax.lower) : kInf;
+  s.lambda_max_upper = fmax.lower > 0.0 ? DivUp(1.0, fmax.lower) : kInf;
   s.lambda_max_lower =
-      std::isfinite(fmax.upper) && fmax.upper > 0.0 ? verify::DivDown(1.0, fmax.upper) : 0.0;
+      std::isfinite(fmax.upper) && fmax.upper > 0.0 ? DivDown(1.0, fmax.upper) : 0.0;
   s.lambda_max_q = fmax.argmin_q;
   s.L_min_lower = fmin.lower;
   s.L_max_upper = s.lambda_max_upper;
@@ -782,26 +766,26 @@ AlphaStage CheckAlpha(const Context& ctx, verify::WorkspaceTree* tree, const Zet
                     kFigureGap, true);
   const SearchResult& r = s.search;
   if (mass.m_star_proven && std::isfinite(zeta.upper)) {
-    IMatrix c = ctx.Ysum;
+    IntervalMatrix c = ctx.Ysum;
     for (int i = 0; i < ctx.n; ++i) c(i, i) -= Interval(zeta.upper);
     s.lmi = verify::GeneralizedLambdaMinLowerBound(c, Interval(2.0) * Sym(ToInterval(cert.M_star)));
   }
   s.proven = std::max(r.lower, s.lmi);
   const std::string figures =
-      "rate from eq 8 directly in [" + Num(r.lower) + ", " + Num(r.upper) + "] (" + SearchNote(r) +
+      "rate from eq 8 directly in [" + FormatNumber(r.lower) + ", " + FormatNumber(r.upper) + "] (" + SearchNote(r) +
       "); from Y + Y^T - zeta I - 2 alpha M_star >= 0: " +
-      (std::isfinite(s.lmi) ? Num(s.lmi) : std::string("not available (M_star unproven)"));
+      (std::isfinite(s.lmi) ? FormatNumber(s.lmi) : std::string("not available (M_star unproven)"));
   if (cert.alpha > r.upper) {
     Refute(&h, r.upper - cert.alpha,
-           "alpha = " + Num(cert.alpha) + " is too good: at " + State(r.argmin_q, r.argmin_dq) +
-               " V decays at most at 2 x " + Num(r.upper) + " (e = Y u, u the worst direction); " +
+           "alpha = " + FormatNumber(cert.alpha) + " is too good: at " + State(r.argmin_q, r.argmin_dq) +
+               " V decays at most at 2 x " + FormatNumber(r.upper) + " (e = Y u, u the worst direction); " +
                figures,
            r.argmin_q, r.argmin_dq);
   } else if (cert.alpha <= s.proven) {
     Prove(&h, s.proven - cert.alpha,
-          "alpha = " + Num(cert.alpha) + " <= " + Num(s.proven) + " proven; " + figures);
+          "alpha = " + FormatNumber(cert.alpha) + " <= " + FormatNumber(s.proven) + " proven; " + figures);
   } else {
-    Undecide(&h, "alpha = " + Num(cert.alpha) + " is inside verify's bracket; " + figures);
+    Undecide(&h, "alpha = " + FormatNumber(cert.alpha) + " is inside verify's bracket; " + figures);
   }
   return s;
 }
@@ -832,17 +816,17 @@ UltimateBoundStage CheckUltimateBound(const Context& ctx, verify::WorkspaceTree*
     s.bound = (sqrt(ratio) / Interval(alpha.proven)).upper();
   }
   const double bound = s.bound;
-  const std::string figures = "verify's bound sqrt(" + Num(-pmax.lower) + " / " + Num(pmin.lower) +
-                              ") / " + Num(alpha.proven) + " = " + Num(bound) + " s";
+  const std::string figures = "verify's bound sqrt(" + FormatNumber(-pmax.lower) + " / " + FormatNumber(pmin.lower) +
+                              ") / " + FormatNumber(alpha.proven) + " = " + FormatNumber(bound) + " s";
   const double claim = ctx.cert.ultimate_bound_per_kappa;
   if (!(claim > 0.0)) {
     Prove(&h, 1.0, "no bound stated; " + figures);
   } else if (bound <= claim) {
-    Prove(&h, claim - bound, "stated " + Num(claim) + " s >= " + figures);
+    Prove(&h, claim - bound, "stated " + FormatNumber(claim) + " s >= " + figures);
   } else if (Incomplete(pmin) || Incomplete(pmax) || Incomplete(alpha.search)) {
-    Undecide(&h, "stated " + Num(claim) + " s; searches incomplete; " + figures);
+    Undecide(&h, "stated " + FormatNumber(claim) + " s; searches incomplete; " + figures);
   } else {
-    Refute(&h, claim - bound, "stated " + Num(claim) + " s is better than verify can prove: " + figures);
+    Refute(&h, claim - bound, "stated " + FormatNumber(claim) + " s is better than verify can prove: " + figures);
   }
   return s;
 }
@@ -882,8 +866,8 @@ DiscreteBounds BoundDiscrete(const Context& ctx, verify::WorkspaceTree* tree, co
   auto f_for = [&](double alpha, double h) {
     return alpha > 0.0 ? std::expm1(2.0 * h * (1.0 - delta) * alpha) / (2.0 * h) : 0.0;
   };
-  const double f_hi = WidenUp(f_for(d.alpha_ref_hi, h_up));
-  const double f_lo = WidenDown(f_for(d.alpha_ref_lo, h_lo));
+  const double f_hi = WidenUp(f_for(d.alpha_ref_hi, h_up), kTranscendentalUlps);
+  const double f_lo = WidenDown(f_for(d.alpha_ref_lo, h_lo), kTranscendentalUlps);
   const verify::DiscreteObjective objective(ctx.Y, d.step, ctx.dq_max,
                                             tree->cell(verify::WorkspaceTree::kRoot),
                                             tree->branch_joints());
@@ -893,18 +877,18 @@ DiscreteBounds BoundDiscrete(const Context& ctx, verify::WorkspaceTree* tree, co
   auto rate = [](double f, double h) { return std::log1p(2.0 * h * f) / (2.0 * h); };
   if (r.lower > 0.0) {
     d.rho = (Interval(1.0) / sqrt(Interval(1.0) + Interval(2.0) * d.step * Interval(r.lower))).upper();
-    d.alpha_d = WidenDown(rate(r.lower, h_up));
+    d.alpha_d = WidenDown(rate(r.lower, h_up), kTranscendentalUlps);
   }
   d.alpha_d_at =
-      std::isfinite(r.upper) && r.upper > -0.5 / h_lo ? WidenUp(rate(r.upper, h_lo)) : -kInf;
+      std::isfinite(r.upper) && r.upper > -0.5 / h_lo ? WidenUp(rate(r.upper, h_lo), kTranscendentalUlps) : -kInf;
   // (3): g(x) = ln(1 + x) / x, decreasing; the fastest mode's discrete rate relative to its own.
   auto g = [](double x) { return x > 0.0 ? std::log1p(x) / x : 1.0; };
   d.x_up = std::isfinite(bandwidth.lambda_max_upper)
-               ? verify::AddUp(h_up * bandwidth.lambda_max_upper, 0.0)
+               ? AddUp(h_up * bandwidth.lambda_max_upper, 0.0)
                : kInf;
   d.x_lo = h_lo * bandwidth.lambda_max_lower;
-  d.g_lo = std::isfinite(d.x_up) ? WidenDown(g(WidenUp(d.x_up))) : 0.0;
-  d.g_hi = WidenUp(g(WidenDown(d.x_lo)));
+  d.g_lo = std::isfinite(d.x_up) ? WidenDown(g(WidenUp(d.x_up, kTranscendentalUlps)), kTranscendentalUlps) : 0.0;
+  d.g_hi = WidenUp(g(WidenDown(d.x_lo, kTranscendentalUlps)), kTranscendentalUlps);
   return d;
 }
 
@@ -913,16 +897,16 @@ std::string DiscreteFigures(const Context& ctx, const DiscreteBounds& d, const B
   const double delta = kDiscretizationTolerance;
   const double nyquist = kPi * ctx.cert.rate_hz;
   const std::string contraction =
-      std::isfinite(d.rho) ? "V_k <= rho^2 V_{k-1} with rho <= " + Num(d.rho) + " (margin " +
-                                 Num(1.0 - d.rho) + "), discrete rate alpha_d >= " + Num(d.alpha_d) +
+      std::isfinite(d.rho) ? "V_k <= rho^2 V_{k-1} with rho <= " + FormatNumber(d.rho) + " (margin " +
+                                 FormatNumber(1.0 - d.rho) + "), discrete rate alpha_d >= " + FormatNumber(d.alpha_d) +
                                  " 1/s"
                            : std::string("no contraction proven with q moving at this step (lower bound ") +
-                                 Num(d.r.lower) + " of the one-step rate f)";
-  return "h = " + Num(d.h_up) + " s; " + contraction + " against (1 - " + Num(delta) + ") x " +
-         Num(d.alpha_ref_hi) + "; at rest the worst step gives " + Num(d.alpha_d_at) +
-         " 1/s at q = " + Vec(d.r.argmin_q) + "; h lambda_max <= " + Num(d.x_up) + ", ln(1 + x)/x >= " +
-         Num(d.g_lo) + " (lambda_max <= " + Num(bandwidth.lambda_max_upper) +
-         " rad/s, Nyquist pi rate_hz = " + Num(nyquist) + " rad/s) (" + SearchNote(d.r) + ")";
+                                 FormatNumber(d.r.lower) + " of the one-step rate f)";
+  return "h = " + FormatNumber(d.h_up) + " s; " + contraction + " against (1 - " + FormatNumber(delta) + ") x " +
+         FormatNumber(d.alpha_ref_hi) + "; at rest the worst step gives " + FormatNumber(d.alpha_d_at) +
+         " 1/s at q = " + Vec(d.r.argmin_q) + "; h lambda_max <= " + FormatNumber(d.x_up) + ", ln(1 + x)/x >= " +
+         FormatNumber(d.g_lo) + " (lambda_max <= " + FormatNumber(bandwidth.lambda_max_upper) +
+         " rad/s, Nyquist pi rate_hz = " + FormatNumber(nyquist) + " rad/s) (" + SearchNote(d.r) + ")";
 }
 
 DiscreteStage CheckDiscrete(const Context& ctx, verify::WorkspaceTree* tree, const AlphaStage& alpha,
@@ -948,15 +932,15 @@ DiscreteStage CheckDiscrete(const Context& ctx, verify::WorkspaceTree* tree, con
            r.argmin_q, Eigen::VectorXd::Zero(n));
   } else if (d.alpha_d_at < (1.0 - delta) * d.alpha_ref_lo) {
     Refute(&h, d.alpha_d_at / std::max(d.alpha_ref_lo, 1e-300) - (1.0 - delta),
-           "at rate_hz = " + Num(cert.rate_hz) + " the observer at rest at q = " + Vec(r.argmin_q) +
-               " decays at " + Num(d.alpha_d_at) + " 1/s, below (1 - delta) x " + Num(d.alpha_ref_lo) +
+           "at rate_hz = " + FormatNumber(cert.rate_hz) + " the observer at rest at q = " + Vec(r.argmin_q) +
+               " decays at " + FormatNumber(d.alpha_d_at) + " 1/s, below (1 - delta) x " + FormatNumber(d.alpha_ref_lo) +
                "; " + figures,
            r.argmin_q, Eigen::VectorXd::Zero(n));
   } else if (d.g_hi < 1.0 - delta) {
     Refute(&h, d.g_hi - (1.0 - delta),
-           "at rate_hz = " + Num(cert.rate_hz) + " the fastest mode (lambda >= " +
-               Num(bandwidth.lambda_max_lower) + " rad/s at q = " + Vec(bandwidth.lambda_max_q) +
-               ") decays at only " + Num(d.g_hi) + " of its rate (h lambda >= " + Num(d.x_lo) + "); " +
+           "at rate_hz = " + FormatNumber(cert.rate_hz) + " the fastest mode (lambda >= " +
+               FormatNumber(bandwidth.lambda_max_lower) + " rad/s at q = " + Vec(bandwidth.lambda_max_q) +
+               ") decays at only " + FormatNumber(d.g_hi) + " of its rate (h lambda >= " + FormatNumber(d.x_lo) + "); " +
                figures,
            bandwidth.lambda_max_q, Eigen::VectorXd::Zero(n));
   } else if (stable && rate_ok && fast_ok) {
@@ -1024,7 +1008,7 @@ VerifyReport Run(const Context& ctx) {
   report.figures.cells = tree.evaluated_cells();
   report.seconds = ctx.Seconds();
   if (ctx.options.progress) {
-    std::cerr << "[wg2-verify] done in " << Num(report.seconds) << " s, " << report.figures.cells
+    std::cerr << "[wg2-verify] done in " << FormatNumber(report.seconds) << " s, " << report.figures.cells
               << " cells\n";
   }
   return report;

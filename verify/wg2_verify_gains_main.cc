@@ -12,17 +12,10 @@
 
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
+#include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
 #include "verify/report_json.h"
 #include "verify/verify_certificate.h"
-
-namespace {
-
-constexpr int kExitCertified = 0;
-constexpr int kExitBadInput = 1;
-constexpr int kExitNotCertified = 3;
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Independently re-prove every hypothesis of an NDO gain certificate (spec sections 6-8)."};
@@ -34,15 +27,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
   app.add_option("--time-budget", budget, "bound on the proof work [s]");
   app.add_flag("--progress", progress, "progress lines on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitBadInput;
-  }
-  try {
+  return wg2::RunCommand("wg2-verify-gains", app, argc, argv, [&] {
     if (!std::isfinite(budget) || !(budget > 0.0)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
     }
@@ -57,18 +42,20 @@ int main(int argc, char** argv) {
     wg2::VerifyOptions options;
     options.time_budget_seconds = budget;
     options.progress = progress;
-    const wg2::VerifyReport report = wg2::VerifyCertificate(model, certificate, options);
+    wg2::VerifyReport report;
+    try {
+      report = wg2::VerifyCertificate(model, certificate, options);
+    } catch (const wg2::InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Not bad input, and nothing was proven: the certificate is not accepted.
+      std::cerr << "wg2-verify-gains: verification failed: " << e.what() << "\n";
+      return wg2::kExitNotCertified;
+    }
     std::cout << (json ? wg2::VerifyReportToJson(report) : report.Summary());
     if (!report.AllProven() && !json) {
       std::cerr << "wg2-verify-gains: " << certificate_path << ": not certified\n";
     }
-    return report.AllProven() ? kExitCertified : kExitNotCertified;
-  } catch (const wg2::InputError& e) {
-    std::cerr << "wg2-verify-gains: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    // Not bad input, and nothing was proven: the certificate is not accepted.
-    std::cerr << "wg2-verify-gains: verification failed: " << e.what() << "\n";
-    return kExitNotCertified;
-  }
+    return report.AllProven() ? wg2::kExitOk : wg2::kExitNotCertified;
+  });
 }

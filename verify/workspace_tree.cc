@@ -5,10 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "observer/chain.h"
-#include "observer/dynamics.h"
 #include "observer/math/interval.h"
-#include "observer/math/jet.h"
+#include "observer/math/mass_matrix_eval.h"
 
 namespace wg2::verify {
 namespace {
@@ -20,8 +18,6 @@ constexpr double kMinRelativeWidth = 1e-10;
 constexpr int kSamplesPerJoint = 65;
 constexpr int kMaxSamples = 1200;
 
-using Jet1 = ceres::Jet<Interval, 1>;
-
 }  // namespace
 
 // The templated dynamics on intervals and on Jets over intervals, for a fixed joint count N (2 for
@@ -29,11 +25,11 @@ using Jet1 = ceres::Jet<Interval, 1>;
 class DynamicsEvaluator {
  public:
   virtual ~DynamicsEvaluator() = default;
-  virtual void Point(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) = 0;
+  virtual void Point(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) = 0;
   // Over the box [lo, hi] with the derivative along joint `seed`: value parts (naive enclosures)
   // and derivative parts (slopes).
-  virtual void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IMatrix* M,
-                    std::vector<IMatrix>* dM, IMatrix* M_slope, std::vector<IMatrix>* dM_slope) = 0;
+  virtual void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IntervalMatrix* M,
+                    std::vector<IntervalMatrix>* dM, IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) = 0;
   virtual void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
                            std::vector<Eigen::MatrixXd>* dM) = 0;
 };
@@ -44,41 +40,35 @@ template <int N>
 class DynamicsEvaluatorN final : public DynamicsEvaluator {
  public:
   explicit DynamicsEvaluatorN(const RobotModel& model)
-      : n_(model.dof()),
-        chain_i_(MakeChain<Interval, N>(model)),
-        chain_j_(MakeChain<Jet1, N>(model)),
-        chain_d_(MakeChain<double, N>(model)),
-        data_i_(n_),
-        data_j_(n_),
-        data_d_(n_) {}
+      : n_(model.dof()), interval_(model), jet_(model), double_(model) {}
 
-  void Point(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) override {
+  void Point(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) override {
     VectorN<Interval, N> qi(n_);
     for (int i = 0; i < n_; ++i) qi(i) = Interval(q(i));
-    ComputeMassMatrixDerivatives(chain_i_, qi, &data_i_);
-    *M = data_i_.M;
+    const DynamicsData<Interval, N>& data = interval_.Evaluate(qi);
+    *M = data.M;
     dM->resize(n_);
-    for (int k = 0; k < n_; ++k) (*dM)[k] = data_i_.dM_dq[k];
+    for (int k = 0; k < n_; ++k) (*dM)[k] = data.dM_dq[k];
   }
 
-  void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IMatrix* M,
-            std::vector<IMatrix>* dM, IMatrix* M_slope, std::vector<IMatrix>* dM_slope) override {
-    VectorN<Jet1, N> qj(n_);
+  void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IntervalMatrix* M,
+            std::vector<IntervalMatrix>* dM, IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) override {
+    VectorN<IntervalJet, N> qj(n_);
     for (int i = 0; i < n_; ++i) {
-      qj(i) = (i == seed) ? Jet1(Interval(lo(i), hi(i)), 0) : Jet1(Interval(lo(i), hi(i)));
+      qj(i) = (i == seed) ? IntervalJet(Interval(lo(i), hi(i)), 0) : IntervalJet(Interval(lo(i), hi(i)));
     }
-    ComputeMassMatrixDerivatives(chain_j_, qj, &data_j_);
+    const DynamicsData<IntervalJet, N>& data_j = jet_.Evaluate(qj);
     M->resize(n_, n_);
     M_slope->resize(n_, n_);
-    dM->assign(n_, IMatrix(n_, n_));
-    dM_slope->assign(n_, IMatrix(n_, n_));
+    dM->assign(n_, IntervalMatrix(n_, n_));
+    dM_slope->assign(n_, IntervalMatrix(n_, n_));
     for (int a = 0; a < n_; ++a) {
       for (int b = 0; b < n_; ++b) {
-        (*M)(a, b) = data_j_.M(a, b).a;
-        (*M_slope)(a, b) = data_j_.M(a, b).v(0);
+        (*M)(a, b) = data_j.M(a, b).a;
+        (*M_slope)(a, b) = data_j.M(a, b).v(0);
         for (int k = 0; k < n_; ++k) {
-          (*dM)[k](a, b) = data_j_.dM_dq[k](a, b).a;
-          (*dM_slope)[k](a, b) = data_j_.dM_dq[k](a, b).v(0);
+          (*dM)[k](a, b) = data_j.dM_dq[k](a, b).a;
+          (*dM_slope)[k](a, b) = data_j.dM_dq[k](a, b).v(0);
         }
       }
     }
@@ -87,25 +77,22 @@ class DynamicsEvaluatorN final : public DynamicsEvaluator {
   void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
                    std::vector<Eigen::MatrixXd>* dM) override {
     const VectorN<double, N> qd = q;
-    ComputeMassMatrixDerivatives(chain_d_, qd, &data_d_);
-    *M = data_d_.M;
+    const DynamicsData<double, N>& data = double_.Evaluate(qd);
+    *M = data.M;
     dM->resize(n_);
-    for (int k = 0; k < n_; ++k) (*dM)[k] = data_d_.dM_dq[k];
+    for (int k = 0; k < n_; ++k) (*dM)[k] = data.dM_dq[k];
   }
 
  private:
   int n_;
-  ChainTpl<Interval, N> chain_i_;
-  ChainTpl<Jet1, N> chain_j_;
-  ChainTpl<double, N> chain_d_;
-  DynamicsData<Interval, N> data_i_;
-  DynamicsData<Jet1, N> data_j_;
-  DynamicsData<double, N> data_d_;
+  MassMatrixEvaluator<Interval, N> interval_;
+  MassMatrixEvaluator<IntervalJet, N> jet_;
+  MassMatrixEvaluator<double, N> double_;
 };
 
-IMatrix WeightedMass(const IMatrix& M, const IVector& w) {
+IntervalMatrix WeightedMass(const IntervalMatrix& M, const IntervalVector& w) {
   if (w.size() == 0) return M;
-  IMatrix out(M.rows(), M.cols());
+  IntervalMatrix out(M.rows(), M.cols());
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     for (Eigen::Index j = 0; j < M.cols(); ++j) out(i, j) = w(i) * M(i, j) * w(j);
   }
@@ -114,13 +101,13 @@ IMatrix WeightedMass(const IMatrix& M, const IVector& w) {
 
 }  // namespace
 
-IMatrix AffineMatrixFunction::At(const IMatrix& M, const std::vector<IMatrix>& dM,
+IntervalMatrix AffineMatrixFunction::At(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
                                  const Eigen::VectorXd& v) const {
   const Eigen::Index n = M.rows();
-  IMatrix f = constant.size() ? constant : IMatrix(IMatrix::Zero(n, n));
+  IntervalMatrix f = constant.size() ? constant : IntervalMatrix(IntervalMatrix::Zero(n, n));
   if (mass_coefficient != 0.0) f += Interval(mass_coefficient) * WeightedMass(M, weights);
   if (mdot_coefficient != 0.0) {
-    IMatrix mdot = IMatrix::Zero(n, n);
+    IntervalMatrix mdot = IntervalMatrix::Zero(n, n);
     for (Eigen::Index k = 0; k < n; ++k) {
       if (v(k) != 0.0) mdot += Interval(v(k)) * dM[k];
     }
@@ -159,12 +146,12 @@ CentredEnclosure AffineMatrixFunction::EncloseCentred(const CellEnclosure& cell,
   out.offsets = cell.offset;
   for (size_t b = 0; b < cell.offset.size(); ++b) {
     // The slope of F along branch b: F without its constant, applied to the slopes.
-    IMatrix slope = IMatrix::Zero(n, n);
+    IntervalMatrix slope = IntervalMatrix::Zero(n, n);
     if (mass_coefficient != 0.0) {
       slope += Interval(mass_coefficient) * WeightedMass(cell.M_slope[b], weights);
     }
     if (mdot_coefficient != 0.0) {
-      IMatrix mdot = IMatrix::Zero(n, n);
+      IntervalMatrix mdot = IntervalMatrix::Zero(n, n);
       for (Eigen::Index k = 0; k < n; ++k) {
         if (v(k) != 0.0) mdot += Interval(v(k)) * cell.dM_slope[b][k];
       }
@@ -243,8 +230,8 @@ int WorkspaceTree::AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
   }
   for (int d = 0; d < dims; ++d) {
     const int j = branch_[d];
-    IMatrix M_naive;
-    std::vector<IMatrix> dM_naive;
+    IntervalMatrix M_naive;
+    std::vector<IntervalMatrix> dM_naive;
     evaluator_->Cell(lo, hi, j, &M_naive, &dM_naive, &c.M_slope[d], &c.dM_slope[d]);
     if (d == 0) {
       c.M_naive = M_naive;
@@ -292,8 +279,8 @@ std::pair<int, int> WorkspaceTree::Children(int node) {
   return {a, b};
 }
 
-void WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q, IMatrix* M,
-                                 std::vector<IMatrix>* dM) const {
+void WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q, IntervalMatrix* M,
+                                 std::vector<IntervalMatrix>* dM) const {
   Eigen::VectorXd p = q;
   p(0) = nodes_[kRoot].cell.lo(0);
   evaluator_->Point(p, M, dM);

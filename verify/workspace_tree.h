@@ -44,31 +44,31 @@ namespace wg2::verify {
 // Enclosures over one cell [lo, hi] of the q-box (lo(0) == hi(0): q_1 is fixed, file comment).
 struct CellEnclosure {
   Eigen::VectorXd lo, hi, centre;  // [rad or m], all n joints
-  IMatrix M_centre;                // M at the centre (point-interval evaluation)
-  std::vector<IMatrix> dM_centre;  // dM/dq_k at the centre, k = 0..n-1
-  IMatrix M_naive;                 // M over the cell
-  std::vector<IMatrix> dM_naive;   // dM/dq_k over the cell
-  std::vector<IMatrix> M_slope;                // [b] dM/dq_{branch b} over the cell
-  std::vector<std::vector<IMatrix>> dM_slope;  // [b][k] d(dM/dq_k)/dq_{branch b} over the cell
+  IntervalMatrix M_centre;                // M at the centre (point-interval evaluation)
+  std::vector<IntervalMatrix> dM_centre;  // dM/dq_k at the centre, k = 0..n-1
+  IntervalMatrix M_naive;                 // M over the cell
+  std::vector<IntervalMatrix> dM_naive;   // dM/dq_k over the cell
+  std::vector<IntervalMatrix> M_slope;                // [b] dM/dq_{branch b} over the cell
+  std::vector<std::vector<IntervalMatrix>> dM_slope;  // [b][k] d(dM/dq_k)/dq_{branch b} over the cell
   std::vector<Interval> offset;                // [b] the cell minus its centre along branch b
 };
 
 // F(q, v) = C + a_M W M(q) W + a_D dM/dt(q, v), dM/dt(q, v) = sum_k dM/dq_k(q) v_k, with C a
 // constant (interval) matrix, W = diag(weights) (identity when empty), a_M, a_D scalars.
 struct AffineMatrixFunction {
-  IMatrix constant;                // n x n, or empty for 0
+  IntervalMatrix constant;                // n x n, or empty for 0
   double mass_coefficient = 0.0;   // a_M
-  IVector weights;                 // W's diagonal (enclosures, e.g. sqrt(omega_i)), or empty for I
+  IntervalVector weights;                 // W's diagonal (enclosures, e.g. sqrt(omega_i)), or empty for I
   double mdot_coefficient = 0.0;   // a_D
 
   // The centred form with the naive enclosure (file comment), for q in the cell and velocity v.
   CentredEnclosure EncloseCentred(const CellEnclosure& cell, const Eigen::VectorXd& v) const;
   // The same as one interval matrix.
-  IMatrix Enclose(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+  IntervalMatrix Enclose(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
     return EncloseCentred(cell, v).Flat();
   }
   // At one point, from enclosures of M and dM/dq_k there (interval) or their values (double).
-  IMatrix At(const IMatrix& M, const std::vector<IMatrix>& dM, const Eigen::VectorXd& v) const;
+  IntervalMatrix At(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v) const;
   Eigen::MatrixXd At(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
                      const Eigen::VectorXd& v) const;
   bool uses_velocity() const { return mdot_coefficient != 0.0; }
@@ -107,7 +107,7 @@ class WorkspaceTree {
   };
   const std::vector<Sample>& samples() const { return samples_; }
   // Point-interval enclosures of M and dM/dq_k at q (q_1 is replaced by the fixed value: file comment).
-  void EnclosePoint(const Eigen::VectorXd& q, IMatrix* M, std::vector<IMatrix>* dM) const;
+  void EnclosePoint(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) const;
   // Double values at q.
   void EvaluatePoint(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
                      std::vector<Eigen::MatrixXd>* dM) const;

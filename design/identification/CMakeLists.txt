@@ -10,13 +10,13 @@ add_library(wg2_identification STATIC
   friction_plot.cc
   identify_commands.cc)
 target_link_libraries(wg2_identification
-  PUBLIC wg2_observer wg2_drivers wg2_io Eigen3::Eigen
+  PUBLIC wg2_observer wg2_io wg2_plot Eigen3::Eigen
   PRIVATE Ceres::ceres yaml-cpp)
 wg2_target_defaults(wg2_identification)
 
 wg2_add_command(wg2-identify-friction
   SOURCES identify_friction_main.cc
-  LIBS wg2_identification CLI11::CLI11)
+  LIBS wg2_identification wg2_command)
 wg2_add_command(wg2-identify-inertia
   SOURCES identify_inertia_main.cc
-  LIBS wg2_identification CLI11::CLI11)
+  LIBS wg2_identification wg2_command)

@@ -10,6 +10,7 @@
 #include <ceres/ceres.h>
 
 #include "design/identification/parametric_friction.h"
+#include "observer/format.h"
 #include "observer/friction.h"
 #include "observer/io/input_error.h"
 
@@ -20,13 +21,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kHuberEfficiency = 1.345;  // Huber's constant for 95% efficiency at the normal
 constexpr double kMadToSigma = 1.4826;      // sigma = 1.4826 MAD for normal residuals
-
-std::string Num(double v, int digits = 6) {
-  std::ostringstream out;
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
 
 struct LineResidual {
   double v, f;
@@ -101,9 +95,9 @@ double ResidualVariance(const std::vector<double>& r, int p, double delta) {
 
 std::string PieceRange(const std::vector<double>& b, size_t k) {
   if (b.empty()) return "all dq";
-  if (k == 0) return "dq < " + Num(b[0], 4);
-  if (k == b.size()) return "dq > " + Num(b.back(), 4);
-  return Num(b[k - 1], 4) + " < dq < " + Num(b[k], 4);
+  if (k == 0) return "dq < " + FormatNumber(b[0], 4);
+  if (k == b.size()) return "dq > " + FormatNumber(b.back(), 4);
+  return FormatNumber(b[k - 1], 4) + " < dq < " + FormatNumber(b[k], 4);
 }
 
 // ---- piecewise ----------------------------------------------------------------------------------
@@ -232,7 +226,7 @@ void RequireIncreasing(const std::vector<double>& b) {
     if (!std::isfinite(b[i])) throw InputError("", 0, "--breakpoints", "must be finite numbers");
     if (i > 0 && !(b[i] > b[i - 1])) {
       throw InputError("", 0, "--breakpoints",
-                       "must increase strictly, got " + Num(b[i - 1]) + " then " + Num(b[i]));
+                       "must increase strictly, got " + FormatNumber(b[i - 1]) + " then " + FormatNumber(b[i]));
     }
   }
 }
@@ -299,7 +293,7 @@ std::vector<bool> SnapToGaps(const std::vector<double>& gaps, std::vector<double
     }
     if (std::isnan(best)) {
       throw InputError("", 0, "--breakpoints",
-                       "cannot fit the breakpoint near " + Num(bps[i]) +
+                       "cannot fit the breakpoint near " + FormatNumber(bps[i]) +
                            ": no friction points on its side of zero");
     }
     bps[i] = best;
@@ -578,7 +572,7 @@ int HoldAtBounds(const SmoothParameters& p, SmoothBounds* bounds, std::string* m
         (std::isfinite(upper[j]) && upper[j] - p[j] <= tol)) {
       bounds->held[j] = true;
       ++held;
-      *message += std::string(kSmoothNames[j]) + " held at its bound " + Num(p[j]) + "; ";
+      *message += std::string(kSmoothNames[j]) + " held at its bound " + FormatNumber(p[j]) + "; ";
     }
   }
   return held;
@@ -606,10 +600,10 @@ void SetSmoothLaw(const SmoothParameters& p, const std::array<bool, 5>& held,
 
 void FrictionFitOptions::Validate() const {
   if (!(std::isfinite(loss_scale) && loss_scale >= 0.0)) {
-    throw InputError("", 0, "--loss-scale", "must not be negative, got " + Num(loss_scale));
+    throw InputError("", 0, "--loss-scale", "must not be negative, got " + FormatNumber(loss_scale));
   }
   if (!(std::isfinite(near_zero_speed) && near_zero_speed > 0.0)) {
-    throw InputError("", 0, "--near-zero", "must be positive, got " + Num(near_zero_speed));
+    throw InputError("", 0, "--near-zero", "must be positive, got " + FormatNumber(near_zero_speed));
   }
   if (!(min_smoothing_velocity > 0.0 && min_smoothing_velocity < 1.0)) {
     throw InputError("", 0, "--min-smoothing-velocity", "must lie in (0, 1) rad/s");
@@ -736,21 +730,21 @@ std::string DescribeFit(const FrictionFit& fit) {
   if (fit.form != FrictionForm::kSmooth) {
     out << " (breakpoints";
     for (const FittedBreakpoint& b : fit.breakpoints) {
-      out << " " << Num(b.value, 5);
-      if (b.fitted) out << " [fitted, in gap " << Num(b.low, 4) << ".." << Num(b.high, 4) << "]";
+      out << " " << FormatNumber(b.value, 5);
+      if (b.fitted) out << " [fitted, in gap " << FormatNumber(b.low, 4) << ".." << FormatNumber(b.high, 4) << "]";
     }
     if (fit.breakpoints.empty()) out << " none";
     out << ")";
   }
-  out << ": " << fit.points << " points, rms " << Num(fit.rms, 4) << " N*m, near zero (" 
-      << fit.points_near_zero << " points) " << Num(fit.rms_near_zero, 4) << " N*m, sigma "
-      << Num(fit.sigma, 4) << " N*m, Huber delta " << Num(fit.loss_scale, 4) << " N*m\n";
+  out << ": " << fit.points << " points, rms " << FormatNumber(fit.rms, 4) << " N*m, near zero (" 
+      << fit.points_near_zero << " points) " << FormatNumber(fit.rms_near_zero, 4) << " N*m, sigma "
+      << FormatNumber(fit.sigma, 4) << " N*m, Huber delta " << FormatNumber(fit.loss_scale, 4) << " N*m\n";
   for (const FittedCoefficient& c : fit.coefficients) {
-    out << "  " << c.name << " = " << Num(c.value, 6);
+    out << "  " << c.name << " = " << FormatNumber(c.value, 6);
     if (c.held) {
       out << " (held)";
     } else {
-      out << " +- " << Num(c.std_error, 3);
+      out << " +- " << FormatNumber(c.std_error, 3);
     }
     out << "\n";
   }

@@ -8,17 +8,11 @@
 #include "design/identification/zero_phase_filter.h"
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/format.h"
 #include "observer/io/input_error.h"
 
 namespace wg2 {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
 
 // The velocity a run dwells at: the centre of the densest window of width 2 tol(v) over the run's
 // sorted velocities (the plateau holds most samples near one value, however long the ramps are).
@@ -52,7 +46,7 @@ double CheckFrictionLog(const RobotModel& model, const RecordedLog& log, int joi
   req.purpose = "friction identification";
   const double rate = CheckIdentificationLog(log, req);
   if (!(options.filter_hz < 0.5 * rate)) {
-    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + Num(rate) + " Hz");
+    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + FormatNumber(rate) + " Hz");
   }
   return rate;
 }
@@ -157,12 +151,12 @@ FrictionPoint SegmentPoint(const ChainXd& chain, DynamicsData<double, Eigen::Dyn
 void SegmentOptions::Validate() const {
   auto positive = [](double v, const char* name) {
     if (!(std::isfinite(v) && v > 0.0)) {
-      throw InputError("", 0, name, "must be positive, got " + Num(v));
+      throw InputError("", 0, name, "must be positive, got " + FormatNumber(v));
     }
   };
   auto non_negative = [](double v, const char* name) {
     if (!(std::isfinite(v) && v >= 0.0)) {
-      throw InputError("", 0, name, "must not be negative, got " + Num(v));
+      throw InputError("", 0, name, "must not be negative, got " + FormatNumber(v));
     }
   };
   positive(filter_hz, "--filter-hz");
@@ -170,7 +164,7 @@ void SegmentOptions::Validate() const {
   non_negative(velocity_tolerance, "--velocity-tolerance");
   non_negative(velocity_tolerance_abs, "--velocity-tolerance-abs");
   if (!(trim_fraction >= 0.0 && trim_fraction < 0.5)) {
-    throw InputError("", 0, "--trim-fraction", "must lie in [0, 0.5), got " + Num(trim_fraction));
+    throw InputError("", 0, "--trim-fraction", "must lie in [0, 0.5), got " + FormatNumber(trim_fraction));
   }
   non_negative(trim_seconds, "--trim-seconds");
   non_negative(edge_seconds, "--edge-seconds");
@@ -193,7 +187,7 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
   if (!(peak > options.min_speed)) {
     throw InputError(log.source, 0, dq_column,
                      "joint " + std::to_string(joint + 1) + " does not move: its peak speed " +
-                         Num(peak) + " rad/s is below --min-speed " + Num(options.min_speed));
+                         FormatNumber(peak) + " rad/s is below --min-speed " + FormatNumber(options.min_speed));
   }
 
   const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
@@ -222,9 +216,9 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
     throw InputError(log.source, 0, dq_column,
                      "no constant-velocity segment of joint " + std::to_string(joint + 1) +
                          " found: " + std::to_string(runs) + " runs above " +
-                         Num(options.min_speed) + " rad/s, " + std::to_string(short_plateaus) +
-                         " with a plateau shorter than " + Num(options.min_duration) +
-                         " s after trimming (peak speed " + Num(peak) + " rad/s)");
+                         FormatNumber(options.min_speed) + " rad/s, " + std::to_string(short_plateaus) +
+                         " with a plateau shorter than " + FormatNumber(options.min_duration) +
+                         " s after trimming (peak speed " + FormatNumber(peak) + " rad/s)");
   }
   return points;
 }

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "observer/robot_model.h"
 
 namespace wg2 {

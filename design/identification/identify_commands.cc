@@ -7,8 +7,9 @@
 
 #include "design/identification/friction_plot.h"
 #include "design/identification/model_update.h"
-#include "drivers/log_files.h"
-#include "drivers/plot.h"
+#include "observer/format.h"
+#include "observer/io/log_files.h"
+#include "observer/io/plot.h"
 #include "observer/friction.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
@@ -18,12 +19,6 @@
 
 namespace wg2 {
 namespace {
-
-std::string Fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
-  return buffer;
-}
 
 // Values written into a model file: 6 significant digits, far below any fitted value's standard
 // error, so that the file stays readable (a fit's 17th digit is noise).
@@ -124,8 +119,8 @@ void PrintModelLawOnPoints(const std::vector<FrictionPoint>& points, const Joint
                            FrictionForm form, double near_zero_speed, std::ostream& out) {
   const FitQuality q = EvaluateFit(
       points, [&](double v) { return FrictionTorque(before, form, v); }, near_zero_speed);
-  out << "the model's current " << ToString(form) << " law on these points: rms " << Fixed(q.rms, 5)
-      << " N*m, near zero " << Fixed(q.rms_near_zero, 5) << " N*m\n";
+  out << "the model's current " << ToString(form) << " law on these points: rms " << FormatFixed(q.rms, 5)
+      << " N*m, near zero " << FormatFixed(q.rms_near_zero, 5) << " N*m\n";
 }
 
 void PlotFrictionFit(const std::vector<FrictionPoint>& points, const FrictionFit& fit,
@@ -202,8 +197,8 @@ int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionFor
 // The summary lines and the identified links.
 void PrintInertiaSummary(const InertiaIdentification& id, int n, std::ostream& out) {
   for (int i = 0; i < n; ++i) {
-    out << "summary inertia joint" << i + 1 << " rms_cad=" << Fixed(id.rms_cad[i], 6)
-        << " rms_identified=" << Fixed(id.rms_identified[i], 6) << "\n";
+    out << "summary inertia joint" << i + 1 << " rms_cad=" << FormatFixed(id.rms_cad[i], 6)
+        << " rms_identified=" << FormatFixed(id.rms_identified[i], 6) << "\n";
   }
   out << "identified links (COM in frame {i} m, inertia about the COM kg*m^2):\n";
   for (int i = 0; i < n; ++i) {
@@ -227,8 +222,8 @@ void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& s
   const Eigen::VectorXd cad = id.W * id.theta_cad, identified = id.W * id.theta;
   for (int i = 0; i < n; ++i) {
     PlotPanel panel;
-    panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + Fixed(id.rms_cad[i], 4) +
-                  " N m, identified " + Fixed(id.rms_identified[i], 4) + " N m";
+    panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + FormatFixed(id.rms_cad[i], 4) +
+                  " N m, identified " + FormatFixed(id.rms_identified[i], 4) + " N m";
     panel.ylabel = "torque (N m)";
     std::vector<double> y, c, d;
     for (int s = 0; s < id.samples; ++s) {
@@ -297,13 +292,6 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
 
 }  // namespace
 
-FrictionForm ParseIdentificationForm(const std::string& text, const std::string& option) {
-  if (text == "original") return FrictionForm::kOriginal;
-  if (text == "simplified") return FrictionForm::kSimplified;
-  if (text == "smooth") return FrictionForm::kSmooth;
-  throw InputError("", 0, option, "must be original, simplified or smooth, got '" + text + "'");
-}
-
 int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   if (args.log_paths.empty()) throw InputError("", 0, "--log", "is required");
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
@@ -314,7 +302,7 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   }
   const int j = args.joint - 1;
   const FrictionForm form =
-      args.form.empty() ? model.friction_form : ParseIdentificationForm(args.form, "--form");
+      args.form.empty() ? model.friction_form : ParseFrictionForm(args.form, "--form");
   args.segments.Validate();
   args.fit.Validate();
 
@@ -332,8 +320,8 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   const bool have_before = form != FrictionForm::kSmooth || before.has_smooth;
   if (have_before) PrintModelLawOnPoints(points, before, form, args.fit.near_zero_speed, out);
   out << "summary friction_fit joint" << args.joint << " form=" << ToString(form)
-      << " points=" << fit.points << " rms=" << Fixed(fit.rms, 6)
-      << " rms_near_zero=" << Fixed(fit.rms_near_zero, 6) << "\n";
+      << " points=" << fit.points << " rms=" << FormatFixed(fit.rms, 6)
+      << " rms_near_zero=" << FormatFixed(fit.rms_near_zero, 6) << "\n";
 
   if (!args.plot_path.empty()) {
     PlotFrictionFit(points, fit, before, have_before, form, args.joint, args.plot_path);
@@ -355,7 +343,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   InertiaIdentificationOptions options = args.options;
   options.friction_form = args.friction_form.empty()
                               ? model.friction_form
-                              : ParseIdentificationForm(args.friction_form, "--friction-form");
+                              : ParseFrictionForm(args.friction_form, "--friction-form");
   const RecordedLog log = ReadRecordedLog(args.log_path, n);
   const InertiaIdentification id = IdentifyInertia(model, log, options);
   out << DescribeIdentification(id);

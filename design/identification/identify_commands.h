@@ -21,8 +21,6 @@
 
 namespace wg2 {
 
-// "original", "simplified", "smooth"; throws InputError("", 0, option, reason).
-FrictionForm ParseIdentificationForm(const std::string& text, const std::string& option);
 
 struct IdentifyFrictionArgs {
   std::vector<std::string> log_paths;  // --log (repeatable: one log per run velocity is common)

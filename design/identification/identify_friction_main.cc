@@ -6,13 +6,12 @@
 //       [--model FILE] [--update-model FILE] [--select-form] [--breakpoints a,b,..] [--fit-breakpoints]
 //       [--plot PNG] [--points CSV]
 // Exit codes: 0 identified, 1 bad input, 2 the fit did not converge (nothing written).
-#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "design/identification/identify_commands.h"
-#include "observer/io/input_error.h"
+#include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Identify a joint's friction from constant-velocity runs (paper section 3.3)."};
@@ -37,17 +36,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--loss-scale", args.fit.loss_scale, "Huber scale [N*m] (0: automatic)")->capture_default_str();
   app.add_flag("!--no-robust", args.fit.robust, "plain least squares instead of the Huber loss");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  if (!breakpoints.empty()) args.breakpoints = breakpoints;
-  try {
+  return wg2::RunCommand("wg2-identify-friction", app, argc, argv, [&] {
+    if (!breakpoints.empty()) args.breakpoints = breakpoints;
     return wg2::RunIdentifyFriction(args, std::cout);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-identify-friction: %s\n", e.what());
-    return 1;
-  }
+  });
 }

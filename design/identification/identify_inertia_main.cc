@@ -6,13 +6,12 @@
 //   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE]
 //       [--friction-form original|simplified|smooth] [--filter-hz F] [--plot PNG]
 // Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
-#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "design/identification/identify_commands.h"
-#include "observer/io/input_error.h"
+#include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Identify the links' inertial parameters and the friction from an exciting run."};
@@ -33,16 +32,6 @@ int main(int argc, char** argv) {
   app.add_option("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
       ->capture_default_str();
   app.add_option("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 1;
-  }
-  try {
-    return wg2::RunIdentifyInertia(args, std::cout);
-  } catch (const wg2::InputError& e) {
-    std::fprintf(stderr, "wg2-identify-inertia: %s\n", e.what());
-    return 1;
-  }
+  return wg2::RunCommand("wg2-identify-inertia", app, argc, argv,
+                         [&] { return wg2::RunIdentifyInertia(args, std::cout); });
 }

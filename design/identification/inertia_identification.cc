@@ -14,6 +14,7 @@
 #include "design/identification/zero_phase_filter.h"
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/format.h"
 #include "observer/friction.h"
 #include "observer/io/input_error.h"
 #include "observer/math/jet.h"
@@ -25,13 +26,6 @@ constexpr double kHuberEfficiency = 1.345;
 constexpr double kMadToSigma = 1.4826;
 constexpr int kIrlsRounds = 4;  // reweighting rounds of the robust fit
 constexpr double kZeroColumn = 1e-10;  // relative norm of a regressor column that is rounding only
-
-std::string Num(double v, int digits = 6) {
-  std::ostringstream out;
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
 
 using Jet10 = ceres::Jet<double, kLinkParameters>;
 
@@ -177,9 +171,9 @@ void SetFrictionValues(const double* in, FrictionForm form, JointFriction* f) {
 std::string PieceName(const PiecewiseLinearFriction& p, size_t k) {
   const auto& b = p.breakpoints;
   if (b.empty()) return "all dq";
-  if (k == 0) return "dq<" + Num(b[0], 4);
-  if (k == b.size()) return "dq>" + Num(b.back(), 4);
-  return Num(b[k - 1], 4) + "<dq<" + Num(b[k], 4);
+  if (k == 0) return "dq<" + FormatNumber(b[0], 4);
+  if (k == b.size()) return "dq>" + FormatNumber(b.back(), 4);
+  return FormatNumber(b[k - 1], 4) + "<dq<" + FormatNumber(b[k], 4);
 }
 
 // ---- the fit ------------------------------------------------------------------------------------
@@ -262,7 +256,7 @@ std::string Term(double coefficient, const std::string& name, bool first) {
     out = coefficient < 0 ? " - " : " + ";
   }
   const double a = std::abs(coefficient);
-  if (std::abs(a - 1.0) > 1e-12) out += Num(a, 4) + " ";
+  if (std::abs(a - 1.0) > 1e-12) out += FormatNumber(a, 4) + " ";
   return out + name;
 }
 
@@ -270,7 +264,7 @@ std::string Term(double coefficient, const std::string& name, bool first) {
 
 void InertiaIdentificationOptions::Validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError("", 0, name, "must be positive, got " + Num(v));
+    if (!(std::isfinite(v) && v > 0.0)) throw InputError("", 0, name, "must be positive, got " + FormatNumber(v));
   };
   positive(filter_hz, "--filter-hz");
   positive(state_filter_hz, "--state-filter-hz");
@@ -357,7 +351,7 @@ RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const
   for (int i = 0; i < n; ++i) {
     const double* p = theta.data() + kLinkParameters * i;
     if (!(p[0] > 0.0)) {
-      throw std::invalid_argument("link " + std::to_string(i + 1) + ": mass " + Num(p[0]) +
+      throw std::invalid_argument("link " + std::to_string(i + 1) + ": mass " + FormatNumber(p[0]) +
                                   " is not positive");
     }
     LinkInertia& l = out.joints[i].link;
@@ -457,11 +451,11 @@ double CheckInertiaLog(const RobotModel& model, const RecordedLog& log,
   req.min_samples = 500;
   const double rate = CheckIdentificationLog(log, req);
   if (!(options.filter_hz < 0.5 * rate)) {
-    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + Num(rate) + " Hz");
+    throw InputError("", 0, "--filter-hz", "must be below half the log's rate " + FormatNumber(rate) + " Hz");
   }
   if (!(options.state_filter_hz < 0.5 * rate)) {
     throw InputError("", 0, "--state-filter-hz",
-                     "must be below half the log's rate " + Num(rate) + " Hz");
+                     "must be below half the log's rate " + FormatNumber(rate) + " Hz");
   }
   // Every joint's parameters enter the chain: each must move (the chain's base parameters of a
   // joint that stands still are not excited).
@@ -500,7 +494,7 @@ std::vector<int> UsedSamples(const RecordedLog& log, const InertiaIdentification
   if (static_cast<int>(used.size()) * n < 3 * P) {
     throw InputError(log.source, 0, "",
                      "log too short for inertia identification: " + std::to_string(used.size()) +
-                         " samples after dropping " + Num(options.edge_seconds) +
+                         " samples after dropping " + FormatNumber(options.edge_seconds) +
                          " s at each end and decimating by " + std::to_string(options.decimation) +
                          "; needs " + std::to_string((3 * P + n - 1) / n));
   }
@@ -883,7 +877,7 @@ std::string DescribeIdentification(const InertiaIdentification& id) {
   for (const std::string& u : id.undetermined) out << "  " << u << "\n";
   out << "torque residual rms per joint (N*m), CAD -> identified:";
   for (size_t i = 0; i < id.rms_cad.size(); ++i) {
-    out << " joint " << i + 1 << " " << Num(id.rms_cad[i], 4) << " -> " << Num(id.rms_identified[i], 4)
+    out << " joint " << i + 1 << " " << FormatNumber(id.rms_cad[i], 4) << " -> " << FormatNumber(id.rms_identified[i], 4)
         << (i + 1 < id.rms_cad.size() ? "," : "\n");
   }
   if (!id.message.empty()) out << "note: " << id.message << "\n";

@@ -39,7 +39,7 @@
 
 #include <Eigen/Core>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "observer/robot_model.h"
 
 namespace wg2 {

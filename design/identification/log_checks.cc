@@ -5,17 +5,11 @@
 #include <sstream>
 #include <vector>
 
+#include "observer/format.h"
 #include "observer/io/input_error.h"
 
 namespace wg2 {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(9);
-  out << v;
-  return out.str();
-}
 
 int LineOf(const RecordedLog& log, int k) {
   return k >= 0 && k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0;
@@ -33,12 +27,12 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
   }
   for (int k = 0; k < count; ++k) {
     if (!std::isfinite(log.t[k])) {
-      throw InputError(log.source, LineOf(log, k), "t", "must be finite, got " + Num(log.t[k]));
+      throw InputError(log.source, LineOf(log, k), "t", "must be finite, got " + FormatNumber(log.t[k], 9));
     }
     if (k > 0 && !(log.t[k] > log.t[k - 1])) {
       throw InputError(log.source, LineOf(log, k), "t",
-                       "times must increase strictly: " + Num(log.t[k]) + " after " +
-                           Num(log.t[k - 1]));
+                       "times must increase strictly: " + FormatNumber(log.t[k], 9) + " after " +
+                           FormatNumber(log.t[k - 1], 9));
     }
     for (int i = 0; i < log.dof; ++i) {
       const struct {
@@ -48,7 +42,7 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
       for (const auto& cell : cells) {
         if (!std::isfinite(cell.value)) {
           throw InputError(log.source, LineOf(log, k), cell.name + std::to_string(i + 1),
-                           "non-finite value " + Num(cell.value) + For(req.purpose) +
+                           "non-finite value " + FormatNumber(cell.value, 9) + For(req.purpose) +
                                ": every sample must be finite (cut the log around sensor faults)");
         }
       }
@@ -58,9 +52,9 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
   if (count < req.min_samples || span < req.min_duration) {
     throw InputError(log.source, 0, "",
                      "log too short" + For(req.purpose) + ": " + std::to_string(count) +
-                         " samples over " + Num(span) + " s; needs at least " +
+                         " samples over " + FormatNumber(span, 9) + " s; needs at least " +
                          std::to_string(req.min_samples) + " samples and " +
-                         Num(req.min_duration) + " s");
+                         FormatNumber(req.min_duration, 9) + " s");
   }
   std::vector<double> steps(count - 1);
   for (int k = 1; k < count; ++k) steps[k - 1] = log.t[k] - log.t[k - 1];
@@ -70,8 +64,8 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
   for (int k = 1; k < count; ++k) {
     if (!(std::abs(steps[k - 1] - h) <= req.step_tolerance * h)) {
       throw InputError(log.source, LineOf(log, k), "t",
-                       "irregular time step " + Num(steps[k - 1]) + " s (the log's step is " +
-                           Num(h) + " s)" + For(req.purpose) +
+                       "irregular time step " + FormatNumber(steps[k - 1], 9) + " s (the log's step is " +
+                           FormatNumber(h, 9) + " s)" + For(req.purpose) +
                            ": the zero-phase differentiation needs a regular grid");
     }
   }
@@ -89,8 +83,8 @@ void RequireJointMotion(const RecordedLog& log, int joint, double min_range, dou
   if (!(range >= min_range) || !(speed >= min_speed)) {
     throw InputError(log.source, 0, column,
                      "joint " + std::to_string(joint + 1) + " does not move enough" + For(purpose) +
-                         ": q spans " + Num(range) + " (needs " + Num(min_range) +
-                         "), peak |dq| " + Num(speed) + " (needs " + Num(min_speed) + ")");
+                         ": q spans " + FormatNumber(range, 9) + " (needs " + FormatNumber(min_range, 9) +
+                         "), peak |dq| " + FormatNumber(speed, 9) + " (needs " + FormatNumber(min_speed, 9) + ")");
   }
 }
 

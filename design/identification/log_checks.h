@@ -1,4 +1,4 @@
-// Checks of a recorded log (drivers/log_files.h) before identification uses it. Each refusal is an
+// Checks of a recorded log (observer/io/log_files.h) before identification uses it. Each refusal is an
 // InputError naming the log file, the row's line, the column and the reason, so that a user can find
 // the offending sample:
 //   - too few samples, or too short a time span, for the filters and the fit;
@@ -12,7 +12,7 @@
 
 #include <string>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 
 namespace wg2 {
 

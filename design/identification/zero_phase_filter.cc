@@ -5,28 +5,23 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "observer/format.h"
+#include "observer/math/constants.h"
+
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
 
 }  // namespace
 
 Biquad ButterworthLowPass(double cutoff_hz, double rate_hz) {
   if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
-    throw std::invalid_argument("sample rate must be positive, got " + Num(rate_hz));
+    throw std::invalid_argument("sample rate must be positive, got " + FormatNumber(rate_hz, 10));
   }
   if (!(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < 0.5 * rate_hz)) {
-    throw std::invalid_argument("low-pass cutoff " + Num(cutoff_hz) +
+    throw std::invalid_argument("low-pass cutoff " + FormatNumber(cutoff_hz, 10) +
                                 " Hz must lie strictly between 0 and half the sample rate (" +
-                                Num(0.5 * rate_hz) + " Hz)");
+                                FormatNumber(0.5 * rate_hz, 10) + " Hz)");
   }
   const double K = std::tan(kPi * cutoff_hz / rate_hz);
   const double s2 = std::sqrt(2.0);

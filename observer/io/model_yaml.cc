@@ -12,6 +12,7 @@
 
 #include "observer/io/atomic_file.h"
 #include "observer/io/input_error.h"
+#include "observer/math/constants.h"
 
 namespace wg2 {
 namespace {
@@ -62,7 +63,7 @@ bool ParsePiMultiple(std::string text, double* value, bool* divisor_zero) {
       return false;
     }
   }
-  double result = scale * M_PI;
+  double result = scale * kPi;
   const std::string rest = text.substr(at + 2);
   if (!rest.empty()) {
     double divisor = 0.0;
@@ -231,27 +232,21 @@ class ModelReader {
     CheckKeys(node, "friction", {"form", "placement"}, {});
     if (node["form"]) {
       const std::string form = Text(node["form"], "friction.form");
-      if (form == "original") {
-        model->friction_form = FrictionForm::kOriginal;
-      } else if (form == "simplified") {
-        model->friction_form = FrictionForm::kSimplified;
-      } else if (form == "smooth") {
-        model->friction_form = FrictionForm::kSmooth;
-      } else {
+      const std::optional<FrictionForm> parsed = FrictionFormFromString(form);
+      if (!parsed) {
         Fail(node["form"], "friction.form",
              "must be original, simplified or smooth, got '" + form + "'");
       }
+      model->friction_form = *parsed;
     }
     if (node["placement"]) {
       const std::string placement = Text(node["placement"], "friction.placement");
-      if (placement == "inside") {
-        model->friction_placement = FrictionPlacement::kInside;
-      } else if (placement == "after") {
-        model->friction_placement = FrictionPlacement::kAfter;
-      } else {
+      const std::optional<FrictionPlacement> parsed = FrictionPlacementFromString(placement);
+      if (!parsed) {
         Fail(node["placement"], "friction.placement",
              "must be inside or after, got '" + placement + "'");
       }
+      model->friction_placement = *parsed;
     }
   }
 

@@ -2,8 +2,8 @@
 # benchmarks with wg2_add_benchmark() (cmake/Wg2.cmake); this file builds them all into one binary.
 wg2_add_benchmark(SOURCES bench_dynamics.cc LIBS wg2_testing wg2_io)
 wg2_add_benchmark(SOURCES bench_design.cc LIBS wg2_design_testing)
-wg2_add_benchmark(SOURCES bench_observer.cc LIBS wg2_ndo_test_support wg2_drivers wg2_testing)
-wg2_add_benchmark(SOURCES bench_verify.cc LIBS wg2_verify wg2_verify_testing)
+wg2_add_benchmark(SOURCES bench_observer.cc LIBS wg2_drivers wg2_testing)
+wg2_add_benchmark(SOURCES bench_verify.cc LIBS wg2_verify wg2_testing)
 wg2_add_benchmark(SOURCES bench_identification.cc LIBS wg2_identification wg2_identification_testing)
 
 get_property(bench_sources GLOBAL PROPERTY WG2_BENCH_SOURCES)

@@ -17,7 +17,7 @@
 #include "drivers/simulated_robot.h"
 #include "observer/friction.h"
 #include "observer/ndo.h"
-#include "tests/observer/ndo_test_support.h"
+#include "tests/testing/ndo_test_support.h"
 #include "tests/testing/kdl_oracle.h"
 #include "tests/testing/test_models.h"
 

@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "observer/io/builtin_models.h"
-#include "tests/verify/test_certificates.h"
+#include "tests/testing/test_certificates.h"
 #include "verify/branch_and_bound.h"
 #include "verify/verify_certificate.h"
 #include "verify/workspace_tree.h"
@@ -55,7 +55,7 @@ void BM_VerifyEigenvalueBound(benchmark::State& state) {
   verify::WorkspaceTree tree(BuiltinWg2Model(), lo, hi);
   const int cell = tree.Children(verify::WorkspaceTree::kRoot).first;
   verify::AffineMatrixFunction a;
-  a.constant = verify::ToInterval(c.Y + c.Y.transpose());
+  a.constant = ToInterval(c.Y + c.Y.transpose());
   a.mdot_coefficient = -1.0;
   verify::AffineMatrixFunction b;
   b.mass_coefficient = 2.0;

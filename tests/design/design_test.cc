@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "design/gain_design.h"
-#include "design/mass_matrix_eval.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "observer/io/certificate_json.h"
 #include "tests/design/csdp_oracle.h"
 #include "tests/testing/test_models.h"

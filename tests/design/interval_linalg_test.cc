@@ -1,5 +1,5 @@
 // Rigorous eigenvalue bounds of symmetric interval matrices (design/interval_linalg.h), and the
-// Jet<Interval> enclosure of the second derivatives of M (design/mass_matrix_eval.h) that the
+// Jet<Interval> enclosure of the second derivatives of M (observer/math/mass_matrix_eval.h) that the
 // branch-and-bound relies on, beyond what tests/observer/interval_dynamics_test.cc covers.
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "design/interval_linalg.h"
-#include "design/mass_matrix_eval.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "tests/testing/test_models.h"
 
 namespace wg2 {

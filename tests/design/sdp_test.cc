@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "design/gain_design.h"
-#include "design/mass_matrix_eval.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "design/matrix_family.h"
 #include "design/sdp.h"
 #include "design/workspace_bounds.h"

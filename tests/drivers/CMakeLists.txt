@@ -1,14 +1,14 @@
-# Tests of drivers/: the CSV files, the simulated WG2, the figures of merit, plots, model validation,
-# the commands' library calls (replay against online), and the interaction-estimate figures.
+# Tests of drivers/: the simulated WG2, the figures of merit, model validation, the commands' library
+# calls (replay against online), the interaction-estimate figures, the UDP bridge and the C interface.
 wg2_add_gtest(drivers_test
-  SOURCES log_files_test.cc simulated_robot_test.cc analysis_test.cc plot_test.cc model_validation_test.cc
+  SOURCES simulated_robot_test.cc analysis_test.cc model_validation_test.cc
   LIBS wg2_drivers wg2_testing)
 wg2_add_gtest(drivers_commands_test
   SOURCES replay_test.cc
-  LIBS wg2_driver_commands wg2_designed_certificate wg2_io)
+  LIBS wg2_driver_commands wg2_testing)
 wg2_add_gtest(drivers_interaction_test
   SOURCES interaction_test.cc
-  LIBS wg2_drivers wg2_observer_certified wg2_designed_certificate wg2_io)
+  LIBS wg2_drivers wg2_certificate_gate wg2_testing)
 # The commands end to end: exit codes, refusals, replay of a simulated log to identical estimates.
 add_test(NAME drivers_commands_end_to_end
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/command_exit_codes.sh $<TARGET_FILE_DIR:wg2-simulate>
@@ -18,16 +18,30 @@ set_tests_properties(drivers_commands_end_to_end PROPERTIES TIMEOUT 600)
 # (100000 simulated states plus injected bad datagrams through a served bridge).
 wg2_add_gtest(drivers_udp_test
   SOURCES udp_datagram_test.cc udp_bridge_test.cc
-  LIBS wg2_udp wg2_observer_certified wg2_designed_certificate wg2_io)
+  LIBS wg2_udp wg2_certificate_gate wg2_testing)
 wg2_add_gtest(drivers_udp_loopback_test
   SOURCES udp_loopback_test.cc
-  LIBS wg2_udp wg2_drivers wg2_observer_certified wg2_designed_certificate wg2_io Threads::Threads)
+  LIBS wg2_udp wg2_drivers wg2_certificate_gate wg2_testing Threads::Threads)
 # wg2-observer-udp end to end: refusals, a served run fed by wg2-udp-soak and stopped by SIGTERM.
 add_test(NAME drivers_udp_command
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/udp_command_test.sh $<TARGET_FILE_DIR:wg2-observer-udp>
           ${CMAKE_CURRENT_BINARY_DIR}/udp_command)
 set_tests_properties(drivers_udp_command PROPERTIES TIMEOUT 300)
-# Its own binary: it replaces the global operator new to count allocations on the datagram path.
+# Its own binary: tests/testing/allocation_counter.h replaces the allocation functions.
 wg2_add_gtest(drivers_udp_allocation_test
   SOURCES udp_allocation_test.cc
-  LIBS wg2_udp wg2_observer_certified wg2_designed_certificate wg2_io)
+  LIBS wg2_udp wg2_certificate_gate wg2_testing wg2_allocation_counter)
+# The C interface (a test written in C, with the build's designed gains as JSON and as the
+# --emit-header C header) and the header's observer against the JSON one.
+add_executable(drivers_c_api_test c_api_test.c)
+set_target_properties(drivers_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON LINKER_LANGUAGE CXX)
+target_link_libraries(drivers_c_api_test PRIVATE wg2_ndo_c)
+target_include_directories(drivers_c_api_test PRIVATE ${WG2_TEST_GAINS_DIR})
+target_compile_definitions(drivers_c_api_test PRIVATE WG2_TEST_GAINS_JSON="${WG2_TEST_GAINS_JSON}")
+wg2_target_defaults(drivers_c_api_test)
+add_dependencies(drivers_c_api_test wg2_test_gains)
+add_test(NAME drivers_c_api_test COMMAND drivers_c_api_test)
+wg2_add_gtest(drivers_gain_header_test
+  SOURCES gain_header_test.cc
+  LIBS wg2_ndo_c wg2_drivers wg2_testing)
+target_include_directories(drivers_gain_header_test PRIVATE ${WG2_TEST_GAINS_DIR})

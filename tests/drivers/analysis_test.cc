@@ -6,10 +6,11 @@
 #include <cmath>
 #include <vector>
 
+#include "observer/math/constants.h"
+
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(CompareToReference, RmsOfASinusoidalError) {
   // Error 0.1 sin over whole periods: rms 0.1 / sqrt(2); reference peak 2.

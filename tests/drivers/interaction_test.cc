@@ -22,15 +22,15 @@
 #include "drivers/analysis.h"
 #include "drivers/observer_loop.h"
 #include "drivers/simulated_robot.h"
-#include "observer/certified_observer.h"
+#include "observer/math/constants.h"
+#include "verify/certificate_gate.h"
 #include "observer/io/builtin_models.h"
 #include "observer/ndo.h"
-#include "tests/observer/designed_certificate.h"
+#include "tests/testing/test_certificates.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTargetPercent = 10.0;  // the bound, % of the profile's peak
 const Eigen::Vector2d kPeak(0.3, 0.1);    // [N*m] user torque peaks, joint 1 and joint 2
 

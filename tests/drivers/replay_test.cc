@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/input_error.h"
-#include "tests/observer/designed_certificate.h"
+#include "tests/testing/test_certificates.h"
 
 namespace wg2 {
 namespace {
@@ -27,7 +27,7 @@ class CommandFiles : public ::testing::Test {
            ("wg2-replay-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    WriteCertificateFile(Path("gains.json"), testing::DesignedWg2Certificate(20.0));
+    WriteCertificateFile(Path("gains.json"), testing::DesignedWg2Certificate());
     WriteFileAtomically(Path("steps.csv"),
                         "t,tau_int1,tau_int2\n0,0,0\n1,0,0\n1.01,0.2,-0.05\n3,0.2,-0.05\n3.01,0,0\n");
   }
@@ -90,7 +90,7 @@ TEST_F(CommandFiles, ReplayWithAnotherPlacementDiffers) {
 TEST_F(CommandFiles, RefusedCertificateConfiguresNoObserverAndWritesNothing) {
   std::ostringstream out;
   ASSERT_EQ(RunSimulate(Simulate(), out), 0);
-  Certificate bad = testing::DesignedWg2Certificate(20.0);
+  Certificate bad = testing::DesignedWg2Certificate();
   bad.Y *= 3.0;  // eig(L) up to 60 rad/s against omega_max 20
   bad.X = bad.Y.inverse();
   WriteCertificateFile(Path("bad.json"), bad);

@@ -12,12 +12,12 @@
 #include "observer/chain.h"
 #include "observer/dynamics.h"
 #include "observer/friction.h"
+#include "observer/math/constants.h"
 #include "tests/testing/test_models.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 RobotModel Wg2() { return testing::Wg2ModelFromSpec(); }
 

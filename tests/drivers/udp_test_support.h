@@ -6,16 +6,16 @@
 #include <stdexcept>
 
 #include "drivers/udp_datagram.h"
-#include "observer/certified_observer.h"
+#include "verify/certificate_gate.h"
 #include "observer/io/builtin_models.h"
-#include "tests/observer/designed_certificate.h"
+#include "tests/testing/test_certificates.h"
 
 namespace wg2::testing {
 
 // The certified WG2 design at omega_max 20 rad/s, passed through the gate once per process.
 inline const CertifiedGains& UdpTestGains() {
   static const CertifiedGains gains = [] {
-    GateResult gate = GateCertificate(BuiltinWg2Model(), DesignedWg2Certificate(20.0));
+    GateResult gate = GateCertificate(BuiltinWg2Model(), DesignedWg2Certificate());
     if (!gate.accepted()) throw std::runtime_error("gate refused the designed WG2 certificate: " + gate.Message());
     return *gate.gains;
   }();

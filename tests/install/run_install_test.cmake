@@ -17,7 +17,7 @@ function(run)
 endfunction()
 
 run(${CMAKE_COMMAND} --install ${WG2_BUILD_DIR} --prefix ${prefix})
-foreach(f include/wg2_ndo/observer/wg2_ndo.h include/wg2_ndo/observer/ndo.h
+foreach(f include/wg2_ndo/drivers/wg2_ndo.h include/wg2_ndo/observer/ndo.h
           include/wg2_ndo/drivers/udp_datagram.h share/wg2_ndo/wg2.yaml
           lib/cmake/wg2_ndo/wg2_ndoConfig.cmake bin/wg2-observer-udp bin/wg2-design-gains)
   if(NOT EXISTS ${prefix}/${f})

@@ -1,21 +1,9 @@
 // The real-time dynamics calls allocate nothing on the fixed-size path (STYLE.md: "an allocation
 // guard on real-time calls"; Drake's LimitMalloc). This binary (observer_allocation_test) counts
-// heap allocations at two levels while an AllocationCounter is alive:
-//  - the global operator new, all of its replaceable forms, replaced here by counting versions over
-//    malloc/posix_memalign (the matching deletes free);
-//  - the C allocator itself, because Eigen's dynamic-size storage calls std::malloc directly and
-//    never goes through operator new (AllocationCounter.SeesEigenHeapStorage shows it). In a plain
-//    build this file interposes malloc, calloc, realloc and the aligned forms over glibc's
-//    __libc_* entry points; under AddressSanitizer (which owns the C allocator, and whose free
-//    would refuse blocks it did not hand out) it counts through the sanitizer's own allocation
-//    hook, __sanitizer_install_malloc_and_free_hooks, instead. Either way the sanitizer keeps
-//    checking every block: operator new's blocks come from its malloc.
-#include <atomic>
-#include <cerrno>
-#include <cstddef>
+// heap allocations with tests/testing/allocation_counter.h: every form of operator new, and the C
+// allocator itself, which Eigen's dynamic-size storage calls directly (in plain and in
+// AddressSanitizer builds); the counter's own tests are here.
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -26,155 +14,13 @@
 #include "observer/chain.h"
 #include "observer/dynamics.h"
 #include "observer/robot_model.h"
+#include "tests/testing/allocation_counter.h"
 #include "tests/testing/test_models.h"
-
-namespace {
-
-// Counting is off except inside an AllocationCounter's lifetime. The tests are single-threaded;
-// the counters are atomic so that a stray allocation on another thread is at least counted safely.
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_new_calls{0};     // operator new, any form
-std::atomic<long> g_malloc_calls{0};  // blocks from the C allocator (malloc family)
-
-void CountNew() {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_new_calls.fetch_add(1, std::memory_order_relaxed);
-}
-void CountMalloc() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* AllocateForNew(std::size_t size, std::size_t alignment) {
-  CountNew();
-  if (size == 0) size = 1;  // operator new returns a unique non-null pointer even for size 0
-  void* p = nullptr;
-  if (alignment <= alignof(std::max_align_t)) {
-    p = std::malloc(size);
-  } else if (posix_memalign(&p, alignment, size) != 0) {
-    p = nullptr;
-  }
-  return p;
-}
-
-void* AllocateForNewOrThrow(std::size_t size, std::size_t alignment) {
-  void* p = AllocateForNew(size, alignment);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-// Every delete ends here. Not inlined: inlined into a delete-expression, a free() of a pointer from
-// operator new draws g++'s -Wmismatched-new-delete, which does not know that this operator new
-// allocates with malloc.
-[[gnu::noinline]] void FreeBlock(void* p) noexcept { std::free(p); }
-
-// Arms both counters for its lifetime.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_new_calls.store(0);
-    g_malloc_calls.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
-  AllocationCounter(const AllocationCounter&) = delete;
-  AllocationCounter& operator=(const AllocationCounter&) = delete;
-  long new_calls() const { return g_new_calls.load(); }
-  long malloc_calls() const { return g_malloc_calls.load(); }
-};
-
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// The sanitizer runtime calls the hook for every block its allocator hands out (malloc, calloc,
-// realloc, the aligned forms, and hence our operator new). Declared here: g++ ships no
-// <sanitizer/allocator_interface.h>; libasan exports the function.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void* ptr, std::size_t size),
-    void (*free_hook)(const volatile void* ptr));
-namespace {
-void OnSanitizerMalloc(const volatile void*, std::size_t) { CountMalloc(); }
-void OnSanitizerFree(const volatile void*) {}
-const int g_sanitizer_hooks_installed =
-    __sanitizer_install_malloc_and_free_hooks(&OnSanitizerMalloc, &OnSanitizerFree);
-}  // namespace
-#else
-// glibc's own implementations, which its free() pairs with (the same scheme as Drake's
-// LimitMalloc). free() itself is not replaced: every block below is glibc's.
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-extern "C" void* __libc_realloc(void* p, std::size_t size) noexcept;
-extern "C" void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_realloc(p, size);
-}
-extern "C" void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_memalign(alignment, size);
-}
-extern "C" void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_memalign(alignment, size);
-}
-extern "C" int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  // Its contract: a power of two that is a multiple of sizeof(void*), else EINVAL.
-  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
-  CountMalloc();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-#endif
-
-// The replaceable global allocation functions ([new.delete]): all of them, so that no form of new
-// escapes the count, and every delete frees what the matching new got from malloc/posix_memalign.
-void* operator new(std::size_t size) { return AllocateForNewOrThrow(size, 0); }
-void* operator new[](std::size_t size) { return AllocateForNewOrThrow(size, 0); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, 0);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, 0);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
-}
-void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, static_cast<std::size_t>(alignment));
-}
-void* operator new[](std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, static_cast<std::size_t>(alignment));
-}
-void operator delete(void* p) noexcept { FreeBlock(p); }
-void operator delete[](void* p) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::size_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::size_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { FreeBlock(p); }
 
 namespace wg2 {
 namespace {
+
+using testing::AllocationCounter;
 
 // Calls per measurement: many states, so that a path that allocates only now and then is seen.
 constexpr int kCalls = 1000;

@@ -1,16 +1,13 @@
 // The observer's Step allocates nothing (issue 5; STYLE.md: "an allocation guard on real-time
-// calls"). This binary (observer_ndo_allocation_test) counts heap allocations exactly as
-// tests/observer/dynamics_allocation_test.cc does (a copy of its counter, see there for how it works
-// in plain and in AddressSanitizer builds): every form of operator new, and the C allocator itself,
-// which Eigen's dynamic-size storage calls directly. The counter is armed around the calls under
+// calls"). This binary (observer_ndo_allocation_test) counts heap allocations with
+// tests/testing/allocation_counter.h (every form of operator new, and the C allocator itself,
+// which Eigen's dynamic-size storage calls directly). The counter is armed around the calls under
 // test: valid samples, faulty ones (NaN, Inf, absurd, late), samples outside the workspace and
 // resets, for the fixed-size WG2 observer and the Eigen::Dynamic one.
-#include <atomic>
-#include <cerrno>
-#include <cstddef>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -18,168 +15,18 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdint>
-#include <limits>
-
 #include "observer/chain.h"
 #include "observer/dynamics.h"
 #include "observer/ndo.h"
 #include "observer/robot_model.h"
-#include "tests/observer/ndo_test_support.h"
+#include "tests/testing/ndo_test_support.h"
+#include "tests/testing/allocation_counter.h"
 #include "tests/testing/test_models.h"
-
-namespace {
-
-// Counting is off except inside an AllocationCounter's lifetime. The tests are single-threaded;
-// the counters are atomic so that a stray allocation on another thread is at least counted safely.
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_new_calls{0};     // operator new, any form
-std::atomic<long> g_malloc_calls{0};  // blocks from the C allocator (malloc family)
-
-void CountNew() {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1, std::memory_order_relaxed);
-}
-void CountMalloc() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* AllocateForNew(std::size_t size, std::size_t alignment) {
-  CountNew();
-  if (size == 0) size = 1;  // operator new returns a unique non-null pointer even for size 0
-  void* p = nullptr;
-  if (alignment <= alignof(std::max_align_t)) {
-    p = std::malloc(size);
-  } else if (posix_memalign(&p, alignment, size) != 0) {
-    p = nullptr;
-  }
-  return p;
-}
-
-void* AllocateForNewOrThrow(std::size_t size, std::size_t alignment) {
-  void* p = AllocateForNew(size, alignment);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-// Arms both counters for its lifetime.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_new_calls.store(0);
-    g_malloc_calls.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
-  AllocationCounter(const AllocationCounter&) = delete;
-  AllocationCounter& operator=(const AllocationCounter&) = delete;
-  long new_calls() const { return g_new_calls.load(); }
-  long malloc_calls() const { return g_malloc_calls.load(); }
-};
-
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// The sanitizer runtime calls the hook for every block its allocator hands out (malloc, calloc,
-// realloc, the aligned forms, and hence our operator new). Declared here: g++ ships no
-// <sanitizer/allocator_interface.h>; libasan exports the function.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void* ptr, std::size_t size),
-    void (*free_hook)(const volatile void* ptr));
-namespace {
-void OnSanitizerMalloc(const volatile void*, std::size_t) { CountMalloc(); }
-void OnSanitizerFree(const volatile void*) {}
-const int g_sanitizer_hooks_installed =
-    __sanitizer_install_malloc_and_free_hooks(&OnSanitizerMalloc, &OnSanitizerFree);
-}  // namespace
-#else
-// glibc's own implementations, which its free() pairs with (the same scheme as Drake's
-// LimitMalloc). free() itself is not replaced: every block below is glibc's.
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-extern "C" void* __libc_realloc(void* p, std::size_t size) noexcept;
-extern "C" void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_realloc(p, size);
-}
-extern "C" void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_memalign(alignment, size);
-}
-extern "C" void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  CountMalloc();
-  return __libc_memalign(alignment, size);
-}
-extern "C" int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  // Its contract: a power of two that is a multiple of sizeof(void*), else EINVAL.
-  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
-  CountMalloc();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-#endif
-
-// The replaceable global allocation functions ([new.delete]): all of them, so that no form of new
-// escapes the count, and every delete frees what the matching new got from malloc/posix_memalign.
-void* operator new(std::size_t size) { return AllocateForNewOrThrow(size, 0); }
-void* operator new[](std::size_t size) { return AllocateForNewOrThrow(size, 0); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, 0);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, 0);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return AllocateForNewOrThrow(size, static_cast<std::size_t>(alignment));
-}
-void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, static_cast<std::size_t>(alignment));
-}
-void* operator new[](std::size_t size, std::align_val_t alignment,
-                     const std::nothrow_t&) noexcept {
-  return AllocateForNew(size, static_cast<std::size_t>(alignment));
-}
-namespace {
-// Every delete ends here. Not inlined: inlined into a delete-expression, a free() of a pointer from
-// operator new draws g++'s -Wmismatched-new-delete, which does not know that this operator new
-// allocates with malloc.
-[[gnu::noinline]] void FreeBlock(void* p) noexcept { std::free(p); }
-}  // namespace
-
-void operator delete(void* p) noexcept { FreeBlock(p); }
-void operator delete[](void* p) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::size_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::size_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { FreeBlock(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { FreeBlock(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  FreeBlock(p);
-}
 
 namespace wg2 {
 namespace {
+
+using testing::AllocationCounter;
 
 constexpr int kCalls = 2000;
 volatile double g_sink = 0.0;

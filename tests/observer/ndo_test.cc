@@ -26,13 +26,13 @@
 #include "observer/chain.h"
 #include "observer/dynamics.h"
 #include "observer/friction.h"
-#include "tests/observer/ndo_test_support.h"
+#include "observer/math/constants.h"
+#include "tests/testing/ndo_test_support.h"
 #include "tests/testing/test_models.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kOmegaMax = 20.0;  // [rad/s], the spec's default bandwidth cap
 // Rounding of the recursion's few flops on numbers of order 1.
 constexpr double kRoundingTolerance = 1e-12;

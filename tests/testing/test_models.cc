@@ -6,10 +6,11 @@
 #include <random>
 #include <utility>
 
+#include "observer/math/constants.h"
+
 namespace wg2::testing {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 PiecewiseLinearFriction Piecewise(std::vector<double> breakpoints, std::vector<double> slopes,
                                   std::vector<double> intercepts) {

@@ -1,42 +1,14 @@
-# Tests of verify/ (issue 4): unit tests of the interval linear algebra and the branch and bound, one
-# test file per hypothesis, the mutations, the simulation falsification, the command's exit codes
-# and bad inputs, and a bounded libFuzzer run of the certificate parser.
-
-# Certificates built in test code, independently of design/ and verify/ (test_certificates.h).
-add_library(wg2_verify_testing STATIC test_certificates.cc)
-target_link_libraries(wg2_verify_testing PUBLIC wg2_testing wg2_io wg2_observer)
-wg2_target_defaults(wg2_verify_testing)
-
-# The design's WG2 certificate, made by the built wg2-design-gains before the tests that use it
-# (tests fall back on test_certificates.h's own certificate when the design target is absent).
-set(WG2_VERIFY_DESIGN_CERTIFICATE ${CMAKE_CURRENT_BINARY_DIR}/wg2-design-gains.json)
-set(verify_fixture "")
-if(TARGET wg2-design-gains)
-  add_test(NAME verify.design_certificate
-           COMMAND wg2-design-gains --out ${WG2_VERIFY_DESIGN_CERTIFICATE}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(verify.design_certificate PROPERTIES
-    FIXTURES_SETUP wg2_verify_design_certificate LABELS verify TIMEOUT 300)
-  set(verify_fixture wg2_verify_design_certificate)
-  target_compile_definitions(wg2_verify_testing PUBLIC
-    WG2_DESIGN_CERTIFICATE="${WG2_VERIFY_DESIGN_CERTIFICATE}")
-endif()
+# Tests of verify/: unit tests of the interval linear algebra and the branch and bound, one test file
+# per hypothesis, the mutations, the simulation falsification, the command's exit codes and bad
+# inputs, the certificate gate, and a bounded libFuzzer run of the certificate parser.
 
 # Shared by the test binaries below, compiled once.
 add_library(wg2_verify_test_support STATIC verify_test_support.cc)
-target_link_libraries(wg2_verify_test_support PUBLIC wg2_verify wg2_verify_testing GTest::gtest)
+target_link_libraries(wg2_verify_test_support PUBLIC wg2_verify wg2_testing GTest::gtest)
 wg2_target_defaults(wg2_verify_test_support)
 
-# wg2_add_gtest with the design certificate as a fixture of every discovered test.
 function(wg2_verify_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  wg2_target_defaults(${name})
-  gtest_discover_tests(${name}
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS verify FIXTURES_REQUIRED "${verify_fixture}"
-    DISCOVERY_TIMEOUT 60)
+  wg2_add_gtest(${name} ${ARGN} LABELS verify)
 endfunction()
 
 wg2_verify_gtest(verify_unit_test
@@ -63,6 +35,10 @@ wg2_verify_gtest(verify_mutation_test
 wg2_verify_gtest(verify_simulation_test
   SOURCES simulation_test.cc
   LIBS wg2_verify_test_support)
+# The gate from a certificate to CertifiedGains, with the build's designed certificate.
+wg2_verify_gtest(verify_certificate_gate_test
+  SOURCES certificate_gate_test.cc
+  LIBS wg2_certificate_gate wg2_testing)
 wg2_verify_gtest(verify_command_test
   SOURCES command_test.cc
   LIBS wg2_verify_test_support nlohmann_json::nlohmann_json)

@@ -16,7 +16,7 @@
 
 #include "observer/io/certificate_json.h"
 #include "tests/testing/test_models.h"
-#include "tests/verify/test_certificates.h"
+#include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "observer/io/builtin_models.h"
-#include "tests/verify/test_certificates.h"
+#include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {

@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTightness = 1e-9;
 
 struct RandomInterval {
-  IMatrix a;            // symmetric enclosure
+  IntervalMatrix a;            // symmetric enclosure
   Eigen::MatrixXd mid;  // its centre
 };
 
@@ -37,7 +37,7 @@ RandomInterval Random(std::mt19937_64& rng, int n, double shift, double radius) 
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) g(i, j) = normal(rng);
   Eigen::MatrixXd m = 0.5 * (g + g.transpose()) + shift * Eigen::MatrixXd::Identity(n, n);
-  RandomInterval out{IMatrix(n, n), m};
+  RandomInterval out{IntervalMatrix(n, n), m};
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) {
       const double r = radius * (1.0 + std::fabs(m(i, j)));
@@ -48,7 +48,7 @@ RandomInterval Random(std::mt19937_64& rng, int n, double shift, double radius) 
 }
 
 // A random symmetric member of the enclosure.
-Eigen::MatrixXd Member(const IMatrix& a, std::mt19937_64& rng) {
+Eigen::MatrixXd Member(const IntervalMatrix& a, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int n = static_cast<int>(a.rows());
   Eigen::MatrixXd m(n, n);
@@ -104,7 +104,7 @@ TEST(IntervalLinalg, CertainlyPositiveDefiniteOnlyWhenEveryMemberIs) {
   }
   EXPECT_GT(positive, 10);
   // A matrix that contains a singular member is refused.
-  IMatrix singular(2, 2);
+  IntervalMatrix singular(2, 2);
   singular << Interval(1.0), Interval(0.999, 1.001), Interval(0.999, 1.001), Interval(1.0);
   EXPECT_FALSE(CertainlyPositiveDefinite(singular));
   EXPECT_LE(LambdaMinLowerBound(singular), 0.0);
@@ -132,8 +132,8 @@ TEST(IntervalLinalg, GeneralizedBoundHoldsForEveryMemberPair) {
 }
 
 TEST(IntervalLinalg, GeneralizedBoundNeedsAPositiveDefiniteB) {
-  IMatrix a = IntervalIdentity(2);
-  IMatrix b(2, 2);
+  IntervalMatrix a = IntervalIdentity(2);
+  IntervalMatrix b(2, 2);
   b << Interval(1.0), Interval(0.0), Interval(0.0), Interval(-1e-3, 1e-3);
   EXPECT_EQ(GeneralizedLambdaMinLowerBound(a, b), -kInf);
 }
@@ -159,7 +159,7 @@ TEST(IntervalLinalg, InverseEnclosureContainsEveryMembersInverse) {
   for (int k = 0; k < kMatrices; ++k) {
     const int n = 2 + k % 3;
     const RandomInterval a = Random(rng, n, 3.0 + n, 1e-6);
-    const IMatrix inv = InverseEnclosure(a.a);
+    const IntervalMatrix inv = InverseEnclosure(a.a);
     for (int s = 0; s < 20; ++s) {
       const Eigen::MatrixXd m = Member(a.a, rng).inverse();
       for (int i = 0; i < n; ++i)

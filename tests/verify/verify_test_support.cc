@@ -8,16 +8,14 @@
 
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
-#include "tests/verify/test_certificates.h"
+#include "tests/testing/test_certificates.h"
 
 namespace wg2::testing {
 
 std::vector<NamedCertificate> Wg2Certificates() {
   std::vector<NamedCertificate> out;
-#ifdef WG2_DESIGN_CERTIFICATE
-  // The fixture verify.design_certificate has written it (ctest); a missing file is a failure.
-  out.push_back({"wg2-design-gains", LoadCertificateFile(WG2_DESIGN_CERTIFICATE)});
-#endif
+  // Written at build time by wg2-design-gains (tests/CMakeLists.txt); a missing file is a failure.
+  out.push_back({"wg2-design-gains", LoadCertificateFile(WG2_TEST_GAINS_JSON)});
   out.push_back({"BuildTestCertificate", BuildTestCertificate(BuiltinWg2Model())});
   return out;
 }

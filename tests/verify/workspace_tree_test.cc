@@ -10,7 +10,7 @@
 
 #include "observer/io/builtin_models.h"
 #include "tests/testing/test_models.h"
-#include "tests/verify/test_certificates.h"
+#include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::verify {
@@ -79,7 +79,7 @@ TEST(WorkspaceTree, EnclosuresContainTheDoubleDynamicsEverywhereInTheCell) {
       const CellEnclosure& cell = tree.cell(node);
       Eigen::VectorXd v(n);
       for (int i = 0; i < n; ++i) v(i) = model.joints[i].dq_max * (2.0 * unit(rng) - 1.0);
-      const IMatrix fe = f.Enclose(cell, v);
+      const IntervalMatrix fe = f.Enclose(cell, v);
       for (int p = 0; p < kPointsPerCell; ++p) {
         Eigen::VectorXd q(n);
         q(0) = model.joints[0].q_min + unit(rng) * (model.joints[0].q_max - model.joints[0].q_min);
@@ -115,7 +115,7 @@ TEST(WorkspaceTree, CentredFormOverestimatesAtSecondOrder) {
     lo << 0.0, 0.3 - w / 2;
     hi << 0.0, 0.3 + w / 2;
     WorkspaceTree tree(model, lo, hi);
-    const IMatrix e = m.Enclose(tree.cell(WorkspaceTree::kRoot), v);
+    const IntervalMatrix e = m.Enclose(tree.cell(WorkspaceTree::kRoot), v);
     double lo12 = 1e300, hi12 = -1e300;
     for (int k = 0; k <= 200; ++k) {
       Eigen::VectorXd q(2);

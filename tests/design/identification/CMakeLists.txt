@@ -12,7 +12,7 @@ wg2_add_gtest(identification_model_update_test
   LIBS wg2_identification wg2_io)
 wg2_add_gtest(identification_inertia_test
   SOURCES inertia_identification_test.cc
-  LIBS wg2_identification wg2_identification_testing wg2_ndo_test_support)
+  LIBS wg2_identification wg2_identification_testing wg2_testing)
 wg2_add_gtest(identification_command_test
   SOURCES command_test.cc
   LIBS wg2_identification_testing wg2_io)

@@ -21,7 +21,7 @@
 #include "observer/io/builtin_models.h"
 #include "observer/io/input_error.h"
 #include "tests/design/identification/sim_logs.h"
-#include "tests/observer/ndo_test_support.h"
+#include "tests/testing/ndo_test_support.h"
 
 namespace wg2 {
 namespace {

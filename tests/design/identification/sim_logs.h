@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "drivers/log_files.h"
+#include "observer/io/log_files.h"
 #include "drivers/simulated_robot.h"
 #include "observer/robot_model.h"
 

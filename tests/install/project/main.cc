@@ -8,11 +8,11 @@
 #include <cstring>
 #include <exception>
 
-#include "observer/certified_observer.h"
+#include "verify/certificate_gate.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/model_yaml.h"
 #include "observer/ndo.h"
-#include "observer/wg2_ndo.h"
+#include "drivers/wg2_ndo.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -1,0 +1,210 @@
+#include "observer/io/log_files.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "observer/format.h"
+#include "observer/io/atomic_file.h"
+#include "observer/io/input_error.h"
+
+namespace wg2 {
+namespace {
+
+std::string Indexed(const char* name, int i) { return name + std::to_string(i + 1); }
+
+// Times must be finite and strictly increasing.
+void CheckTimes(const CsvTable& table, int t_col) {
+  for (int k = 0; k < table.rows(); ++k) {
+    const double t = table.at(k, t_col);
+    if (!std::isfinite(t)) throw InputError(table.source, table.lines[k], "t", "must be finite");
+    if (k > 0 && !(t > table.at(k - 1, t_col))) {
+      throw InputError(table.source, table.lines[k], "t",
+                       "times must increase strictly: " + FormatNumber(t, 9) + " after " +
+                           FormatNumber(table.at(k - 1, t_col), 9));
+    }
+  }
+}
+
+Eigen::MatrixXd Columns(const CsvTable& table, const std::vector<int>& cols) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(cols.size()), table.rows());
+  for (int k = 0; k < table.rows(); ++k) {
+    for (size_t i = 0; i < cols.size(); ++i) out(static_cast<Eigen::Index>(i), k) = table.at(k, cols[i]);
+  }
+  return out;
+}
+
+std::vector<int> JointColumns(const CsvTable& table, const char* name, int dof) {
+  std::vector<int> cols;
+  for (int i = 0; i < dof; ++i) cols.push_back(table.RequireColumn(Indexed(name, i)));
+  return cols;
+}
+
+}  // namespace
+
+void RecordedLog::GetSample(int k, RobotSample* sample) const {
+  sample->t = t[k];
+  sample->q = q.col(k);
+  sample->dq = dq.col(k);
+  sample->tau = tau.col(k);
+  sample->extra = extra.col(k);
+}
+
+int RecordedLog::FindExtra(const std::string& name) const {
+  for (size_t i = 0; i < extra_columns.size(); ++i) {
+    if (extra_columns[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<std::string> RecordedLogColumns(int dof, const std::vector<std::string>& extra) {
+  std::vector<std::string> columns = {"t"};
+  for (const char* group : {"q", "dq", "tau"}) {
+    for (int i = 0; i < dof; ++i) columns.push_back(Indexed(group, i));
+  }
+  columns.insert(columns.end(), extra.begin(), extra.end());
+  return columns;
+}
+
+RecordedLog ParseRecordedLog(std::string_view text, const std::string& source, int dof) {
+  CsvReadOptions options;
+  options.allow_non_finite = true;
+  const CsvTable table = ParseCsv(text, source, options);
+  const int t_col = table.RequireColumn("t");
+  const std::vector<int> q_cols = JointColumns(table, "q", dof);
+  const std::vector<int> dq_cols = JointColumns(table, "dq", dof);
+  const std::vector<int> tau_cols = JointColumns(table, "tau", dof);
+  if (table.rows() == 0) throw InputError(source, 0, "", "the log has no samples");
+  CheckTimes(table, t_col);
+
+  RecordedLog log;
+  log.source = source;
+  log.dof = dof;
+  std::vector<bool> used(table.cols(), false);
+  used[t_col] = true;
+  for (const std::vector<int>* cols : {&q_cols, &dq_cols, &tau_cols}) {
+    for (int c : *cols) used[c] = true;
+  }
+  std::vector<int> extra_cols;
+  for (int c = 0; c < table.cols(); ++c) {
+    if (!used[c]) {
+      extra_cols.push_back(c);
+      log.extra_columns.push_back(table.columns[c]);
+    }
+  }
+  log.t.resize(table.rows());
+  for (int k = 0; k < table.rows(); ++k) log.t[k] = table.at(k, t_col);
+  log.q = Columns(table, q_cols);
+  log.dq = Columns(table, dq_cols);
+  log.tau = Columns(table, tau_cols);
+  log.extra = Columns(table, extra_cols);
+  log.lines = table.lines;
+  return log;
+}
+
+RecordedLog ReadRecordedLog(const std::string& path, int dof) {
+  return ParseRecordedLog(ReadTextFile(path), path, dof);
+}
+
+void CheckLogRate(const RecordedLog& log, double rate_hz) {
+  const double h = 1.0 / rate_hz;
+  for (int k = 1; k < log.samples(); ++k) {
+    const double step = log.t[k] - log.t[k - 1];
+    if (!(std::abs(step - h) <= kLogStepTolerance * h)) {
+      throw InputError(log.source, log.lines[k], "t",
+                       "time step " + FormatNumber(step, 9) + " s from the previous row; the certificate's rate " +
+                           FormatNumber(rate_hz, 9) + " Hz needs a regular step of " + FormatNumber(h, 9) + " s");
+    }
+    const double drift = log.t[k] - (log.t[0] + k * h);
+    if (!(std::abs(drift) <= kLogDriftTolerance * h)) {
+      throw InputError(log.source, log.lines[k], "t",
+                       "time " + FormatNumber(log.t[k], 9) + " s is " + FormatNumber(drift, 9) +
+                           " s off the regular grid t0 + k / " + FormatNumber(rate_hz, 9) +
+                           " Hz: the log's rate is not the certificate's");
+    }
+  }
+}
+
+RecordedLogWriter::RecordedLogWriter(int dof, const std::vector<std::string>& extra_columns)
+    : dof_(dof),
+      extra_(static_cast<int>(extra_columns.size())),
+      row_(1 + 3 * dof + extra_columns.size()),
+      csv_(RecordedLogColumns(dof, extra_columns)) {}
+
+void RecordedLogWriter::Add(const RobotSample& sample) {
+  size_t c = 0;
+  row_[c++] = sample.t;
+  for (const Eigen::VectorXd* v : {&sample.q, &sample.dq, &sample.tau}) {
+    for (int i = 0; i < dof_; ++i) row_[c++] = (*v)(i);
+  }
+  for (int i = 0; i < extra_; ++i) row_[c++] = sample.extra(i);
+  csv_.AddRow(row_);
+}
+
+void RecordedLogWriter::Write(const std::string& path) const { WriteFileAtomically(path, csv_.text()); }
+
+const std::string& RecordedLogWriter::text() const { return csv_.text(); }
+
+std::vector<std::string> EstimatesColumns(int dof) {
+  std::vector<std::string> columns = {"t"};
+  for (const char* group : {"tau_d", "tau_fri", "tau_int"}) {
+    for (int i = 0; i < dof; ++i) columns.push_back(Indexed(group, i));
+  }
+  columns.push_back("fault");
+  return columns;
+}
+
+EstimatesWriter::EstimatesWriter(int dof)
+    : dof_(dof), row_(2 + 3 * dof), csv_(EstimatesColumns(dof)) {}
+
+void EstimatesWriter::Add(double t, const NdoOutputXd& output) {
+  size_t c = 0;
+  row_[c++] = t;
+  for (const Eigen::VectorXd* v : {&output.tau_d_hat, &output.tau_fri_hat, &output.tau_int_hat}) {
+    for (int i = 0; i < dof_; ++i) row_[c++] = (*v)(i);
+  }
+  row_[c++] = static_cast<double>(output.status);
+  csv_.AddRow(row_);
+}
+
+void EstimatesWriter::Write(const std::string& path) const { WriteFileAtomically(path, csv_.text()); }
+
+const std::string& EstimatesWriter::text() const { return csv_.text(); }
+
+EstimatesTable ReadEstimates(const std::string& path, int dof) {
+  const CsvTable table = ReadCsvFile(path);
+  const int t_col = table.RequireColumn("t");
+  const int fault_col = table.RequireColumn("fault");
+  EstimatesTable out;
+  out.source = path;
+  out.t.resize(table.rows());
+  out.status.resize(table.rows());
+  for (int k = 0; k < table.rows(); ++k) {
+    out.t[k] = table.at(k, t_col);
+    const double f = table.at(k, fault_col);
+    if (!(f >= 0.0 && f < 4294967296.0 && f == std::floor(f))) {
+      throw InputError(path, table.lines[k], "fault", "must be a status word (a whole number >= 0)");
+    }
+    out.status[k] = static_cast<std::uint32_t>(f);
+  }
+  out.tau_d_hat = Columns(table, JointColumns(table, "tau_d", dof));
+  out.tau_fri_hat = Columns(table, JointColumns(table, "tau_fri", dof));
+  out.tau_int_hat = Columns(table, JointColumns(table, "tau_int", dof));
+  return out;
+}
+
+TorqueProfile ParseTorqueProfile(std::string_view text, const std::string& source, int dof) {
+  const CsvTable table = ParseCsv(text, source);
+  const int t_col = table.RequireColumn("t");
+  const std::vector<int> cols = JointColumns(table, "tau_int", dof);
+  if (table.rows() == 0) throw InputError(source, 0, "", "the profile has no rows");
+  CheckTimes(table, t_col);
+  std::vector<double> times(table.rows());
+  for (int k = 0; k < table.rows(); ++k) times[k] = table.at(k, t_col);
+  return TorqueProfile(std::move(times), Columns(table, cols));
+}
+
+TorqueProfile ReadTorqueProfile(const std::string& path, int dof) {
+  return ParseTorqueProfile(ReadTextFile(path), path, dof);
+}
+
+}  // namespace wg2

@@ -1,0 +1,153 @@
+#include "observer/io/plot.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string_view>
+
+#include "observer/io/atomic_file.h"
+#include "observer/io/csv.h"
+#include "observer/io/input_error.h"
+
+extern char** environ;
+
+namespace wg2 {
+
+extern const std::string_view kPanelsPlotScript;  // observer/io/plot/panels.gp (generated source)
+
+namespace {
+
+std::string StringArray(const char* name, const std::vector<std::string>& values) {
+  std::string out = "array " + std::string(name) + "[" + std::to_string(values.size()) + "] = [";
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + GnuplotString(values[i]);
+  return out + "]\n";
+}
+
+std::string IntArray(const char* name, const std::vector<int>& values) {
+  std::string out = "array " + std::string(name) + "[" + std::to_string(values.size()) + "] = [";
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
+  return out + "]\n";
+}
+
+// Runs `gnuplot script` and waits; returns its exit status, or -1 when it could not start.
+int RunGnuplot(const std::string& script) {
+  const char* argv[] = {"gnuplot", script.c_str(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "gnuplot", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) {
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+}  // namespace
+
+std::string GnuplotString(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') out += "''";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out + "'";
+}
+
+PlotScratchDir::PlotScratchDir() {
+  const char* base = std::getenv("TMPDIR");
+  std::string pattern = std::string(base != nullptr && *base ? base : "/tmp") + "/wg2-plot.XXXXXX";
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  if (mkdtemp(name.data()) == nullptr) {
+    throw InputError(pattern, 0, "", std::string("cannot create a temporary directory: ") +
+                                         std::strerror(errno));
+  }
+  path_ = name.data();
+}
+
+PlotScratchDir::~PlotScratchDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+void RunGnuplotScript(const std::string& script, const PlotScratchDir& scratch,
+                      const std::string& png_path) {
+  auto fail = [&](const std::string& reason) { throw InputError(png_path, 0, "", reason); };
+  // gnuplot writes next to the target, then the finished file replaces it.
+  const std::string temp_png = png_path + ".tmp." + std::to_string(::getpid()) + ".png";
+  const std::string script_path = scratch.path() + "/plot.gp";
+  WriteFileAtomically(script_path, "output_file = " + GnuplotString(temp_png) + "\n" + script);
+  const int status = RunGnuplot(script_path);
+  if (status != 0) {
+    std::remove(temp_png.c_str());
+    fail(status < 0 ? "cannot run gnuplot (install Debian's gnuplot-nox)"
+                    : "gnuplot failed with exit status " + std::to_string(status));
+  }
+  if (std::rename(temp_png.c_str(), png_path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temp_png.c_str());
+    fail(std::string("cannot write: ") + std::strerror(error));
+  }
+}
+
+void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
+  auto fail = [&](const std::string& reason) { throw InputError(png_path, 0, "", reason); };
+  if (spec.panels.empty()) fail("nothing to plot");
+  if (spec.rows < 1 || spec.cols < 1 ||
+      spec.rows * spec.cols < static_cast<int>(spec.panels.size())) {
+    fail("plot layout too small for its panels");
+  }
+  std::vector<std::string> columns = {"t"}, names, titles, ylabels;
+  std::vector<int> first, count;
+  for (const PlotPanel& panel : spec.panels) {
+    if (panel.series.empty()) fail("a plot panel without series");
+    first.push_back(static_cast<int>(columns.size()) + 1);
+    count.push_back(static_cast<int>(panel.series.size()));
+    titles.push_back(panel.title);
+    ylabels.push_back(panel.ylabel);
+    for (const PlotSeries& s : panel.series) {
+      if (s.y.size() != spec.t.size()) fail("a plot series has a different length than time");
+      columns.push_back("c" + std::to_string(columns.size() + 1));
+      names.push_back(s.name);
+    }
+  }
+
+  PlotScratchDir dir;
+  const std::string data_path = dir.path() + "/data.csv";
+  CsvWriter csv(columns);
+  std::vector<double> row(columns.size());
+  for (size_t k = 0; k < spec.t.size(); ++k) {
+    size_t c = 0;
+    row[c++] = spec.t[k];
+    for (const PlotPanel& panel : spec.panels) {
+      for (const PlotSeries& s : panel.series) row[c++] = s.y[k];
+    }
+    csv.AddRow(row);
+  }
+  WriteFileAtomically(data_path, csv.text());
+
+  std::string script;
+  script += "data_file = " + GnuplotString(data_path) + "\n";
+  script += "plot_title = " + GnuplotString(spec.title) + "\n";
+  script += "xlabel_text = " + GnuplotString(spec.xlabel) + "\n";
+  script += "rows = " + std::to_string(spec.rows) + "\n";
+  script += "cols = " + std::to_string(spec.cols) + "\n";
+  script += "panels = " + std::to_string(spec.panels.size()) + "\n";
+  script += StringArray("panel_title", titles);
+  script += StringArray("panel_ylabel", ylabels);
+  script += IntArray("panel_first", first);
+  script += IntArray("panel_count", count);
+  script += StringArray("series_name", names);
+  script += std::string(kPanelsPlotScript);
+  RunGnuplotScript(script, dir, png_path);
+}
+
+}  // namespace wg2

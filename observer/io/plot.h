@@ -1,0 +1,64 @@
+// Plots through gnuplot (Debian's gnuplot-nox, pngcairo terminal), drawn by the repository's script
+// observer/io/plot/panels.gp, which is built into the binaries (so an installed command needs no source
+// tree). The PNG is written atomically: gnuplot draws into a temporary file next to it, which then
+// replaces the target.
+#ifndef WG2_OBSERVER_IO_PLOT_H_
+#define WG2_OBSERVER_IO_PLOT_H_
+
+#include <string>
+#include <vector>
+
+namespace wg2 {
+
+struct PlotSeries {
+  std::string name;       // legend
+  std::vector<double> y;  // one value per time
+};
+
+struct PlotPanel {
+  std::string title;
+  std::string ylabel;
+  std::vector<PlotSeries> series;  // the first one is drawn first, the others over it
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string xlabel = "time (s)";
+  int rows = 1, cols = 1;          // layout, rows * cols >= panels.size()
+  std::vector<double> t;           // [s]
+  std::vector<PlotPanel> panels;
+};
+
+// Draws `spec` into `png_path`. Throws InputError (png_path, reason) when the spec is inconsistent,
+// gnuplot is missing or fails, or the file cannot be written.
+void DrawPlot(const PlotSpec& spec, const std::string& png_path);
+
+// For plots of other layouts (design/identification/friction_plot.h): the same runner.
+
+// A private scratch directory for a plot's data and script files (under $TMPDIR or /tmp), removed
+// with everything in it on destruction. Throws InputError when it cannot be created.
+class PlotScratchDir {
+ public:
+  PlotScratchDir();
+  ~PlotScratchDir();
+  PlotScratchDir(const PlotScratchDir&) = delete;
+  PlotScratchDir& operator=(const PlotScratchDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// `text` as a gnuplot string literal (single-quoted; a newline becomes a space).
+std::string GnuplotString(const std::string& text);
+
+// Runs gnuplot on `script` (saved in `scratch`), which must draw into the file named by the
+// variable output_file (`set output output_file`), defined before the script's first line; the PNG
+// drawn there then replaces `png_path` atomically. Throws InputError (png_path, reason) when gnuplot
+// is missing or fails or the file cannot be written; `png_path` is then left as it was.
+void RunGnuplotScript(const std::string& script, const PlotScratchDir& scratch,
+                      const std::string& png_path);
+
+}  // namespace wg2
+
+#endif  // WG2_OBSERVER_IO_PLOT_H_

@@ -1,0 +1,95 @@
+// The certificate gate (verify/certificate_gate.h): a certificate the design makes and the
+// verification proves configures an observer; one for another model, or one that fails a hypothesis,
+// never does, and the refusal names the reason.
+#include "verify/certificate_gate.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "observer/io/builtin_models.h"
+#include "observer/io/input_error.h"
+#include "observer/ndo.h"
+#include "tests/testing/test_certificates.h"
+
+namespace wg2 {
+namespace {
+
+constexpr double kOmegaMax = 20.0;
+
+bool Mentions(const GateResult& gate, const std::string& word) {
+  for (const std::string& reason : gate.reasons) {
+    if (reason.find(word) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(CertificateGate, AcceptsTheDesignedCertificateAndConfiguresAnObserver) {
+  const RobotModel& model = BuiltinWg2Model();
+  const GateResult gate = GateCertificate(model, testing::DesignedWg2Certificate());
+  ASSERT_TRUE(gate.accepted()) << gate.Message();
+  EXPECT_TRUE(gate.reasons.empty());
+  ASSERT_TRUE(gate.report.has_value());
+  EXPECT_TRUE(gate.report->AllProven());
+  EXPECT_EQ(gate.Message(), "accepted");
+  Ndo2 ndo(*gate.gains);
+  EXPECT_DOUBLE_EQ(ndo.time_step(), 1e-3);
+  EXPECT_TRUE(gate.gains->Y() == testing::DesignedWg2Certificate().Y);
+}
+
+TEST(CertificateGate, RefusesACertificateForAnotherModel) {
+  RobotModel other = BuiltinWg2Model();
+  other.joints[1].link.mass *= 1.1;  // the same robot with a heavier hand link
+  const GateResult gate = GateCertificate(other, testing::DesignedWg2Certificate());
+  EXPECT_FALSE(gate.accepted());
+  EXPECT_FALSE(gate.gains.has_value());
+  EXPECT_TRUE(Mentions(gate, "sha256")) << gate.Message();
+  EXPECT_FALSE(gate.report.has_value());  // refused before verification
+}
+
+TEST(CertificateGate, RefusesACertificateWithOtherJointCount) {
+  Certificate cert = testing::DesignedWg2Certificate();
+  cert.q_min.push_back(0.0);
+  const GateResult gate = GateCertificate(BuiltinWg2Model(), cert);
+  EXPECT_FALSE(gate.accepted());
+  EXPECT_TRUE(Mentions(gate, "joints")) << gate.Message();
+}
+
+TEST(CertificateGate, RefusesGainsBeyondTheBandwidthCapWithTheHypothesisName) {
+  // Y tripled: eig(L) up to 60 rad/s against the certificate's omega_max of 20.
+  Certificate cert = testing::DesignedWg2Certificate();
+  cert.Y *= 3.0;
+  cert.X = cert.Y.inverse();
+  const GateResult gate = GateCertificate(BuiltinWg2Model(), cert);
+  EXPECT_FALSE(gate.accepted());
+  EXPECT_FALSE(gate.gains.has_value());
+  EXPECT_TRUE(Mentions(gate, "'bandwidth'")) << gate.Message();
+  ASSERT_TRUE(gate.report.has_value());
+  EXPECT_FALSE(gate.report->AllProven());
+}
+
+TEST(CertificateGate, RefusesAnInconsistentCertificate) {
+  // X no longer Y^-1.
+  Certificate cert = testing::DesignedWg2Certificate();
+  cert.X(0, 0) *= 1.01;
+  const GateResult gate = GateCertificate(BuiltinWg2Model(), cert);
+  EXPECT_FALSE(gate.accepted());
+  EXPECT_TRUE(Mentions(gate, "x_invertible")) << gate.Message();
+}
+
+TEST(CertificateGate, RequireThrowsAnInputErrorNamingTheFile) {
+  Certificate cert = testing::DesignedWg2Certificate();
+  cert.Y *= 3.0;
+  cert.X = cert.Y.inverse();
+  try {
+    RequireCertifiedGains(BuiltinWg2Model(), cert, "gains.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "gains.json");
+    EXPECT_EQ(e.field(), "certificate");
+    EXPECT_NE(std::string(e.what()).find("bandwidth"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace wg2
