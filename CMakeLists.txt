@@ -22,6 +22,10 @@ set(CMAKE_EXE_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 
 option(WG2_BUILD_TESTS "Build the tests and the benchmark binary" ON)
+# Unity builds of the libraries and commands (each target's sources compiled in batches as one
+# translation unit): Eigen, Ceres, CLI11 and nlohmann_json are parsed once per batch instead of once
+# per file, which about halves their build. The tests are compiled file by file.
+option(WG2_UNITY_BUILD "Unity builds of the libraries and commands" ON)
 
 # Dependencies: Debian 12 packages, found through their own configs or pkg-config (README).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -40,10 +44,12 @@ include(cmake/Wg2.cmake)
 
 # Includes name the folder: #include "observer/dynamics.h" (cmake/Wg2.cmake: one include root per
 # folder, README.md "Architecture").
+set(CMAKE_UNITY_BUILD ${WG2_UNITY_BUILD})
 add_subdirectory(observer)
 add_subdirectory(design)
 add_subdirectory(verify)
 add_subdirectory(drivers)
+set(CMAKE_UNITY_BUILD OFF)
 include(cmake/Wg2Install.cmake)  # cmake --install and find_package(wg2_ndo)
 
 if(WG2_BUILD_TESTS)

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(
-  g++ cmake pkg-config make
+  g++ cmake pkg-config make ninja-build
   libeigen3-dev coinor-libipopt-dev libceres-dev libboost-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libssl-dev zlib1g-dev
   libgtest-dev libbenchmark-dev liborocos-kdl-dev coinor-csdp gnuplot-nox
@@ -36,7 +36,11 @@ install_missing_packages() {
 }
 
 build() {  # build <Release|Asan> <dir>
-  cmake -S . -B "$2" -DCMAKE_BUILD_TYPE="$1"
+  # A tree configured by another generator (older checkouts used Make) is configured anew.
+  if [ -f "$2/CMakeCache.txt" ] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$2/CMakeCache.txt"; then
+    rm -rf "$2"
+  fi
+  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1"
   cmake --build "$2" -j "$(nproc)"
 }
 

@@ -5,6 +5,7 @@ add_library(wg2_design STATIC
   matrix_family.cc
   branch_and_bound.cc
   local_search.cc
+  box_samples.cc
   workspace_bounds.cc
   sdp.cc
   gain_design.cc)

@@ -8,19 +8,17 @@
 #include <optional>
 #include <queue>
 
+#include "observer/math/constants.h"
+#include "observer/stopwatch.h"
+
 namespace wg2 {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kProgressPeriodSeconds = 0.5;
 // A box side below this fraction of its coordinate's magnitude (or 1) is not split further.
 constexpr double kMinRelativeWidth = 1e-13;
 
 using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 struct Node {
   Eigen::VectorXd lo, hi;
@@ -186,7 +184,7 @@ void PrintProgress(const char* what, const Search& search, const BranchAndBoundR
   const double u = search.GlobalUpper();
   std::fprintf(stderr, "[%s] %s: boxes %ld, upper %.9g, lower %.9g, gap %.3g, %.2f s\n",
                options.label.c_str(), what, result.boxes, u, result.lower, u - result.lower,
-               Seconds(start));
+               SecondsSince(start));
 }
 
 // The stops that do not depend on the budget (header comment), in this order; nullopt: go on.
@@ -270,7 +268,7 @@ BranchAndBoundResult MaximizeLambdaMax(MatrixFamily& family, const Eigen::Vector
       result.stop = *stop;
       break;
     }
-    const double elapsed = Seconds(start);
+    const double elapsed = SecondsSince(start);
     if (elapsed > options.time_budget_seconds || result.boxes >= options.max_boxes) {
       result.stop = BoundStop::kBudget;
       break;
@@ -290,7 +288,7 @@ BranchAndBoundResult MaximizeLambdaMax(MatrixFamily& family, const Eigen::Vector
     Branch(family, split, node, BisectionSlot(node, split), options, &search, &result);
   }
   result.upper = search.GlobalUpper();
-  result.seconds = Seconds(start);
+  result.seconds = SecondsSince(start);
   if (options.progress) PrintProgress(ToString(result.stop), search, result, options, start);
   return result;
 }

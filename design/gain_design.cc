@@ -15,17 +15,19 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "design/box_samples.h"
 #include "design/branch_and_bound.h"
 #include "design/interval_linalg.h"
+#include "observer/math/constants.h"
 #include "observer/math/mass_matrix_eval.h"
 #include "design/matrix_family.h"
 #include "observer/io/model_hash.h"
+#include "observer/stopwatch.h"
 
 namespace wg2 {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Cutting planes: a violation of the cap above this (relative to omega lambda_max(M_*)) adds the
 // worst q to the sample set; below it, the back-off absorbs it (it costs alpha about as much).
@@ -43,11 +45,6 @@ constexpr double kCapSearchTol = 0.5;
 constexpr double kCapProofTol = 0.1;
 constexpr double kCapSearchScale = 1e-9;
 
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-int Tri(int i, int j) { return i * (i + 1) / 2 + j; }  // i >= j
 
 // S_ij: the symmetric basis matrix of the entry (i, j), i >= j, of Y.
 Eigen::MatrixXd Basis(int n, int i, int j) {
@@ -60,7 +57,7 @@ Eigen::MatrixXd Basis(int n, int i, int j) {
 Eigen::MatrixXd SymmetricFrom(const Eigen::VectorXd& x, int offset, int n) {
   Eigen::MatrixXd Y(n, n);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) Y(i, j) = Y(j, i) = x(offset + Tri(i, j));
+    for (int j = 0; j <= i; ++j) Y(i, j) = Y(j, i) = x(offset + PackedLowerIndex(i, j));
   }
   return Y;
 }
@@ -100,7 +97,7 @@ void AddCapBlocks(const GainSdpInput& in, const Scales& s, int y_offset, Sdp* sd
     cap.name = "cap" + std::to_string(k);
     cap.F0 = WeightedMass(in.M_samples[k], in.omega) / s.y;
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j <= i; ++j) cap.F.push_back({y_offset + Tri(i, j), -Basis(n, i, j)});
+      for (int j = 0; j <= i; ++j) cap.F.push_back({y_offset + PackedLowerIndex(i, j), -Basis(n, i, j)});
     }
     sdp->blocks.push_back(std::move(cap));
   }
@@ -119,7 +116,7 @@ Sdp RateSdp(const GainSdpInput& in, const Scales& s, double alpha_floor_scaled) 
   if (stage2) {
     const Eigen::MatrixXd M_inv = M_hat.inverse();
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j <= i; ++j) sdp.c(Tri(i, j)) = -(M_inv * Basis(n, i, j)).trace() / n;
+      for (int j = 0; j <= i; ++j) sdp.c(PackedLowerIndex(i, j)) = -(M_inv * Basis(n, i, j)).trace() / n;
     }
   } else {
     sdp.c(a) = -1.0;
@@ -128,7 +125,7 @@ Sdp RateSdp(const GainSdpInput& in, const Scales& s, double alpha_floor_scaled) 
   rate.name = "rate";
   rate.F0 = -(in.zeta / s.y) * Eigen::MatrixXd::Identity(n, n);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) rate.F.push_back({Tri(i, j), 2.0 * Basis(n, i, j)});
+    for (int j = 0; j <= i; ++j) rate.F.push_back({PackedLowerIndex(i, j), 2.0 * Basis(n, i, j)});
   }
   rate.F.push_back({a, -2.0 * M_hat});
   sdp.blocks.push_back(std::move(rate));
@@ -152,7 +149,7 @@ Eigen::VectorXd RateInterior(const GainSdpInput& in, const Scales& s) {
   const double slack = 2.0 * gamma - in.zeta / s.y;  // lambda of 2Y - zeta I
   const double alpha = slack > 0.0 ? slack / (4.0 * LambdaMax(M_hat)) : slack / LambdaMin(M_hat);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(p + 1);
-  for (int i = 0; i < n; ++i) x(Tri(i, i)) = gamma;
+  for (int i = 0; i < n; ++i) x(PackedLowerIndex(i, i)) = gamma;
   x(p) = alpha;
   return x;
 }
@@ -172,20 +169,23 @@ const char* ToString(DesignStatus status) {
   return "?";
 }
 
-void DesignOptions::Validate(int dof) const {
+bool DesignOptions::IsValid(int dof, std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
   if (omega_max.size() != 1 && static_cast<int>(omega_max.size()) != dof) {
-    throw std::invalid_argument("omega_max: expected 1 or " + std::to_string(dof) +
-                                " values, got " + std::to_string(omega_max.size()));
+    return fail("omega_max: expected 1 or " + std::to_string(dof) + " values, got " +
+                std::to_string(omega_max.size()));
   }
   for (double w : omega_max) {
-    if (!(w > 0.0) || !std::isfinite(w)) {
-      throw std::invalid_argument("omega_max: every value must be positive and finite");
-    }
+    if (!(w > 0.0) || !std::isfinite(w)) return fail("omega_max: every value must be positive and finite");
   }
-  if (!(tol > 0.0 && tol < 1.0)) throw std::invalid_argument("tol: must be in (0, 1)");
+  if (!(tol > 0.0 && tol < 1.0)) return fail("tol: must be in (0, 1)");
   if (!(time_budget_seconds > 0.0) || !std::isfinite(time_budget_seconds)) {
-    throw std::invalid_argument("time_budget: must be positive and finite");
+    return fail("time_budget: must be positive and finite");
   }
+  return true;
 }
 
 RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) {
@@ -241,10 +241,10 @@ PaperStage SolvePaperStage(const GainSdpInput& in, const IpoptOptions& options) 
       Fy.topLeftCorner(n, n) = 2.0 * S;
       Fy.topRightCorner(n, n) = S;
       Fy.bottomLeftCorner(n, n) = S;
-      lmi.F.push_back({Tri(i, j), Fy});
+      lmi.F.push_back({PackedLowerIndex(i, j), Fy});
       Eigen::MatrixXd Fg = Eigen::MatrixXd::Zero(2 * n, 2 * n);
       Fg.bottomRightCorner(n, n) = S;
-      lmi.F.push_back({p + Tri(i, j), Fg});
+      lmi.F.push_back({p + PackedLowerIndex(i, j), Fg});
     }
   }
   lmi.F.push_back({t, -Eigen::MatrixXd::Identity(2 * n, 2 * n)});
@@ -254,7 +254,7 @@ PaperStage SolvePaperStage(const GainSdpInput& in, const IpoptOptions& options) 
   bound.name = "gamma_inv_bound";
   bound.F0 = WeightedMass(in.M_star, in.omega) / s.y;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) bound.F.push_back({p + Tri(i, j), -Basis(n, i, j)});
+    for (int j = 0; j <= i; ++j) bound.F.push_back({p + PackedLowerIndex(i, j), -Basis(n, i, j)});
   }
   sdp.blocks.push_back(std::move(bound));
   // Interior start: Y = gamma I, Gamma^-1 = gamma_g I, t below lambda_min of the LMI.
@@ -262,8 +262,8 @@ PaperStage SolvePaperStage(const GainSdpInput& in, const IpoptOptions& options) 
   const double gamma_g = 0.5 * LambdaMin(WeightedMass(in.M_star, in.omega)) / s.y;
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * p + 1);
   for (int i = 0; i < n; ++i) {
-    x0(Tri(i, i)) = gamma;
-    x0(p + Tri(i, i)) = gamma_g;
+    x0(PackedLowerIndex(i, i)) = gamma;
+    x0(p + PackedLowerIndex(i, i)) = gamma_g;
   }
   const double lmin = LambdaMin(sdp.blocks[0].Evaluate(x0));
   x0(t) = lmin - 0.1 * (std::fabs(lmin) + 1e-6);
@@ -395,7 +395,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     result.message = "the cutting planes did not converge in " +
                      std::to_string(options.max_cut_rounds) + " rounds";
   }
-  result.seconds = Seconds(start);
+  result.seconds = SecondsSince(start);
   return result;
 }
 
@@ -461,31 +461,10 @@ double PencilMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
 void LEigenvalueRange(const RobotModel& model, const WorkspaceBounds& bounds,
                       const Eigen::MatrixXd& Y, double* min, double* max) {
   const int d = static_cast<int>(bounds.dependent.size());
-  const Eigen::VectorXd centre = 0.5 * (bounds.q_lo + bounds.q_hi);
-  std::vector<Eigen::VectorXd> points;
   const int g = d == 0 ? 1 : d == 1 ? 201 : d == 2 ? 51 : d == 3 ? 15 : 0;
-  if (g > 0) {
-    long total = 1;
-    for (int s = 0; s < d; ++s) total *= g;
-    for (long index = 0; index < total; ++index) {
-      Eigen::VectorXd q = centre;
-      long rest = index;
-      for (int s = 0; s < d; ++s) {
-        const int k = bounds.dependent[s];
-        q(k) = bounds.q_lo(k) + (bounds.q_hi(k) - bounds.q_lo(k)) * (rest % g) / (g - 1);
-        rest /= g;
-      }
-      points.push_back(q);
-    }
-  } else {
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int p = 0; p < 4000; ++p) {
-      Eigen::VectorXd q = centre;
-      for (int k : bounds.dependent) q(k) = bounds.q_lo(k) + (bounds.q_hi(k) - bounds.q_lo(k)) * unit(rng);
-      points.push_back(q);
-    }
-  }
+  const std::vector<Eigen::VectorXd> points =
+      g > 0 ? BoxGrid(bounds.q_lo, bounds.q_hi, bounds.dependent, g)
+            : BoxRandomPoints(bounds.q_lo, bounds.q_hi, bounds.dependent, 4000, 7);
   MassMatrixDouble mass(model);
   *min = kInf;
   *max = -kInf;
@@ -529,7 +508,7 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   cert.backoff = t;
   if (!cap_proven) {
     cert.message = "the bandwidth cap W M(q) W - Y >= 0 could not be proven on the q-box after back-off";
-    cert.seconds = Seconds(start);
+    cert.seconds = SecondsSince(start);
     return cert;
   }
   cert.X = cert.Y.inverse();
@@ -537,7 +516,7 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   if (!(pencil > 0.0)) {
     cert.message = "no alpha > 0: 2Y - zeta I - 2 alpha M_* >= 0 fails for every alpha > 0 (lambda_min of (2Y - zeta I, M_*) = " +
                    std::to_string(pencil) + ")";
-    cert.seconds = Seconds(start);
+    cert.seconds = SecondsSince(start);
     return cert;
   }
   const bool paper = options.objective == DesignObjective::kPaper;
@@ -569,7 +548,7 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
          "(certified lambda_min >= "
       << cert.lmi.min_eigenvalue_lower << ", estimate " << cert.lmi.min_eigenvalue << ")";
     cert.message = m.str();
-    cert.seconds = Seconds(start);
+    cert.seconds = SecondsSince(start);
     return cert;
   }
   cert.certified = true;
@@ -578,7 +557,7 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
   cert.ultimate_bound_per_kappa =
       std::sqrt(LambdaMax(M_star) / bounds.m_min) * cond / cert.alpha;
-  cert.seconds = Seconds(start);
+  cert.seconds = SecondsSince(start);
   return cert;
 }
 
@@ -699,7 +678,8 @@ Certificate CertificateOf(const RobotModel& model, const DesignOptions& options,
 DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) {
   const Clock::time_point start = Clock::now();
   const int n = model.dof();
-  options.Validate(n);
+  std::string why;
+  if (!options.IsValid(n, &why)) throw std::invalid_argument(why);
   DesignResult result;
   result.omega = CapsOf(options, n);
   const bool uniform = (result.omega.array() == result.omega(0)).all();
@@ -714,31 +694,31 @@ DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) 
   const CapMassMinimum cap = CertifyCapMassMinimum(model, result.omega, uniform, b, bound_options);
   result.cap_mass_min = cap.lower;
   result.omega_scale_needed = b.zeta.upper / (2.0 * result.cap_mass_min);
-  result.seconds_bounds = Seconds(start);
+  result.seconds_bounds = SecondsSince(start);
 
   if (!(b.zeta.upper < 2.0 * result.cap_mass_min)) {
     result.status = DesignStatus::kInfeasible;
     result.message = InfeasibleMessage(result, uniform, cap.attained);
-    result.seconds_total = Seconds(start);
+    result.seconds_total = SecondsSince(start);
     return result;
   }
 
   // Stage 2: SDP with cutting planes.
   const Clock::time_point sdp_start = Clock::now();
   result.sdp = SolveGainSdp(model, b, result.omega, options);
-  result.seconds_sdp = Seconds(sdp_start);
+  result.seconds_sdp = SecondsSince(sdp_start);
   if (!result.sdp.ok) {
     result.status = DesignStatus::kNotCertifiable;
     result.message = "not certifiable: " + result.sdp.message + "; " + NeededText(result, uniform);
-    result.seconds_total = Seconds(start);
+    result.seconds_total = SecondsSince(start);
     return result;
   }
 
   // Stage 3: certification.
   const Clock::time_point cert_start = Clock::now();
   result.certification = CertifyGains(model, b, result.omega, result.sdp, options);
-  result.seconds_certification = Seconds(cert_start);
-  result.seconds_total = Seconds(start);
+  result.seconds_certification = SecondsSince(cert_start);
+  result.seconds_total = SecondsSince(start);
   const GainCertification& g = result.certification;
   if (!g.certified) {
     result.status = DesignStatus::kNotCertifiable;

@@ -59,8 +59,8 @@ struct DesignOptions {
   bool progress = false;                // progress lines on stderr
   int max_cut_rounds = 40;
   IpoptOptions ipopt;
-  // Throws std::invalid_argument naming the option when a value is unusable.
-  void Validate(int dof) const;
+  // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
+  bool IsValid(int dof, std::string* why = nullptr) const;
 };
 
 // The data of one SDP solve: zeta, M_*, per-joint caps w and the mass matrices at the samples.

@@ -7,11 +7,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "observer/math/constants.h"
+
 namespace wg2 {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Attempts of the LDL^T proof, the shift growing by kShiftGrowth each time.
 constexpr int kShiftAttempts = 12;
 constexpr double kShiftGrowth = 8.0;

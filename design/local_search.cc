@@ -9,12 +9,13 @@
 #include <ceres/gradient_problem_solver.h>
 #include <Eigen/Eigenvalues>
 
+#include "design/box_samples.h"
 #include "design/branch_and_bound.h"
+#include "observer/math/constants.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxGridPoints = 2500;
 constexpr int kCeresIterations = 100;
 // Starting points are pulled this far inside the box: q = c + h sin(t) has a zero derivative at
@@ -111,36 +112,13 @@ LocalSearchResult SearchMaximum(MatrixFamily& family, const Eigen::VectorXd& lo,
     h(s) = 0.5 * (hi(split[s]) - lo(split[s]));
   }
   // Grid: g points per split coordinate (faces included), or random points beyond kMaxGridPoints.
-  std::vector<Eigen::VectorXd> points;
   int g = 1;
   if (d > 0) {
     g = static_cast<int>(std::floor(std::pow(static_cast<double>(kMaxGridPoints), 1.0 / d)));
     g = std::min(g, 65);
   }
-  if (d == 0) {
-    points.push_back(centre);
-  } else if (g >= 2) {
-    long total = 1;
-    for (int s = 0; s < d; ++s) total *= g;
-    for (long index = 0; index < total; ++index) {
-      Eigen::VectorXd q = centre;
-      long rest = index;
-      for (int s = 0; s < d; ++s) {
-        const int i = static_cast<int>(rest % g);
-        rest /= g;
-        q(split[s]) = lo(split[s]) + (hi(split[s]) - lo(split[s])) * i / (g - 1);
-      }
-      points.push_back(q);
-    }
-  } else {
-    std::mt19937_64 rng(20150901);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int p = 0; p < kMaxGridPoints; ++p) {
-      Eigen::VectorXd q = centre;
-      for (int s = 0; s < d; ++s) q(split[s]) = lo(split[s]) + (hi(split[s]) - lo(split[s])) * unit(rng);
-      points.push_back(q);
-    }
-  }
+  const std::vector<Eigen::VectorXd> points =
+      d == 0 || g >= 2 ? BoxGrid(lo, hi, split, g) : BoxRandomPoints(lo, hi, split, kMaxGridPoints, 20150901);
   std::vector<Candidate> candidates;
   candidates.reserve(points.size());
   for (const Eigen::VectorXd& q : points) {

@@ -45,8 +45,6 @@ const char* StatusName(Ipopt::ApplicationReturnStatus status) {
   return "Unknown_Status";
 }
 
-// Index of L_ik (k <= i) within a block's factor, row-major lower triangle.
-int Tri(int i, int k) { return i * (i + 1) / 2 + k; }
 
 // The NLP of the header comment. Variables: x, then per block its factor (m(m+1)/2 entries, or
 // one slack for m = 1). Constraints: per block, (F_b(x) - L L^T)_ij = 0 for i >= j.
@@ -66,7 +64,7 @@ class LmiNlp : public Ipopt::TNLP {
       for (const auto& [v, Fv] : block.F) {
         for (int i = 0; i < m; ++i) {
           for (int j = 0; j <= i; ++j) {
-            if (Fv(i, j) != 0.0) entries[Tri(i, j)].push_back({v, Fv(i, j)});
+            if (Fv(i, j) != 0.0) entries[PackedLowerIndex(i, j)].push_back({v, Fv(i, j)});
           }
         }
       }
@@ -79,8 +77,8 @@ class LmiNlp : public Ipopt::TNLP {
       const int m = sdp.blocks[b].size();
       for (int i = 0; i < m; ++i) {
         for (int j = 0; j <= i; ++j) {
-          const int row = con_offset_[b] + Tri(i, j);
-          for (const auto& [v, coefficient] : linear_[b][Tri(i, j)]) {
+          const int row = con_offset_[b] + PackedLowerIndex(i, j);
+          for (const auto& [v, coefficient] : linear_[b][PackedLowerIndex(i, j)]) {
             jac_.push_back({row, v, JacKind::kLinear, 0, coefficient});
           }
           if (m == 1) {
@@ -178,13 +176,13 @@ class LmiNlp : public Ipopt::TNLP {
       for (int i = 0; i < size; ++i) {
         for (int j = 0; j <= i; ++j) {
           double v = block.F0(i, j);
-          for (const auto& [var, coefficient] : linear_[b][Tri(i, j)]) v += coefficient * x[var];
+          for (const auto& [var, coefficient] : linear_[b][PackedLowerIndex(i, j)]) v += coefficient * x[var];
           if (size == 1) {
             v -= x[var_offset_[b]];
           } else {
             for (int k = 0; k <= j; ++k) v -= x[L(b, i, k)] * x[L(b, j, k)];
           }
-          g[con_offset_[b] + Tri(i, j)] = v;
+          g[con_offset_[b] + PackedLowerIndex(i, j)] = v;
         }
       }
     }
@@ -253,7 +251,7 @@ class LmiNlp : public Ipopt::TNLP {
     double factor;    // d^2 (L L^T)_ij
   };
 
-  int L(std::size_t b, int i, int k) const { return var_offset_[b] + Tri(i, k); }
+  int L(std::size_t b, int i, int k) const { return var_offset_[b] + PackedLowerIndex(i, k); }
 
   const Sdp& sdp_;
   std::vector<int> var_offset_, con_offset_;

@@ -24,6 +24,10 @@
 
 namespace wg2 {
 
+// Index of the entry (i, k), k <= i, of a symmetric or lower-triangular matrix stored row by row as
+// its lower triangle (a factor L of an SDP block, the entries of Y).
+inline int PackedLowerIndex(int i, int k) { return i * (i + 1) / 2 + k; }
+
 struct LmiBlock {
   std::string name;
   Eigen::MatrixXd F0;                               // symmetric, m x m

@@ -151,6 +151,22 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
 
 RobotModel LoadModel(const std::string& path) { return LoadModelOrBuiltin(path); }
 
+// What an observer run produced: the estimates file and the plot (each when its path is given),
+// then the summary of the estimates against every reference the log has.
+void ReportEstimates(const ObserverRun& run, const std::string& estimates_path,
+                     const std::string& plot_path, PlotQuantity plot_quantity, const char* command,
+                     std::ostream& out) {
+  if (!estimates_path.empty()) {
+    WriteEstimates(estimates_path, run.estimates);
+    out << "wrote " << estimates_path << "\n";
+  }
+  if (!plot_path.empty()) {
+    PlotEstimates(run.log, run.estimates, plot_quantity, command, plot_path);
+    out << "wrote " << plot_path << "\n";
+  }
+  Summarize(run.log, run.estimates, out);
+}
+
 }  // namespace
 
 TrueFriction ParseTrueFriction(const std::string& text, const std::string& option) {
@@ -174,6 +190,13 @@ PlotQuantity ParsePlotQuantity(const std::string& text, const std::string& optio
   if (text == "interaction") return PlotQuantity::kInteraction;
   if (text == "friction") return PlotQuantity::kFriction;
   BadOption(option, text, "auto, interaction, friction");
+}
+
+void SetObserverFriction(const std::string& form, const std::string& placement, ObserverArgs* args) {
+  if (!form.empty()) args->friction_form = ParseFrictionForm(form, "--friction-form");
+  if (!placement.empty()) {
+    args->friction_placement = ParseFrictionPlacement(placement, "--friction-placement");
+  }
 }
 
 int RunSimulate(const SimulateArgs& args, std::ostream& out) {
@@ -218,15 +241,7 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   WriteRecordedLog(args.out_path, run.log);
   out << "wrote " << args.out_path << "\n";
   if (observe) {
-    if (!args.estimates_path.empty()) {
-      WriteEstimates(args.estimates_path, run.estimates);
-      out << "wrote " << args.estimates_path << "\n";
-    }
-    if (!args.plot_path.empty()) {
-      PlotEstimates(run.log, run.estimates, args.plot_quantity, "wg2-simulate", args.plot_path);
-      out << "wrote " << args.plot_path << "\n";
-    }
-    Summarize(run.log, run.estimates, out);
+    ReportEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity, "wg2-simulate", out);
   }
   return 0;
 }
@@ -245,13 +260,7 @@ int RunReplay(const ReplayArgs& args, std::ostream& out) {
   out << "replay: " << args.log_path << ", " << replay.log().samples() << " samples at "
       << replay.rate_hz() << " Hz\n";
   const ObserverRun run = RunObserver(&replay, ndo.get());
-  WriteEstimates(args.out_path, run.estimates);
-  out << "wrote " << args.out_path << "\n";
-  if (!args.plot_path.empty()) {
-    PlotEstimates(run.log, run.estimates, args.plot_quantity, "wg2-replay", args.plot_path);
-    out << "wrote " << args.plot_path << "\n";
-  }
-  Summarize(run.log, run.estimates, out);
+  ReportEstimates(run, args.out_path, args.plot_path, args.plot_quantity, "wg2-replay", out);
   return 0;
 }
 

@@ -26,10 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--verify-budget", args.observer.verify_budget_seconds,
                  "time budget of the certificate's verification [s]")->capture_default_str();
   return wg2::RunCommand("wg2-replay", app, argc, argv, [&] {
-    if (!form.empty()) args.observer.friction_form = wg2::ParseFrictionForm(form, "--friction-form");
-    if (!placement.empty()) {
-      args.observer.friction_placement = wg2::ParseFrictionPlacement(placement, "--friction-placement");
-    }
+    wg2::SetObserverFriction(form, placement, &args.observer);
     args.plot_quantity = wg2::ParsePlotQuantity(plot_quantity, "--plot-quantity");
     return wg2::RunReplay(args, std::cout);
   });

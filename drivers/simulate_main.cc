@@ -56,10 +56,7 @@ int main(int argc, char** argv) {
   app.add_option("--substeps", sim.substeps, "RK4 steps per sample period")->capture_default_str();
   app.add_option("--seed", sim.seed, "random seed (encoder phase, noise, exciting phases)")->capture_default_str();
   return wg2::RunCommand("wg2-simulate", app, argc, argv, [&] {
-    if (!form.empty()) args.observer.friction_form = wg2::ParseFrictionForm(form, "--friction-form");
-    if (!placement.empty()) {
-      args.observer.friction_placement = wg2::ParseFrictionPlacement(placement, "--friction-placement");
-    }
+    wg2::SetObserverFriction(form, placement, &args.observer);
     sim.true_friction = wg2::ParseTrueFriction(true_friction, "--true-friction");
     sim.trajectory.kind = wg2::ParseTrajectoryKind(trajectory, "--trajectory");
     args.plot_quantity = wg2::ParsePlotQuantity(plot_quantity, "--plot-quantity");

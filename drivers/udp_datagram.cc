@@ -7,15 +7,18 @@
 namespace wg2 {
 namespace {
 
-// Byte offsets (README.md, "The UDP real-time bridge" has the same tables).
-namespace state_offset {
+// Byte offsets (README.md, "The UDP real-time bridge" has the same tables): the header both
+// datagrams start with, then each one's payload.
+namespace header_offset {
 constexpr std::size_t kMagic = 0, kVersion = 4, kKind = 6, kDof = 7, kSession = 8, kSequence = 12,
-                      kT = 16, kQ = 24, kDq = 72, kTau = 120, kReserved = 168, kCrc = 172;
+                      kT = 16;
+}  // namespace header_offset
+namespace state_offset {
+constexpr std::size_t kQ = 24, kDq = 72, kTau = 120, kReserved = 168, kCrc = 172;
 }  // namespace state_offset
 namespace estimate_offset {
-constexpr std::size_t kMagic = 0, kVersion = 4, kKind = 6, kDof = 7, kSession = 8, kSequence = 12,
-                      kT = 16, kStatus = 24, kFlags = 28, kTauD = 32, kTauFri = 80, kTauInt = 128,
-                      kLost = 176, kCrc = 180;
+constexpr std::size_t kStatus = 24, kFlags = 28, kTauD = 32, kTauFri = 80, kTauInt = 128, kLost = 176,
+                      kCrc = 180;
 }  // namespace estimate_offset
 static_assert(state_offset::kCrc + 4 == kUdpStateSize);
 static_assert(estimate_offset::kCrc + 4 == kUdpEstimateSize);
@@ -58,16 +61,38 @@ void GetArray(const std::uint8_t* p, std::array<double, kUdpMaxJoints>* values, 
   for (int i = 0; i < kUdpMaxJoints; ++i) (*values)[i] = i < dof ? GetF64(p + 8 * i) : 0.0;
 }
 
+// The header of either datagram (its dof, session, sequence and t).
+template <typename Datagram>
+void PutHeader(std::uint8_t* p, std::uint32_t magic, std::uint8_t kind, const Datagram& d) noexcept {
+  namespace o = header_offset;
+  PutU32(p + o::kMagic, magic);
+  PutU16(p + o::kVersion, kUdpVersion);
+  p[o::kKind] = kind;
+  p[o::kDof] = d.dof;
+  PutU32(p + o::kSession, d.session);
+  PutU32(p + o::kSequence, d.sequence);
+  PutF64(p + o::kT, d.t);
+}
+template <typename Datagram>
+void GetHeader(const std::uint8_t* p, Datagram* d) noexcept {
+  namespace o = header_offset;
+  d->dof = p[o::kDof];
+  d->session = GetU32(p + o::kSession);
+  d->sequence = GetU32(p + o::kSequence);
+  d->t = GetF64(p + o::kT);
+}
+
 // The checks common to both datagrams, in the documented order.
 UdpDecodeStatus CheckFrame(const std::uint8_t* data, std::size_t size, std::size_t expected_size,
                            std::uint32_t magic, std::uint8_t kind, std::size_t crc_offset) noexcept {
   if (size < expected_size) return UdpDecodeStatus::kShort;
   if (size > expected_size) return UdpDecodeStatus::kMalformed;
-  if (GetU32(data) != magic) return UdpDecodeStatus::kMalformed;
-  if (GetU16(data + 4) != kUdpVersion) return UdpDecodeStatus::kWrongVersion;
+  namespace o = header_offset;
+  if (GetU32(data + o::kMagic) != magic) return UdpDecodeStatus::kMalformed;
+  if (GetU16(data + o::kVersion) != kUdpVersion) return UdpDecodeStatus::kWrongVersion;
   if (GetU32(data + crc_offset) != UdpCrc32(data, crc_offset)) return UdpDecodeStatus::kBadCrc;
-  const std::uint8_t dof = data[7];
-  if (data[6] != kind || dof < 1 || dof > kUdpMaxJoints) return UdpDecodeStatus::kMalformed;
+  const std::uint8_t dof = data[o::kDof];
+  if (data[o::kKind] != kind || dof < 1 || dof > kUdpMaxJoints) return UdpDecodeStatus::kMalformed;
   return UdpDecodeStatus::kOk;
 }
 
@@ -93,13 +118,7 @@ void EncodeState(const UdpStateDatagram& s, UdpStateBytes* bytes) noexcept {
   namespace o = state_offset;
   std::uint8_t* p = bytes->data();
   const int dof = s.dof;
-  PutU32(p + o::kMagic, kUdpStateMagic);
-  PutU16(p + o::kVersion, kUdpVersion);
-  p[o::kKind] = kUdpKindState;
-  p[o::kDof] = s.dof;
-  PutU32(p + o::kSession, s.session);
-  PutU32(p + o::kSequence, s.sequence);
-  PutF64(p + o::kT, s.t);
+  PutHeader(p, kUdpStateMagic, kUdpKindState, s);
   PutArray(p + o::kQ, s.q, dof);
   PutArray(p + o::kDq, s.dq, dof);
   PutArray(p + o::kTau, s.tau, dof);
@@ -111,13 +130,7 @@ void EncodeEstimate(const UdpEstimateDatagram& e, UdpEstimateBytes* bytes) noexc
   namespace o = estimate_offset;
   std::uint8_t* p = bytes->data();
   const int dof = e.dof;
-  PutU32(p + o::kMagic, kUdpEstimateMagic);
-  PutU16(p + o::kVersion, kUdpVersion);
-  p[o::kKind] = kUdpKindEstimate;
-  p[o::kDof] = e.dof;
-  PutU32(p + o::kSession, e.session);
-  PutU32(p + o::kSequence, e.sequence);
-  PutF64(p + o::kT, e.t);
+  PutHeader(p, kUdpEstimateMagic, kUdpKindEstimate, e);
   PutU32(p + o::kStatus, e.status);
   PutU32(p + o::kFlags, e.bridge_flags);
   PutArray(p + o::kTauD, e.tau_d_hat, dof);
@@ -133,10 +146,7 @@ UdpDecodeStatus DecodeState(const std::uint8_t* data, std::size_t size,
   const UdpDecodeStatus status =
       CheckFrame(data, size, kUdpStateSize, kUdpStateMagic, kUdpKindState, o::kCrc);
   if (status != UdpDecodeStatus::kOk) return status;
-  out->dof = data[o::kDof];
-  out->session = GetU32(data + o::kSession);
-  out->sequence = GetU32(data + o::kSequence);
-  out->t = GetF64(data + o::kT);
+  GetHeader(data, out);
   GetArray(data + o::kQ, &out->q, out->dof);
   GetArray(data + o::kDq, &out->dq, out->dof);
   GetArray(data + o::kTau, &out->tau, out->dof);
@@ -149,10 +159,7 @@ UdpDecodeStatus DecodeEstimate(const std::uint8_t* data, std::size_t size,
   const UdpDecodeStatus status =
       CheckFrame(data, size, kUdpEstimateSize, kUdpEstimateMagic, kUdpKindEstimate, o::kCrc);
   if (status != UdpDecodeStatus::kOk) return status;
-  out->dof = data[o::kDof];
-  out->session = GetU32(data + o::kSession);
-  out->sequence = GetU32(data + o::kSequence);
-  out->t = GetF64(data + o::kT);
+  GetHeader(data, out);
   out->status = GetU32(data + o::kStatus);
   out->bridge_flags = GetU32(data + o::kFlags);
   GetArray(data + o::kTauD, &out->tau_d_hat, out->dof);

@@ -7,10 +7,11 @@
 
 #include <Eigen/LU>
 
+#include "observer/math/constants.h"
+
 namespace wg2::verify {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 IntervalMatrix Transposed(const IntervalMatrix& a) { return a.transpose(); }
 

@@ -12,11 +12,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "observer/math/constants.h"
+
 namespace wg2::verify {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Tries of the shift in LambdaMinLowerBound: the double eigensolver's lambda_min is within a small
 // multiple of eps ||C|| of the truth; the slack starts there and grows by kSlackGrowth per try.
 constexpr int kShiftTries = 8;

@@ -40,8 +40,6 @@ using verify::AffineObjective;
 using verify::SearchOptions;
 using verify::SearchResult;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 // "To rounding": X Y = I within kInverseToleranceEps n cond(Y) eps (an inverse computed in double has
 // a residual of a few n cond eps), Gamma symmetric within kSymmetryToleranceEps eps max|Gamma|, the
 // stated lmi_min_eigenvalue within kLmiClaimToleranceEps n eps |LMI| of verify's bound.

@@ -10,17 +10,25 @@
 #include <ceres/ceres.h>
 
 #include "design/identification/parametric_friction.h"
+#include "design/identification/robust_statistics.h"
 #include "observer/format.h"
 #include "observer/friction.h"
 #include "observer/io/input_error.h"
+#include "observer/math/constants.h"
 
 namespace wg2 {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kHuberEfficiency = 1.345;  // Huber's constant for 95% efficiency at the normal
-constexpr double kMadToSigma = 1.4826;      // sigma = 1.4826 MAD for normal residuals
+// Standard errors from the Jacobian at the solution: a dense SVD that tolerates the rank-deficient
+// directions of a piece with few points (their variances come out as NaN instead of failing).
+ceres::Covariance::Options CovarianceOptions() {
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::DENSE_SVD;
+  options.null_space_rank = -1;
+  options.min_reciprocal_condition_number = 1e-14;
+  return options;
+}
+
 
 struct LineResidual {
   double v, f;
@@ -57,13 +65,6 @@ ceres::Solver::Options SolverOptions(const FrictionFitOptions& options) {
 
 bool Converged(const ceres::Solver::Summary& s) {
   return s.termination_type == ceres::CONVERGENCE || s.termination_type == ceres::USER_SUCCESS;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
 }
 
 double MaxAbsFriction(const std::vector<FrictionPoint>& points) {
@@ -185,11 +186,7 @@ PieceSolve SolvePieces(const std::vector<FrictionPoint>& points,
     out.residuals[i] = l[0] * points[i].velocity + l[1] - points[i].friction;
   }
   if (covariance) {
-    ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.null_space_rank = -1;
-    cov_options.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance cov(cov_options);
+    ceres::Covariance cov(CovarianceOptions());
     std::vector<std::pair<const double*, const double*>> blocks;
     for (size_t k = 0; k < pieces; ++k) blocks.emplace_back(out.lines[k].data(), out.lines[k].data());
     out.covariance.assign(pieces, Eigen::Matrix2d::Constant(kNaN));
@@ -265,7 +262,8 @@ void FinishFit(const std::vector<FrictionPoint>& points, const FrictionFitOption
 
 void CheckPiecewiseInputs(const std::vector<FrictionPoint>& points, FrictionForm form,
                           const PiecewiseStructure& structure, const FrictionFitOptions& options) {
-  options.Validate();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
   if (form == FrictionForm::kSmooth) {
     throw std::invalid_argument("FitPiecewiseFriction: the smooth form is not piecewise-linear");
   }
@@ -509,11 +507,7 @@ SmoothSolve SolveSmooth(const std::vector<FrictionPoint>& points, const SmoothBo
   SmoothSolve out;
   out.iterations = static_cast<int>(summary.iterations.size());
   if (covariance) {
-    ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.null_space_rank = -1;
-    cov_options.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance cov(cov_options);
+    ceres::Covariance cov(CovarianceOptions());
     std::vector<std::pair<const double*, const double*>> blocks;
     for (int j = 0; j < 5; ++j) {
       if (!held[j]) blocks.emplace_back(&(*p)[j], &(*p)[j]);
@@ -598,21 +592,26 @@ void SetSmoothLaw(const SmoothParameters& p, const std::array<bool, 5>& held,
 
 }  // namespace
 
-void FrictionFitOptions::Validate() const {
+bool FrictionFitOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& field, const std::string& reason) {
+    if (why != nullptr) *why = field + ": " + reason;
+    return false;
+  };
   if (!(std::isfinite(loss_scale) && loss_scale >= 0.0)) {
-    throw InputError("", 0, "--loss-scale", "must not be negative, got " + FormatNumber(loss_scale));
+    return fail("--loss-scale", "must not be negative, got " + FormatNumber(loss_scale));
   }
   if (!(std::isfinite(near_zero_speed) && near_zero_speed > 0.0)) {
-    throw InputError("", 0, "--near-zero", "must be positive, got " + FormatNumber(near_zero_speed));
+    return fail("--near-zero", "must be positive, got " + FormatNumber(near_zero_speed));
   }
   if (!(min_smoothing_velocity > 0.0 && min_smoothing_velocity < 1.0)) {
-    throw InputError("", 0, "--min-smoothing-velocity", "must lie in (0, 1) rad/s");
+    return fail("--min-smoothing-velocity", "must lie in (0, 1) rad/s");
   }
   if (!(std::isfinite(smoothing_velocity) && smoothing_velocity >= 0.0)) {
-    throw InputError("", 0, "--smoothing-velocity", "must not be negative");
+    return fail("--smoothing-velocity", "must not be negative");
   }
-  if (max_iterations < 1) throw InputError("", 0, "--max-iterations", "must be at least 1");
-  if (!(time_limit_seconds > 0.0)) throw InputError("", 0, "--time-limit", "must be positive");
+  if (max_iterations < 1) return fail("--max-iterations", "must be at least 1");
+  if (!(time_limit_seconds > 0.0)) return fail("--time-limit", "must be positive");
+  return true;
 }
 
 double FrictionFit::Evaluate(double dq) const {
@@ -680,7 +679,8 @@ FrictionFit FitPiecewiseFriction(const std::vector<FrictionPoint>& points, Frict
 
 FrictionFit FitSmoothFriction(const std::vector<FrictionPoint>& points,
                               const FrictionFitOptions& options) {
-  options.Validate();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
   RequireSmoothPoints(points);
   FrictionFit fit;
   fit.form = FrictionForm::kSmooth;

@@ -43,8 +43,8 @@ struct FrictionFitOptions {
   int max_iterations = 100;           // per Ceres solve
   double time_limit_seconds = 30.0;   // per Ceres solve
   bool progress = false;              // a line per fit on stderr
-  // Throws InputError("", 0, option, reason).
-  void Validate() const;
+  // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
+  bool IsValid(std::string* why = nullptr) const;
 };
 
 // One fitted coefficient (a slope, an intercept, or a smooth-form parameter).

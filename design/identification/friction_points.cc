@@ -51,23 +51,6 @@ double CheckFrictionLog(const RobotModel& model, const RecordedLog& log, int joi
   return rate;
 }
 
-// Zero-phase q, dq, ddq: one row per joint, one column per sample.
-struct JointStates {
-  Eigen::MatrixXd q, dq, ddq;
-};
-
-JointStates FilteredStates(const RecordedLog& log, int n, double filter_hz, double rate) {
-  const int count = log.samples();
-  JointStates states{Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count)};
-  for (int i = 0; i < n; ++i) {
-    const ZeroPhaseStates s = ZeroPhaseDerivatives(log.q.row(i).transpose(), filter_hz, rate);
-    states.q.row(i) = s.q.transpose();
-    states.dq.row(i) = s.dq.transpose();
-    states.ddq.row(i) = s.ddq.transpose();
-  }
-  return states;
-}
-
 struct Span {
   int begin = 0, end = 0;  // samples [begin, end)
 };
@@ -148,32 +131,33 @@ FrictionPoint SegmentPoint(const ChainXd& chain, DynamicsData<double, Eigen::Dyn
 
 }  // namespace
 
-void SegmentOptions::Validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0.0)) {
-      throw InputError("", 0, name, "must be positive, got " + FormatNumber(v));
-    }
+bool SegmentOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& field, const std::string& reason) {
+    if (why != nullptr) *why = field + ": " + reason;
+    return false;
   };
-  auto non_negative = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v >= 0.0)) {
-      throw InputError("", 0, name, "must not be negative, got " + FormatNumber(v));
-    }
+  auto positive = [&fail](double v, const char* name) {
+    return (std::isfinite(v) && v > 0.0) || fail(name, "must be positive, got " + FormatNumber(v));
   };
-  positive(filter_hz, "--filter-hz");
-  positive(min_speed, "--min-speed");
-  non_negative(velocity_tolerance, "--velocity-tolerance");
-  non_negative(velocity_tolerance_abs, "--velocity-tolerance-abs");
-  if (!(trim_fraction >= 0.0 && trim_fraction < 0.5)) {
-    throw InputError("", 0, "--trim-fraction", "must lie in [0, 0.5), got " + FormatNumber(trim_fraction));
+  auto non_negative = [&fail](double v, const char* name) {
+    return (std::isfinite(v) && v >= 0.0) || fail(name, "must not be negative, got " + FormatNumber(v));
+  };
+  if (!positive(filter_hz, "--filter-hz") || !positive(min_speed, "--min-speed") ||
+      !non_negative(velocity_tolerance, "--velocity-tolerance") ||
+      !non_negative(velocity_tolerance_abs, "--velocity-tolerance-abs")) {
+    return false;
   }
-  non_negative(trim_seconds, "--trim-seconds");
-  non_negative(edge_seconds, "--edge-seconds");
-  positive(min_duration, "--min-duration");
+  if (!(trim_fraction >= 0.0 && trim_fraction < 0.5)) {
+    return fail("--trim-fraction", "must lie in [0, 0.5), got " + FormatNumber(trim_fraction));
+  }
+  return non_negative(trim_seconds, "--trim-seconds") && non_negative(edge_seconds, "--edge-seconds") &&
+         positive(min_duration, "--min-duration");
 }
 
 std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const RecordedLog& log,
                                                  int joint, const SegmentOptions& options) {
-  options.Validate();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
   const int n = model.dof();
   const std::string dq_column = "dq" + std::to_string(joint + 1);
   const double rate = CheckFrictionLog(model, log, joint, options);
@@ -181,7 +165,7 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
   const double h = 1.0 / rate;
 
   // Zero-phase states of every joint: the model term needs them all.
-  const JointStates states = FilteredStates(log, n, options.filter_hz, rate);
+  const JointStates states = ZeroPhaseJointStates(log.q, options.filter_hz, rate);
   const Eigen::VectorXd v = states.dq.row(joint).transpose();
   const double peak = v.cwiseAbs().maxCoeff();
   if (!(peak > options.min_speed)) {

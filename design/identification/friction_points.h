@@ -40,8 +40,8 @@ struct SegmentOptions {
   double trim_seconds = 0.05;            // [s] dropped at least, at each end
   double edge_seconds = 0.2;             // [s] at the log's ends, never used
   double min_duration = 0.2;             // [s] shortest segment kept
-  // Throws InputError("", 0, option, reason) when a value is unusable.
-  void Validate() const;
+  // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
+  bool IsValid(std::string* why = nullptr) const;
 };
 
 struct FrictionPoint {

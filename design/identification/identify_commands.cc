@@ -303,8 +303,8 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   const int j = args.joint - 1;
   const FrictionForm form =
       args.form.empty() ? model.friction_form : ParseFrictionForm(args.form, "--form");
-  args.segments.Validate();
-  args.fit.Validate();
+  std::string why;
+  if (!args.segments.IsValid(&why) || !args.fit.IsValid(&why)) throw InputError("", 0, "", why);
 
   const std::vector<FrictionPoint> points = CollectFrictionPoints(model, args, j, out);
   PrintFrictionPoints(points, out);

@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 
 #include "design/identification/log_checks.h"
+#include "design/identification/robust_statistics.h"
 #include "design/identification/zero_phase_filter.h"
 #include "observer/chain.h"
 #include "observer/dynamics.h"
@@ -22,8 +23,6 @@
 namespace wg2 {
 namespace {
 
-constexpr double kHuberEfficiency = 1.345;
-constexpr double kMadToSigma = 1.4826;
 constexpr int kIrlsRounds = 4;  // reweighting rounds of the robust fit
 constexpr double kZeroColumn = 1e-10;  // relative norm of a regressor column that is rounding only
 
@@ -241,13 +240,6 @@ class RegressionCost : public ceres::DynamicCostFunction {
   Eigen::VectorXd pi_cad_, prior_scale_;
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
-}
-
 std::string Term(double coefficient, const std::string& name, bool first) {
   std::string out;
   if (first) {
@@ -262,25 +254,28 @@ std::string Term(double coefficient, const std::string& name, bool first) {
 
 }  // namespace
 
-void InertiaIdentificationOptions::Validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError("", 0, name, "must be positive, got " + FormatNumber(v));
+bool InertiaIdentificationOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& field, const std::string& reason) {
+    if (why != nullptr) *why = field + ": " + reason;
+    return false;
   };
-  positive(filter_hz, "--filter-hz");
-  positive(state_filter_hz, "--state-filter-hz");
-  if (decimation < 1) throw InputError("", 0, "--decimate", "must be at least 1");
+  auto positive = [&fail](double v, const char* name) {
+    return (std::isfinite(v) && v > 0.0) || fail(name, "must be positive, got " + FormatNumber(v));
+  };
+  if (!positive(filter_hz, "--filter-hz") || !positive(state_filter_hz, "--state-filter-hz")) return false;
+  if (decimation < 1) return fail("--decimate", "must be at least 1");
   if (!(std::isfinite(edge_seconds) && edge_seconds >= 0.0)) {
-    throw InputError("", 0, "--edge-seconds", "must not be negative");
+    return fail("--edge-seconds", "must not be negative");
   }
   if (!(std::isfinite(prior_weight) && prior_weight >= 0.0)) {
-    throw InputError("", 0, "--prior-weight", "must not be negative");
+    return fail("--prior-weight", "must not be negative");
   }
   if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0)) {
-    throw InputError("", 0, "--rank-tolerance", "must lie in (0, 1)");
+    return fail("--rank-tolerance", "must lie in (0, 1)");
   }
-  positive(min_range, "--min-range");
-  positive(min_speed, "--min-speed");
-  if (max_iterations < 1) throw InputError("", 0, "--max-iterations", "must be at least 1");
+  if (!positive(min_range, "--min-range") || !positive(min_speed, "--min-speed")) return false;
+  if (max_iterations < 1) return fail("--max-iterations", "must be at least 1");
+  return true;
 }
 
 Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
@@ -464,23 +459,6 @@ double CheckInertiaLog(const RobotModel& model, const RecordedLog& log,
                        "inertia identification (every joint must move; use an exciting trajectory)");
   }
   return rate;
-}
-
-// Zero-phase q, dq, ddq: one row per joint, one column per sample.
-struct JointStates {
-  Eigen::MatrixXd q, dq, ddq;
-};
-
-JointStates FilteredStates(const RecordedLog& log, int n, double cutoff_hz, double rate) {
-  const int count = log.samples();
-  JointStates states{Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count)};
-  for (int i = 0; i < n; ++i) {
-    const ZeroPhaseStates s = ZeroPhaseDerivatives(log.q.row(i).transpose(), cutoff_hz, rate);
-    states.q.row(i) = s.q.transpose();
-    states.dq.row(i) = s.dq.transpose();
-    states.ddq.row(i) = s.ddq.transpose();
-  }
-  return states;
 }
 
 // The samples that enter the fit: every decimation-th, away from the filters' transients at the
@@ -805,7 +783,8 @@ Eigen::MatrixXd RigidBodyRegressor(const RobotModel& model, const Eigen::VectorX
 
 InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
                                       const InertiaIdentificationOptions& options) {
-  options.Validate();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
   const int n = model.dof();
   const double rate = CheckInertiaLog(model, log, options);
   InertiaIdentification id;
@@ -818,7 +797,7 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   // tau = W theta is linear in theta, so F(tau) = F(W) theta holds exactly for the linear filter F,
   // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
   // removes the PD loop's jitter and the noise from both sides alike.
-  const JointStates states = FilteredStates(log, n, options.state_filter_hz, rate);
+  const JointStates states = ZeroPhaseJointStates(log.q, options.state_filter_hz, rate);
   const std::vector<int> used = UsedSamples(log, options, rate, n, P);
   const Eigen::MatrixXd W_full = FullRateRegressor(model, states, options.friction_form, P);
   const int N = static_cast<int>(used.size());

@@ -62,8 +62,8 @@ struct InertiaIdentificationOptions {
   bool robust = true;
   bool zero_order_hold = true;   // the logged torque is held over the following sample period
   int max_iterations = 200;
-  // Throws InputError("", 0, option, reason).
-  void Validate() const;
+  // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
+  bool IsValid(std::string* why = nullptr) const;
 };
 
 struct BaseParameter {

@@ -92,4 +92,16 @@ ZeroPhaseStates ZeroPhaseDerivatives(const Eigen::VectorXd& q, double cutoff_hz,
   return s;
 }
 
+JointStates ZeroPhaseJointStates(const Eigen::MatrixXd& q, double cutoff_hz, double rate_hz) {
+  const Eigen::Index n = q.rows(), count = q.cols();
+  JointStates states{Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count), Eigen::MatrixXd(n, count)};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const ZeroPhaseStates s = ZeroPhaseDerivatives(q.row(i).transpose(), cutoff_hz, rate_hz);
+    states.q.row(i) = s.q.transpose();
+    states.dq.row(i) = s.dq.transpose();
+    states.ddq.row(i) = s.ddq.transpose();
+  }
+  return states;
+}
+
 }  // namespace wg2

@@ -55,6 +55,13 @@ struct ZeroPhaseStates {
 };
 ZeroPhaseStates ZeroPhaseDerivatives(const Eigen::VectorXd& q, double cutoff_hz, double rate_hz);
 
+// ZeroPhaseDerivatives of every joint of a log's positions `q` (one row per joint, one column per
+// sample): q, dq and ddq in the same layout.
+struct JointStates {
+  Eigen::MatrixXd q, dq, ddq;
+};
+JointStates ZeroPhaseJointStates(const Eigen::MatrixXd& q, double cutoff_hz, double rate_hz);
+
 }  // namespace wg2
 
 #endif  // WG2_DESIGN_IDENTIFICATION_ZERO_PHASE_FILTER_H_

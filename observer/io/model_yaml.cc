@@ -227,26 +227,26 @@ class ModelReader {
     return values;
   }
 
+  // A value of a choice (friction form, placement) from its name.
+  template <typename Choice>
+  Choice ReadChoice(const YAML::Node& node, const std::string& field,
+                    std::optional<Choice> (*from_string)(std::string_view), const char* allowed) {
+    const std::string text = Text(node, field);
+    const std::optional<Choice> choice = from_string(text);
+    if (!choice) Fail(node, field, std::string("must be ") + allowed + ", got '" + text + "'");
+    return *choice;
+  }
+
   void ReadFrictionChoice(const YAML::Node& node, RobotModel* model) {
     ExpectMap(node, "friction");
     CheckKeys(node, "friction", {"form", "placement"}, {});
     if (node["form"]) {
-      const std::string form = Text(node["form"], "friction.form");
-      const std::optional<FrictionForm> parsed = FrictionFormFromString(form);
-      if (!parsed) {
-        Fail(node["form"], "friction.form",
-             "must be original, simplified or smooth, got '" + form + "'");
-      }
-      model->friction_form = *parsed;
+      model->friction_form = ReadChoice(node["form"], "friction.form", &FrictionFormFromString,
+                                        "original, simplified or smooth");
     }
     if (node["placement"]) {
-      const std::string placement = Text(node["placement"], "friction.placement");
-      const std::optional<FrictionPlacement> parsed = FrictionPlacementFromString(placement);
-      if (!parsed) {
-        Fail(node["placement"], "friction.placement",
-             "must be inside or after, got '" + placement + "'");
-      }
-      model->friction_placement = *parsed;
+      model->friction_placement = ReadChoice(node["placement"], "friction.placement",
+                                             &FrictionPlacementFromString, "inside or after");
     }
   }
 

@@ -176,13 +176,20 @@ TEST(DesignGains, InfeasibleCapSaysWhatWouldWork) {
 
 TEST(DesignOptions, RefusesBadValues) {
   DesignOptions options;
+  std::string why;
+  EXPECT_TRUE(options.IsValid(2, &why)) << why;
   options.omega_max = {1.0, 2.0, 3.0};
-  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+  EXPECT_FALSE(options.IsValid(2, &why));
+  EXPECT_NE(why.find("omega_max"), std::string::npos) << why;
   options.omega_max = {-1.0};
-  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+  EXPECT_FALSE(options.IsValid(2, &why));
+  EXPECT_NE(why.find("positive"), std::string::npos) << why;
   options.omega_max = {20.0};
   options.tol = 0.0;
-  EXPECT_THROW(options.Validate(2), std::invalid_argument);
+  EXPECT_FALSE(options.IsValid(2, &why));
+  EXPECT_NE(why.find("tol"), std::string::npos) << why;
+  // DesignGains refuses them as bad input.
+  EXPECT_THROW(DesignGains(testing::Wg2ModelFromSpec(), options), std::invalid_argument);
 }
 
 }  // namespace
