@@ -167,29 +167,30 @@ void ReportEstimates(const ObserverRun& run, const std::string& estimates_path,
   Summarize(run.log, run.estimates, out);
 }
 
+// A value of `names` from an option's text, or InputError naming the option and the choices.
+template <typename Enum, std::size_t N>
+Enum ParseChoice(const EnumNames<Enum, N>& names, const std::string& text, const std::string& option) {
+  const std::optional<Enum> value = names.Find(text);
+  if (!value) BadOption(option, text, names.List());
+  return *value;
+}
+
+constexpr EnumNames<PlotQuantity, 3> kPlotQuantityNames{{{{PlotQuantity::kAuto, "auto"},
+                                                         {PlotQuantity::kInteraction, "interaction"},
+                                                         {PlotQuantity::kFriction, "friction"}}}};
+
 }  // namespace
 
 TrueFriction ParseTrueFriction(const std::string& text, const std::string& option) {
-  for (TrueFriction f : {TrueFriction::kSimplifiedPlusViscous, TrueFriction::kSimplified,
-                         TrueFriction::kOriginal, TrueFriction::kSmooth, TrueFriction::kNone}) {
-    if (text == ToString(f)) return f;
-  }
-  BadOption(option, text, "simplified+viscous, simplified, original, smooth, none");
+  return ParseChoice(kTrueFrictionNames, text, option);
 }
 
 TrajectoryKind ParseTrajectoryKind(const std::string& text, const std::string& option) {
-  for (TrajectoryKind k : {TrajectoryKind::kHold, TrajectoryKind::kSinusoid,
-                           TrajectoryKind::kConstantVelocity, TrajectoryKind::kExciting}) {
-    if (text == ToString(k)) return k;
-  }
-  BadOption(option, text, "hold, sinusoid, constant-velocity, exciting");
+  return ParseChoice(kTrajectoryKindNames, text, option);
 }
 
 PlotQuantity ParsePlotQuantity(const std::string& text, const std::string& option) {
-  if (text == "auto") return PlotQuantity::kAuto;
-  if (text == "interaction") return PlotQuantity::kInteraction;
-  if (text == "friction") return PlotQuantity::kFriction;
-  BadOption(option, text, "auto, interaction, friction");
+  return ParseChoice(kPlotQuantityNames, text, option);
 }
 
 void SetObserverFriction(const std::string& form, const std::string& placement, ObserverArgs* args) {

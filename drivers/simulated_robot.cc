@@ -36,22 +36,6 @@ void ResolvePerJoint(const std::string& field, int n, std::vector<double>* value
 
 }  // namespace
 
-const char* ToString(TrueFriction friction) {
-  switch (friction) {
-    case TrueFriction::kSimplifiedPlusViscous:
-      return "simplified+viscous";
-    case TrueFriction::kSimplified:
-      return "simplified";
-    case TrueFriction::kOriginal:
-      return "original";
-    case TrueFriction::kSmooth:
-      return "smooth";
-    case TrueFriction::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 // The plant's state and its RK4 integrator.
 class SimulatedRobot::Plant {
  public:

@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 
 #include "drivers/robot_driver.h"
+#include "observer/enum_names.h"
 #include "observer/io/torque_profile.h"
 #include "drivers/trajectory.h"
 #include "observer/robot_model.h"
@@ -46,7 +47,13 @@ enum class TrueFriction {
   kSmooth,                 // the model's smooth form (must exist)
   kNone,
 };
-const char* ToString(TrueFriction friction);
+inline constexpr EnumNames<TrueFriction, 5> kTrueFrictionNames{
+    {{{TrueFriction::kSimplifiedPlusViscous, "simplified+viscous"},
+      {TrueFriction::kSimplified, "simplified"},
+      {TrueFriction::kOriginal, "original"},
+      {TrueFriction::kSmooth, "smooth"},
+      {TrueFriction::kNone, "none"}}}};
+inline const char* ToString(TrueFriction friction) { return kTrueFrictionNames.Name(friction); }
 
 struct SimulatedRobotOptions {
   double duration = 20.0;  // [s]; samples at t = 0, h, ..., duration

@@ -34,20 +34,6 @@ void Resolve(const std::string& field, int n, std::vector<double>* values,
 
 }  // namespace
 
-const char* ToString(TrajectoryKind kind) {
-  switch (kind) {
-    case TrajectoryKind::kHold:
-      return "hold";
-    case TrajectoryKind::kSinusoid:
-      return "sinusoid";
-    case TrajectoryKind::kConstantVelocity:
-      return "constant-velocity";
-    case TrajectoryKind::kExciting:
-      return "exciting";
-  }
-  return "?";
-}
-
 ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const TrajectoryOptions& options,
                                          std::uint64_t seed)
     : options_(options) {

@@ -21,13 +21,19 @@
 
 #include <Eigen/Core>
 
+#include "observer/enum_names.h"
 #include "observer/robot_model.h"
 
 namespace wg2 {
 
 enum class TrajectoryKind { kHold, kSinusoid, kConstantVelocity, kExciting };
 
-const char* ToString(TrajectoryKind kind);
+inline constexpr EnumNames<TrajectoryKind, 4> kTrajectoryKindNames{
+    {{{TrajectoryKind::kHold, "hold"},
+      {TrajectoryKind::kSinusoid, "sinusoid"},
+      {TrajectoryKind::kConstantVelocity, "constant-velocity"},
+      {TrajectoryKind::kExciting, "exciting"}}}};
+inline const char* ToString(TrajectoryKind kind) { return kTrajectoryKindNames.Name(kind); }
 
 struct TrajectoryOptions {
   TrajectoryKind kind = TrajectoryKind::kSinusoid;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "observer/enum_names.h"
 #include "observer/format.h"
 #include "observer/io/input_error.h"
 
@@ -170,46 +171,36 @@ const char* ToString(JointType type) {
   return type == JointType::kRevolute ? "revolute" : "prismatic";
 }
 
-const char* ToString(FrictionForm form) {
-  switch (form) {
-    case FrictionForm::kOriginal:
-      return "original";
-    case FrictionForm::kSimplified:
-      return "simplified";
-    case FrictionForm::kSmooth:
-      return "smooth";
-  }
-  return "?";
-}
+namespace {
 
-const char* ToString(FrictionPlacement placement) {
-  return placement == FrictionPlacement::kInside ? "inside" : "after";
-}
+constexpr EnumNames<FrictionForm, 3> kFrictionFormNames{{{{FrictionForm::kOriginal, "original"},
+                                                         {FrictionForm::kSimplified, "simplified"},
+                                                         {FrictionForm::kSmooth, "smooth"}}}};
+constexpr EnumNames<FrictionPlacement, 2> kFrictionPlacementNames{
+    {{{FrictionPlacement::kInside, "inside"}, {FrictionPlacement::kAfter, "after"}}}};
+
+}  // namespace
+
+const char* ToString(FrictionForm form) { return kFrictionFormNames.Name(form); }
+const char* ToString(FrictionPlacement placement) { return kFrictionPlacementNames.Name(placement); }
 
 std::optional<FrictionForm> FrictionFormFromString(std::string_view text) {
-  for (FrictionForm form : {FrictionForm::kOriginal, FrictionForm::kSimplified, FrictionForm::kSmooth}) {
-    if (text == ToString(form)) return form;
-  }
-  return std::nullopt;
+  return kFrictionFormNames.Find(text);
 }
-
 std::optional<FrictionPlacement> FrictionPlacementFromString(std::string_view text) {
-  for (FrictionPlacement placement : {FrictionPlacement::kInside, FrictionPlacement::kAfter}) {
-    if (text == ToString(placement)) return placement;
-  }
-  return std::nullopt;
+  return kFrictionPlacementNames.Find(text);
 }
 
 FrictionForm ParseFrictionForm(const std::string& text, const std::string& option) {
   const std::optional<FrictionForm> form = FrictionFormFromString(text);
-  if (!form) throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionFormNames);
+  if (!form) throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionFormNames.List());
   return *form;
 }
 
 FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option) {
   const std::optional<FrictionPlacement> placement = FrictionPlacementFromString(text);
   if (!placement) {
-    throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionPlacementNames);
+    throw InputError("", 0, option, "'" + text + "' is not one of " + kFrictionPlacementNames.List());
   }
   return *placement;
 }

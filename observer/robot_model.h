@@ -120,12 +120,10 @@ const char* ToString(JointType type);
 const char* ToString(FrictionForm form);
 const char* ToString(FrictionPlacement placement);
 
-// The inverses of ToString ("original", "simplified", "smooth"; "inside", "after"), and the list of
-// accepted names for messages ("original, simplified, smooth"); nullopt for any other text.
+// The inverses of ToString ("original", "simplified", "smooth"; "inside", "after"); nullopt for any
+// other text. One table serves both directions (observer/enum_names.h).
 std::optional<FrictionForm> FrictionFormFromString(std::string_view text);
 std::optional<FrictionPlacement> FrictionPlacementFromString(std::string_view text);
-inline constexpr const char* kFrictionFormNames = "original, simplified, smooth";
-inline constexpr const char* kFrictionPlacementNames = "inside, after";
 // The same for a command's option: throws InputError("", 0, option, "'text' is not one of ...").
 FrictionForm ParseFrictionForm(const std::string& text, const std::string& option);
 FrictionPlacement ParseFrictionPlacement(const std::string& text, const std::string& option);

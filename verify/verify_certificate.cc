@@ -23,6 +23,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "observer/enum_names.h"
 #include "observer/format.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
@@ -1015,15 +1016,10 @@ VerifyReport Run(const Context& ctx) {
 }  // namespace
 
 const char* ToString(HypothesisStatus status) {
-  switch (status) {
-    case HypothesisStatus::kProven:
-      return "proven";
-    case HypothesisStatus::kRefuted:
-      return "refuted";
-    case HypothesisStatus::kUndecided:
-      return "undecided";
-  }
-  return "?";
+  static constexpr EnumNames<HypothesisStatus, 3> kNames{{{{HypothesisStatus::kProven, "proven"},
+                                                           {HypothesisStatus::kRefuted, "refuted"},
+                                                           {HypothesisStatus::kUndecided, "undecided"}}}};
+  return kNames.Name(status);
 }
 
 bool VerifyReport::AllProven() const {
