@@ -17,28 +17,17 @@ constexpr int kGrid = 2001;
 constexpr double kSpecAlpha = 17.6;
 
 // min over states of lambda_min(Y + Y^T - dM/dt, 2 M): the rate of V at each state.
-double SampledRate(const Certificate& c, Eigen::VectorXd* q_at = nullptr, Eigen::VectorXd* dq_at = nullptr) {
-  double best = 1e300;
-  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
-    const Eigen::MatrixXd M = MassMatrix(BuiltinWg2Model(), q);
-    for (const Eigen::VectorXd& v : VelocityVertices(c)) {
-      const double r = GeneralizedLambdaMin(c.Y + c.Y.transpose() - MassMatrixDot(BuiltinWg2Model(), q, v), 2.0 * M);
-      if (r < best) {
-        best = r;
-        if (q_at) *q_at = q;
-        if (dq_at) *dq_at = v;
-      }
-    }
-  }
-  return best;
+SampledState SampledRate(const Certificate& c) {
+  return MinOverStates(c, kGrid, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    return GeneralizedLambdaMin(c.Y + c.Y.transpose() - MassMatrixDot(BuiltinWg2Model(), q, v),
+                                2.0 * MassMatrix(BuiltinWg2Model(), q));
+  });
 }
 
 TEST(HypothesisAlpha, HoldsAndVerifysRateMatchesSampling) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "alpha");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
-    const double sampled = SampledRate(c.certificate);
+    const VerifyReport report = ExpectProven(c, "alpha");
+    const double sampled = SampledRate(c.certificate).value;
     EXPECT_LE(report.figures.alpha_direct, sampled);
     EXPECT_GE(report.figures.alpha_direct, sampled * (1.0 - 1e-3));
     EXPECT_GE(report.alpha_proven, c.certificate.alpha);
@@ -59,8 +48,8 @@ TEST(HypothesisAlpha, TheDesignsRateIsTheSpecsReference) {
 
 TEST(HypothesisAlpha, RefutedWhenTooGoodWithTheStateWhereVDecaysSlower) {
   Certificate c = Wg2Certificates().back().certificate;
-  c.alpha = 1.01 * SampledRate(c);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "alpha");
+  c.alpha = 1.01 * SampledRate(c).value;
+  const HypothesisResult& h = VerifyHypothesis(c, "alpha");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   ASSERT_TRUE(InBox(c, h.counterexample_q, h.counterexample_dq));
   const double rate = GeneralizedLambdaMin(

@@ -39,9 +39,7 @@ Range SampledRange(const Certificate& c) {
 
 TEST(HypothesisBandwidth, HoldsAndVerifysRangeContainsTheSampledEigenvalues) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "bandwidth");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "bandwidth");
     const Range r = SampledRange(c.certificate);
     EXPECT_GT(report.figures.L_min_lower, 0.0);
     EXPECT_LE(report.figures.L_min_lower, r.lo);
@@ -55,7 +53,7 @@ TEST(HypothesisBandwidth, RefutedWhenOmegaMaxIsBelowTheLargestEigenvalue) {
   Certificate c = Wg2Certificates().back().certificate;
   const Range r = SampledRange(c);
   c.omega_max.assign(2, 0.999 * r.hi);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "bandwidth");
+  const HypothesisResult& h = VerifyHypothesis(c, "bandwidth");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   ASSERT_TRUE(InBox(c, h.counterexample_q, {}));
   const Eigen::VectorXcd e =
@@ -66,7 +64,7 @@ TEST(HypothesisBandwidth, RefutedWhenOmegaMaxIsBelowTheLargestEigenvalue) {
 TEST(HypothesisBandwidth, RefutedWhenTheStatedRangeIsWrong) {
   Certificate c = Wg2Certificates().back().certificate;
   c.L_eigenvalue_max = 0.99 * SampledRange(c).hi;
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "bandwidth").status, HypothesisStatus::kRefuted);
+  EXPECT_EQ(VerifyHypothesis(c, "bandwidth").status, HypothesisStatus::kRefuted);
 }
 
 TEST(HypothesisBandwidth, PerJointCapsAreWMWMinusY) {
@@ -78,15 +76,15 @@ TEST(HypothesisBandwidth, PerJointCapsAreWMWMinusY) {
   c.Y = w.asDiagonal() * S * w.asDiagonal();
   c.omega_max = {10.0, 40.0};
   RestateDerivedFields(BuiltinWg2Model(), &c);
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "bandwidth").status, HypothesisStatus::kProven);
+  EXPECT_EQ(VerifyHypothesis(c, "bandwidth").status, HypothesisStatus::kProven);
   c.omega_max = {10.0, 39.0};
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "bandwidth").status, HypothesisStatus::kRefuted);
+  EXPECT_EQ(VerifyHypothesis(c, "bandwidth").status, HypothesisStatus::kRefuted);
 }
 
 TEST(HypothesisBandwidth, UndecidedForANonSymmetricY) {
   Certificate c = Wg2Certificates().back().certificate;
   c.Y(0, 1) += 1e-9;
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "bandwidth");
+  const HypothesisResult& h = VerifyHypothesis(c, "bandwidth");
   EXPECT_EQ(h.status, HypothesisStatus::kUndecided);
   EXPECT_NE(h.reason.find("not symmetric"), std::string::npos) << h.reason;
 }

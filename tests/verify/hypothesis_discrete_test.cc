@@ -28,11 +28,9 @@ double V(const Certificate& c, const Eigen::MatrixXd& M, const Eigen::VectorXd& 
 
 TEST(HypothesisDiscrete, HoldsAtTheCertificatesRate) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "discrete");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "discrete");
     EXPECT_LT(report.figures.discrete_rho, 1.0);
-    EXPECT_EQ(h.margin, 1.0 - report.figures.discrete_rho);
+    EXPECT_EQ(Result(report, "discrete").margin, 1.0 - report.figures.discrete_rho);
     EXPECT_GE(report.figures.discrete_alpha, (1.0 - kDiscretizationTolerance) * c.certificate.alpha);
     EXPECT_LE(report.figures.discrete_alpha, report.figures.alpha_direct_attained);
     EXPECT_LT(report.figures.discrete_step_bandwidth, 0.03);
@@ -108,7 +106,7 @@ TEST(HypothesisDiscrete, RefutedAtLowRatesAndOnlyThere) {
 TEST(HypothesisDiscrete, AtTenHertzTheWorstStepAtRestDecaysTooSlowly) {
   Certificate c = Wg2Certificates().back().certificate;
   c.rate_hz = 10.0;
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "discrete");
+  const HypothesisResult& h = VerifyHypothesis(c, "discrete");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted);
   const double step = 1.0 / c.rate_hz;
   const Eigen::MatrixXd M = MassMatrix(BuiltinWg2Model(), h.counterexample_q);

@@ -23,34 +23,27 @@ Eigen::MatrixXd Eq8(const Certificate& c, const Eigen::VectorXd& q, const Eigen:
 }
 
 // min over the q-grid, the vertices and random interior velocities of lambda_min(eq 8).
-double SampledMin(const Certificate& c, Eigen::VectorXd* q_at = nullptr, Eigen::VectorXd* dq_at = nullptr) {
+SampledState SampledMin(const Certificate& c) {
   std::mt19937_64 rng(81);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  double best = 1e300;
-  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
-    std::vector<Eigen::VectorXd> velocities = VelocityVertices(c);
+  const auto velocities = [&] {
+    std::vector<Eigen::VectorXd> out = VelocityVertices(c);
     Eigen::VectorXd inner(2);
     inner << c.dq_max[0] * unit(rng), c.dq_max[1] * unit(rng);
-    velocities.push_back(inner);
-    for (const Eigen::VectorXd& v : velocities) {
-      const double l = LambdaMin(Eq8(c, q, v));
-      if (l < best) {
-        best = l;
-        if (q_at) *q_at = q;
-        if (dq_at) *dq_at = v;
-      }
-    }
-  }
-  return best;
+    out.push_back(inner);
+    return out;
+  };
+  return MinOverStates(
+      c, kGrid,
+      [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) { return LambdaMin(Eq8(c, q, v)); },
+      velocities);
 }
 
 TEST(HypothesisEq8, HoldsAndTheMarginIsBelowEverySampledState) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "eq8");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
-    EXPECT_GT(h.margin, 0.0);
-    EXPECT_LE(h.margin, SampledMin(c.certificate));
+    const double margin = Result(ExpectProven(c, "eq8"), "eq8").margin;
+    EXPECT_GT(margin, 0.0);
+    EXPECT_LE(margin, SampledMin(c.certificate).value);
   }
 }
 
@@ -58,8 +51,8 @@ TEST(HypothesisEq8, RefutedAtAConcreteStateWhenGammaAsksTooMuch) {
   // Gamma raised by just more than eq 8's smallest sampled eigenvalue: eq 8 then fails near the
   // worst state only, and verify must find a state there.
   Certificate c = Wg2Certificates().back().certificate;
-  Eigen::VectorXd q_worst, dq_worst;
-  const double m = SampledMin(c, &q_worst, &dq_worst);
+  const SampledState worst = SampledMin(c);
+  const double m = worst.value;
   c.Gamma += (m + 1e-3 * std::fabs(m)) * Eigen::MatrixXd::Identity(2, 2);
   c.Gamma_inv = c.Gamma.inverse();
   const VerifyReport report = Verify(BuiltinWg2Model(), c);
@@ -69,7 +62,7 @@ TEST(HypothesisEq8, RefutedAtAConcreteStateWhenGammaAsksTooMuch) {
   const double lambda = LambdaMin(Eq8(c, h.counterexample_q, h.counterexample_dq));
   EXPECT_LT(lambda, 0.0) << "the counterexample, recomputed in double";
   EXPECT_NEAR(h.margin, lambda, 1e-9 * (1.0 + std::fabs(lambda))) << "the reported eigenvalue";
-  EXPECT_NEAR(h.counterexample_q(1), q_worst(1), 0.05) << "near the worst sampled state";
+  EXPECT_NEAR(h.counterexample_q(1), worst.q(1), 0.05) << "near the worst sampled state";
 }
 
 TEST(HypothesisEq8, IsProvenDirectlyWithoutZeta) {

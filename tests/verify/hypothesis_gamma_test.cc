@@ -10,24 +10,23 @@ namespace {
 
 TEST(HypothesisGamma, HoldsWithLambdaMinAsMargin) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c.certificate), "gamma");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const double margin = Result(ExpectProven(c, "gamma"), "gamma").margin;
     const double lambda = LambdaMin(c.certificate.Gamma);
-    EXPECT_LE(h.margin, lambda);
-    EXPECT_GE(h.margin, lambda * (1.0 - 1e-9));
+    EXPECT_LE(margin, lambda);
+    EXPECT_GE(margin, lambda * (1.0 - 1e-9));
   }
 }
 
 TEST(HypothesisGamma, RefutedWhenGammaInvIsNotTheInverse) {
   Certificate c = Wg2Certificates().back().certificate;
   c.Gamma_inv *= 1.001;
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "gamma").status, HypothesisStatus::kRefuted);
+  EXPECT_EQ(VerifyHypothesis(c, "gamma").status, HypothesisStatus::kRefuted);
 }
 
 TEST(HypothesisGamma, RefutedWhenGammaIsNotSymmetric) {
   Certificate c = Wg2Certificates().back().certificate;
   c.Gamma(0, 1) += 1e-6 * c.Gamma.cwiseAbs().maxCoeff();
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "gamma");
+  const HypothesisResult& h = VerifyHypothesis(c, "gamma");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted);
   EXPECT_NE(h.reason.find("symmetric"), std::string::npos) << h.reason;
 }
@@ -36,7 +35,7 @@ TEST(HypothesisGamma, RefutedWhenGammaIsNotPositiveDefinite) {
   Certificate c = Wg2Certificates().back().certificate;
   c.Gamma = -c.Gamma;
   c.Gamma_inv = -c.Gamma_inv;
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "gamma");
+  const HypothesisResult& h = VerifyHypothesis(c, "gamma");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted);
   EXPECT_NE(h.reason.find("positive definite"), std::string::npos) << h.reason;
 }

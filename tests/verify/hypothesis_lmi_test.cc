@@ -12,19 +12,9 @@
 namespace wg2::testing {
 namespace {
 
-Eigen::MatrixXd Lmi(const Certificate& c, double zeta) {
-  const int n = c.dof();
-  Eigen::MatrixXd lmi(2 * n, 2 * n);
-  lmi << c.Y + c.Y.transpose() - zeta * Eigen::MatrixXd::Identity(n, n), c.Y.transpose(), c.Y,
-      c.Gamma_inv;
-  return lmi;
-}
-
 TEST(HypothesisLmi, HoldsWithVerifysZetaAndTheMarginIsTheSmallestEigenvalue) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "lmi");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "lmi");
     const double lambda = LambdaMin(Lmi(c.certificate, report.zeta_upper));
     EXPECT_GT(lambda, 0.0);
     EXPECT_LE(report.figures.lmi_margin, lambda);
@@ -38,7 +28,7 @@ TEST(HypothesisLmi, RefutedWhenYIsScaledDownUntilItFails) {
   Certificate c = Wg2Certificates().back().certificate;
   c.Y *= 1.0 - 1e-3;
   RestateDerivedFields(BuiltinWg2Model(), &c);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "lmi");
+  const HypothesisResult& h = VerifyHypothesis(c, "lmi");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   EXPECT_NE(h.reason.find("fails for every zeta"), std::string::npos) << h.reason;
   EXPECT_LT(h.margin, 0.0);
@@ -47,7 +37,7 @@ TEST(HypothesisLmi, RefutedWhenYIsScaledDownUntilItFails) {
 TEST(HypothesisLmi, RefutedWhenTheStatedSmallestEigenvalueIsTooLarge) {
   Certificate c = Wg2Certificates().back().certificate;
   c.lmi_min_eigenvalue = 10.0 * std::fabs(LambdaMin(Lmi(c, c.zeta_upper))) + 1e-6;
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "lmi");
+  const HypothesisResult& h = VerifyHypothesis(c, "lmi");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   EXPECT_NE(h.reason.find("lmi_min_eigenvalue"), std::string::npos) << h.reason;
 }

@@ -35,9 +35,7 @@ Sampled Sample(const Certificate& c) {
 
 TEST(HypothesisMassBounds, HoldsAndVerifysMinimumMatchesSampling) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "mass_bounds");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "mass_bounds");
     const Sampled s = Sample(c.certificate);
     EXPECT_GE(s.star_margin, 0.0) << c.source;
     EXPECT_LE(report.figures.m_lower, s.m_min);
@@ -50,7 +48,7 @@ TEST(HypothesisMassBounds, RefutedWhenMStarIsTooSmall) {
   Certificate c = Wg2Certificates().back().certificate;
   const Sampled s = Sample(c);
   c.M_star -= (s.star_margin + 1e-6 * c.M_star.norm()) * Eigen::MatrixXd::Identity(2, 2);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "mass_bounds");
+  const HypothesisResult& h = VerifyHypothesis(c, "mass_bounds");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   ASSERT_TRUE(InBox(c, h.counterexample_q, {}));
   EXPECT_LT(LambdaMin(c.M_star - MassMatrix(BuiltinWg2Model(), h.counterexample_q)), 0.0);
@@ -59,7 +57,7 @@ TEST(HypothesisMassBounds, RefutedWhenMStarIsTooSmall) {
 TEST(HypothesisMassBounds, RefutedWhenMMinIsTooLarge) {
   Certificate c = Wg2Certificates().back().certificate;
   c.m_min = Sample(c).m_min * (1.0 + 1e-4);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "mass_bounds");
+  const HypothesisResult& h = VerifyHypothesis(c, "mass_bounds");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   EXPECT_LT(LambdaMin(MassMatrix(BuiltinWg2Model(), h.counterexample_q)), c.m_min);
 }
@@ -67,7 +65,7 @@ TEST(HypothesisMassBounds, RefutedWhenMMinIsTooLarge) {
 TEST(HypothesisMassBounds, RefutedWhenMMinIsNotPositive) {
   Certificate c = Wg2Certificates().back().certificate;
   c.m_min = 0.0;
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "mass_bounds").status, HypothesisStatus::kRefuted);
+  EXPECT_EQ(VerifyHypothesis(c, "mass_bounds").status, HypothesisStatus::kRefuted);
 }
 
 }  // namespace

@@ -10,10 +10,7 @@ namespace {
 
 TEST(HypothesisModel, HoldsForTheWg2Certificates) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "model");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
-    EXPECT_GT(h.margin, 0.0);
+    EXPECT_GT(Result(ExpectProven(c, "model"), "model").margin, 0.0);
   }
 }
 

@@ -19,9 +19,7 @@ constexpr int kGrid = 2001;
 
 TEST(HypothesisUltimateBound, HoldsAndIsVerifysOwnBound) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "ultimate_bound");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "ultimate_bound");
     const double b = report.figures.ultimate_bound_per_kappa;
     EXPECT_LE(b, c.certificate.ultimate_bound_per_kappa);
     // The same quantity from sampled eigenvalues of X^T M(q) X.
@@ -48,7 +46,7 @@ TEST(HypothesisUltimateBound, RefutedWhenBetterThanVerifyCanProve) {
   Certificate c = Wg2Certificates().back().certificate;
   const VerifyReport good = Verify(BuiltinWg2Model(), c);
   c.ultimate_bound_per_kappa = 0.5 * good.figures.ultimate_bound_per_kappa;
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "ultimate_bound");
+  const HypothesisResult& h = VerifyHypothesis(c, "ultimate_bound");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   EXPECT_LT(h.margin, 0.0);
 }
@@ -56,7 +54,7 @@ TEST(HypothesisUltimateBound, RefutedWhenBetterThanVerifyCanProve) {
 TEST(HypothesisUltimateBound, NotStatedIsNotAClaim) {
   Certificate c = Wg2Certificates().back().certificate;
   c.ultimate_bound_per_kappa = 0.0;
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "ultimate_bound").status, HypothesisStatus::kProven);
+  EXPECT_EQ(VerifyHypothesis(c, "ultimate_bound").status, HypothesisStatus::kProven);
 }
 
 }  // namespace

@@ -18,26 +18,24 @@ double SigmaMin(const Eigen::MatrixXd& x) {
 
 TEST(HypothesisXInvertible, HoldsWithATightLowerBoundOfSigmaMin) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "x_invertible");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "x_invertible");
     const double sigma = SigmaMin(c.certificate.X);
     EXPECT_LE(report.figures.sigma_min_X, sigma);
     EXPECT_GE(report.figures.sigma_min_X, sigma * (1.0 - 1e-9)) << c.source;
-    EXPECT_EQ(h.margin, report.figures.sigma_min_X);
+    EXPECT_EQ(Result(report, "x_invertible").margin, report.figures.sigma_min_X);
   }
 }
 
 TEST(HypothesisXInvertible, AnInverseComputedAnotherWayIsTheInverseToRounding) {
   Certificate c = Wg2Certificates().back().certificate;
   c.X = c.Y.fullPivLu().inverse();
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "x_invertible").status, HypothesisStatus::kProven);
+  EXPECT_EQ(VerifyHypothesis(c, "x_invertible").status, HypothesisStatus::kProven);
 }
 
 TEST(HypothesisXInvertible, RefutedWhenXIsSingular) {
   Certificate c = Wg2Certificates().back().certificate;
   c.X.col(1) = 2.0 * c.X.col(0);
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "x_invertible");
+  const HypothesisResult& h = VerifyHypothesis(c, "x_invertible");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted);
   EXPECT_NE(h.reason.find("inconsistent"), std::string::npos) << h.reason;
 }
@@ -45,7 +43,7 @@ TEST(HypothesisXInvertible, RefutedWhenXIsSingular) {
 TEST(HypothesisXInvertible, RefutedWhenXIsNotTheInverseOfY) {
   Certificate c = Wg2Certificates().back().certificate;
   c.X *= 1.0 + 1e-6;  // invertible, but not Y^-1
-  const HypothesisResult& h = Result(Verify(BuiltinWg2Model(), c), "x_invertible");
+  const HypothesisResult& h = VerifyHypothesis(c, "x_invertible");
   EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
 }
 

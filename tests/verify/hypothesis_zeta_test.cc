@@ -19,28 +19,22 @@ constexpr double kSpecZeta = 4.26e-4;
 double Norm2(const Eigen::MatrixXd& a) { return std::max(LambdaMax(a), -LambdaMin(a)); }
 
 double SampledZeta(const Certificate& c) {
-  double z = 0.0;
-  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
-    for (const Eigen::VectorXd& v : VelocityVertices(c)) {
-      z = std::max(z, Norm2(MassMatrixDot(BuiltinWg2Model(), q, v)));
-      z = std::max(z, Norm2(MassMatrixDot(BuiltinWg2Model(), q, 0.5 * v)));
-    }
-  }
-  return z;
+  return MaxOverStates(c, kGrid, [](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+           return std::max(Norm2(MassMatrixDot(BuiltinWg2Model(), q, v)),
+                           Norm2(MassMatrixDot(BuiltinWg2Model(), q, 0.5 * v)));
+         }).value;
 }
 
 TEST(HypothesisZeta, VerifysBracketContainsTheSampledSupremumAndIsTight) {
   for (const NamedCertificate& c : Wg2Certificates()) {
-    const VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
-    const HypothesisResult& h = Result(report, "zeta");
-    EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+    const VerifyReport report = ExpectProven(c, "zeta");
     const double sampled = SampledZeta(c.certificate);
     EXPECT_LE(sampled, report.zeta_upper);
     EXPECT_LE(report.figures.zeta_lower, sampled * (1.0 + 1e-12));
     EXPECT_LE(report.zeta_upper - report.figures.zeta_lower, 1e-6 * sampled);
     EXPECT_NEAR(report.zeta_upper, kSpecZeta, 1e-2 * kSpecZeta);
     EXPECT_GE(c.certificate.zeta_upper, report.zeta_upper);
-    EXPECT_EQ(h.margin, c.certificate.zeta_upper - report.zeta_upper);
+    EXPECT_EQ(Result(report, "zeta").margin, c.certificate.zeta_upper - report.zeta_upper);
   }
 }
 
@@ -64,7 +58,7 @@ TEST(HypothesisZeta, RefutedWhenTheStatedLowerEndExceedsTheSupremum) {
   Certificate c = Wg2Certificates().back().certificate;
   c.zeta_lower = 1.01 * SampledZeta(c);
   c.zeta_upper = 1.02 * c.zeta_lower;
-  EXPECT_EQ(Result(Verify(BuiltinWg2Model(), c), "zeta").status, HypothesisStatus::kRefuted);
+  EXPECT_EQ(VerifyHypothesis(c, "zeta").status, HypothesisStatus::kRefuted);
 }
 
 }  // namespace

@@ -32,14 +32,6 @@ struct Mutation {
   std::function<Mutated(const Certificate&, const VerifyReport&)> apply;
 };
 
-Eigen::MatrixXd LmiAt(const Certificate& c, double zeta) {
-  const int n = c.dof();
-  Eigen::MatrixXd lmi(2 * n, 2 * n);
-  lmi << c.Y + c.Y.transpose() - zeta * Eigen::MatrixXd::Identity(n, n), c.Y.transpose(), c.Y,
-      c.Gamma_inv;
-  return lmi;
-}
-
 // The largest eigenvalue of L(q) = Y M(q)^-1 relative to the cap: lambda_max(Y, W M W).
 double CapRatio(const Certificate& c, const Eigen::VectorXd& q) {
   Eigen::VectorXd w(c.dof());
@@ -66,7 +58,7 @@ std::vector<Mutation> Mutations() {
            m.certificate = good;
            m.certificate.Y *= 1.0 - std::pow(10.0, -k);
            RestateDerivedFields(wg2, &m.certificate);
-           if (LambdaMin(LmiAt(m.certificate, baseline.zeta_upper)) < -1e-12) break;
+           if (LambdaMin(Lmi(m.certificate, baseline.zeta_upper)) < -1e-12) break;
          }
          return m;
        }},

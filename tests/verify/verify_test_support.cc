@@ -43,6 +43,17 @@ HypothesisResult Result(const VerifyReport& report, const std::string& id) {
   return *h;
 }
 
+HypothesisResult VerifyHypothesis(const Certificate& c, const std::string& id) {
+  return Result(Verify(BuiltinWg2Model(), c), id);
+}
+
+VerifyReport ExpectProven(const NamedCertificate& c, const std::string& id) {
+  VerifyReport report = Verify(BuiltinWg2Model(), c.certificate);
+  const HypothesisResult h = Result(report, id);
+  EXPECT_EQ(h.status, HypothesisStatus::kProven) << c.source << ": " << h.reason;
+  return report;
+}
+
 Eigen::VectorXd QCentre(const Certificate& c) {
   Eigen::VectorXd q(c.dof());
   for (int i = 0; i < c.dof(); ++i) q(i) = 0.5 * (c.q_min[i] + c.q_max[i]);
@@ -100,6 +111,47 @@ bool InBox(const Certificate& c, const Eigen::VectorXd& q, const Eigen::VectorXd
     if (dq.size() && std::fabs(dq(i)) > c.dq_max[i]) return false;
   }
   return true;
+}
+
+Eigen::MatrixXd Lmi(const Certificate& c, double zeta) {
+  const int n = c.dof();
+  Eigen::MatrixXd lmi(2 * n, 2 * n);
+  lmi << c.Y + c.Y.transpose() - zeta * Eigen::MatrixXd::Identity(n, n), c.Y.transpose(), c.Y,
+      c.Gamma_inv;
+  return lmi;
+}
+
+namespace {
+
+// The first state where f is most extreme, with `better(a, b)` meaning a is more extreme than b.
+SampledState ExtremeOverStates(const Certificate& c, int per_joint, const StateFunction& f,
+                               const VelocitySample& velocities, double start,
+                               const std::function<bool(double, double)>& better) {
+  SampledState best;
+  best.value = start;
+  for (const Eigen::VectorXd& q : QGrid(c, per_joint)) {
+    for (const Eigen::VectorXd& v : velocities ? velocities() : VelocityVertices(c)) {
+      const double value = f(q, v);
+      if (better(value, best.value)) {
+        best.value = value;
+        best.q = q;
+        best.dq = v;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+SampledState MinOverStates(const Certificate& c, int per_joint, const StateFunction& f,
+                           const VelocitySample& velocities) {
+  return ExtremeOverStates(c, per_joint, f, velocities, 1e300, std::less<double>());
+}
+
+SampledState MaxOverStates(const Certificate& c, int per_joint, const StateFunction& f,
+                           const VelocitySample& velocities) {
+  return ExtremeOverStates(c, per_joint, f, velocities, -1e300, std::greater<double>());
 }
 
 }  // namespace wg2::testing

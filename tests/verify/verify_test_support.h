@@ -2,6 +2,7 @@
 #ifndef WG2_TESTS_VERIFY_VERIFY_TEST_SUPPORT_H_
 #define WG2_TESTS_VERIFY_VERIFY_TEST_SUPPORT_H_
 
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -33,6 +34,15 @@ std::set<std::string> NotProven(const VerifyReport& report);
 // A copy of the result with `id` (fails the test when it is missing).
 HypothesisResult Result(const VerifyReport& report, const std::string& id);
 
+// The result with `id` of verifying `c` against the WG2 model (for the certificates a test has
+// changed).
+HypothesisResult VerifyHypothesis(const Certificate& c, const std::string& id);
+
+// Verifies the named certificate against the WG2 model and expects hypothesis `id` proven (the
+// failure names the certificate and verify's reason); returns the report for the test's own checks
+// of the figures.
+VerifyReport ExpectProven(const NamedCertificate& c, const std::string& id);
+
 // Double helpers over the certificate's workspace (grids for independent checks).
 Eigen::VectorXd QCentre(const Certificate& c);
 std::vector<Eigen::VectorXd> QGrid(const Certificate& c, int per_joint);
@@ -42,6 +52,27 @@ double LambdaMin(const Eigen::MatrixXd& a);
 double LambdaMax(const Eigen::MatrixXd& a);
 double GeneralizedLambdaMin(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 bool InBox(const Certificate& c, const Eigen::VectorXd& q, const Eigen::VectorXd& dq);
+
+// The card's LMI [[Y + Y^T - zeta I, Y^T], [Y, Gamma_inv]] at a given zeta.
+Eigen::MatrixXd Lmi(const Certificate& c, double zeta);
+
+// Sampling of a function of the state (q, dq) over the workspace, for independent checks of the
+// suprema and infima verify proves: the extreme value and the first state that attains it.
+struct SampledState {
+  double value = 0.0;
+  Eigen::VectorXd q;
+  Eigen::VectorXd dq;
+};
+using StateFunction = std::function<double(const Eigen::VectorXd& q, const Eigen::VectorXd& dq)>;
+// The velocities sampled at one q (called once per q, so that it may draw random ones).
+using VelocitySample = std::function<std::vector<Eigen::VectorXd>()>;
+
+// min / max of f over QGrid(c, per_joint) x velocities(); without `velocities`, the vertices of the
+// velocity box (VelocityVertices).
+SampledState MinOverStates(const Certificate& c, int per_joint, const StateFunction& f,
+                           const VelocitySample& velocities = {});
+SampledState MaxOverStates(const Certificate& c, int per_joint, const StateFunction& f,
+                           const VelocitySample& velocities = {});
 
 }  // namespace wg2::testing
 
