@@ -24,6 +24,15 @@ bool Mentions(const GateResult& gate, const std::string& word) {
   return false;
 }
 
+// The designed certificate with Y tripled (and X its inverse, so that the certificate stays
+// consistent): eig(L) up to 60 rad/s against its omega_max of 20.
+Certificate WithTripledGains() {
+  Certificate cert = testing::DesignedWg2Certificate();
+  cert.Y *= 3.0;
+  cert.X = cert.Y.inverse();
+  return cert;
+}
+
 TEST(CertificateGate, AcceptsTheDesignedCertificateAndConfiguresAnObserver) {
   const RobotModel& model = BuiltinWg2Model();
   const GateResult gate = GateCertificate(model, testing::DesignedWg2Certificate());
@@ -56,11 +65,7 @@ TEST(CertificateGate, RefusesACertificateWithOtherJointCount) {
 }
 
 TEST(CertificateGate, RefusesGainsBeyondTheBandwidthCapWithTheHypothesisName) {
-  // Y tripled: eig(L) up to 60 rad/s against the certificate's omega_max of 20.
-  Certificate cert = testing::DesignedWg2Certificate();
-  cert.Y *= 3.0;
-  cert.X = cert.Y.inverse();
-  const GateResult gate = GateCertificate(BuiltinWg2Model(), cert);
+  const GateResult gate = GateCertificate(BuiltinWg2Model(), WithTripledGains());
   EXPECT_FALSE(gate.accepted());
   EXPECT_FALSE(gate.gains.has_value());
   EXPECT_TRUE(Mentions(gate, "'bandwidth'")) << gate.Message();
@@ -78,11 +83,8 @@ TEST(CertificateGate, RefusesAnInconsistentCertificate) {
 }
 
 TEST(CertificateGate, RequireThrowsAnInputErrorNamingTheFile) {
-  Certificate cert = testing::DesignedWg2Certificate();
-  cert.Y *= 3.0;
-  cert.X = cert.Y.inverse();
   try {
-    RequireCertifiedGains(BuiltinWg2Model(), cert, "gains.json");
+    RequireCertifiedGains(BuiltinWg2Model(), WithTripledGains(), "gains.json");
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "gains.json");
