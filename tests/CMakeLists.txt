@@ -26,12 +26,13 @@ add_custom_target(wg2_test_gains
 
 # Test-only support (tests/testing/): models built in code, the KDL oracle, certificates built in
 # test code (independently of design/ and verify/) and the designed ones above, gains without the
-# certificate gate.
+# certificate gate, the commands run as programs.
 add_library(wg2_testing STATIC
   testing/test_models.cc
   testing/kdl_oracle.cc
   testing/test_certificates.cc
-  testing/ndo_test_support.cc)
+  testing/ndo_test_support.cc
+  testing/command_run.cc)
 target_link_libraries(wg2_testing PUBLIC wg2_io wg2_observer ${orocos_kdl_LIBRARIES})
 target_include_directories(wg2_testing SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(wg2_testing PUBLIC

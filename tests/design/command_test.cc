@@ -1,44 +1,24 @@
 // wg2-design-gains as a command (spec section 8): exit codes, the infeasibility message and its
 // "smallest omega_max that would work" (checked by running just above and below it), the
 // certificate file and the summary.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "observer/io/certificate_json.h"
+#include "tests/testing/command_run.h"
 
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using wg2::testing::CommandRun;
 
 CommandRun RunDesign(const std::string& args) {
   static int calls = 0;
   const std::string stem = ::testing::TempDir() + "wg2_design_" + std::to_string(::getpid()) + "_" +
                            std::to_string(++calls);
-  const std::string out = stem + ".stdout", err = stem + ".stderr";
-  const std::string command = std::string(WG2_DESIGN_GAINS_EXE) + " " + args + " > " + out + " 2> " + err;
-  const int status = std::system(command.c_str());
-  CommandRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = Slurp(out);
-  run.err = Slurp(err);
-  return run;
+  return wg2::testing::RunCommand(WG2_DESIGN_GAINS_EXE, args, stem);
 }
 
 TEST(DesignGainsCommand, CertifiesWg2AndWritesTheCertificate) {

@@ -2,19 +2,18 @@
 // when one is refuted or undecided (named, with its counterexample state), 1 for bad input with the
 // file and field named; --json, --progress and --time-budget.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "observer/io/atomic_file.h"
 #include "observer/io/certificate_json.h"
+#include "tests/testing/command_run.h"
 #include "tests/testing/test_models.h"
 #include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
@@ -51,25 +50,8 @@ class CommandTest : public ::testing::Test {
     return Write(name, CertificateToJson(c));
   }
 
-  struct Run {
-    int exit = -1;
-    std::string out, err;
-  };
-  Run Execute(const std::string& args) {
-    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
-    const std::string command = std::string(WG2_VERIFY_GAINS_EXE) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(command.c_str());
-    Run run;
-    run.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = Slurp(out);
-    run.err = Slurp(err);
-    return run;
-  }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+  CommandRun Execute(const std::string& args) {
+    return RunCommand(WG2_VERIFY_GAINS_EXE, args, (dir_ / "run").string());
   }
   // The good certificate's JSON with one edit.
   std::string Edited(const std::function<void(nlohmann::json&)>& edit) {
@@ -80,8 +62,8 @@ class CommandTest : public ::testing::Test {
   // Exit 1, and stderr names the certificate file and `field`.
   void ExpectBadInput(const std::string& text, const std::string& field) {
     const std::string path = Write("bad.json", text);
-    const Run run = Execute(path);
-    EXPECT_EQ(run.exit, kExitBadInput) << run.out << run.err;
+    const CommandRun run = Execute(path);
+    EXPECT_EQ(run.exit_code, kExitBadInput) << run.out << run.err;
     EXPECT_NE(run.err.find(path), std::string::npos) << run.err;
     EXPECT_NE(run.err.find(field), std::string::npos) << "field '" << field << "' in: " << run.err;
   }
@@ -91,15 +73,15 @@ class CommandTest : public ::testing::Test {
 };
 
 TEST_F(CommandTest, ExitsZeroForTheWg2Certificate) {
-  const Run run = Execute(WriteCertificate("good.json", good_));
-  EXPECT_EQ(run.exit, kExitCertified) << run.out << run.err;
+  const CommandRun run = Execute(WriteCertificate("good.json", good_));
+  EXPECT_EQ(run.exit_code, kExitCertified) << run.out << run.err;
   EXPECT_EQ(run.out.rfind("CERTIFIED", 0), 0u) << run.out;
   for (const char* id : kIds) EXPECT_NE(run.out.find(std::string("[proven] ") + id + ":"), std::string::npos) << id;
 }
 
 TEST_F(CommandTest, JsonReportHasEveryHypothesisWithItsStatus) {
-  const Run run = Execute(WriteCertificate("good.json", good_) + " --json");
-  ASSERT_EQ(run.exit, kExitCertified) << run.err;
+  const CommandRun run = Execute(WriteCertificate("good.json", good_) + " --json");
+  ASSERT_EQ(run.exit_code, kExitCertified) << run.err;
   const nlohmann::json report = nlohmann::json::parse(run.out);
   EXPECT_EQ(report["format"], "wg2-verify-report/1");
   EXPECT_TRUE(report["certified"].get<bool>());
@@ -114,8 +96,8 @@ TEST_F(CommandTest, JsonReportHasEveryHypothesisWithItsStatus) {
 }
 
 TEST_F(CommandTest, ProgressGoesToStderr) {
-  const Run run = Execute(WriteCertificate("good.json", good_) + " --progress");
-  EXPECT_EQ(run.exit, kExitCertified);
+  const CommandRun run = Execute(WriteCertificate("good.json", good_) + " --progress");
+  EXPECT_EQ(run.exit_code, kExitCertified);
   EXPECT_NE(run.err.find("[wg2-verify]"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("discrete"), std::string::npos);
 }
@@ -124,14 +106,14 @@ TEST_F(CommandTest, ExitsThreeAndNamesTheRefutedHypothesisWithItsCounterexample)
   Certificate c = good_;
   c.zeta_upper *= 0.9;
   c.zeta_lower = std::min(c.zeta_lower, c.zeta_upper);
-  const Run run = Execute(WriteCertificate("low_zeta.json", c));
-  EXPECT_EQ(run.exit, kExitNotCertified) << run.out << run.err;
+  const CommandRun run = Execute(WriteCertificate("low_zeta.json", c));
+  EXPECT_EQ(run.exit_code, kExitNotCertified) << run.out << run.err;
   EXPECT_NE(run.out.find("[refuted] zeta:"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("counterexample: q = ("), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("not certified"), std::string::npos) << run.err;
   // The same in JSON, with the state.
-  const Run json = Execute(WriteCertificate("low_zeta.json", c) + " --json");
-  EXPECT_EQ(json.exit, kExitNotCertified);
+  const CommandRun json = Execute(WriteCertificate("low_zeta.json", c) + " --json");
+  EXPECT_EQ(json.exit_code, kExitNotCertified);
   const nlohmann::json report = nlohmann::json::parse(json.out);
   EXPECT_FALSE(report["certified"].get<bool>());
   EXPECT_EQ(report["hypotheses"][3]["id"], "zeta");
@@ -140,21 +122,22 @@ TEST_F(CommandTest, ExitsThreeAndNamesTheRefutedHypothesisWithItsCounterexample)
 }
 
 TEST_F(CommandTest, ExitsThreeWhenTheTimeBudgetRunsOut) {
-  const Run run = Execute(WriteCertificate("good.json", good_) + " --time-budget 1e-9");
-  EXPECT_EQ(run.exit, kExitNotCertified) << run.out << run.err;
+  const CommandRun run = Execute(WriteCertificate("good.json", good_) + " --time-budget 1e-9");
+  EXPECT_EQ(run.exit_code, kExitNotCertified) << run.out << run.err;
   EXPECT_NE(run.out.find("[undecided]"), std::string::npos) << run.out;
 }
 
 TEST_F(CommandTest, ExitsThreeForAModelFileChangedAfterDesign) {
-  std::string yaml = Slurp(std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
+  std::string yaml = ReadTextFile(std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
   const std::string from = "d: 0.085";
   ASSERT_NE(yaml.find(from), std::string::npos);
   yaml.replace(yaml.find(from), from.size(), "d: 0.1");
   const std::string cert = WriteCertificate("good.json", good_);
-  const Run same = Execute(cert + " --model " + std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
-  EXPECT_EQ(same.exit, kExitCertified) << same.out << same.err;
-  const Run run = Execute(cert + " --model " + Write("changed.yaml", yaml));
-  EXPECT_EQ(run.exit, kExitNotCertified) << run.out << run.err;
+  const CommandRun same =
+      Execute(cert + " --model " + std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
+  EXPECT_EQ(same.exit_code, kExitCertified) << same.out << same.err;
+  const CommandRun run = Execute(cert + " --model " + Write("changed.yaml", yaml));
+  EXPECT_EQ(run.exit_code, kExitNotCertified) << run.out << run.err;
   EXPECT_NE(run.out.find("[refuted] model:"), std::string::npos) << run.out;
 }
 
@@ -200,25 +183,25 @@ TEST_F(CommandTest, RefusesACertificateForAnotherJointCount) {
     return o;
   }());
   const std::string path = WriteCertificate("three.json", three);
-  const Run run = Execute(path);
-  EXPECT_EQ(run.exit, kExitBadInput) << run.out << run.err;
+  const CommandRun run = Execute(path);
+  EXPECT_EQ(run.exit_code, kExitBadInput) << run.out << run.err;
   EXPECT_NE(run.err.find("workspace.q_min"), std::string::npos) << run.err;
 }
 
 TEST_F(CommandTest, RefusesBadOptionsAndFiles) {
   const std::string cert = WriteCertificate("good.json", good_);
-  Run run = Execute(cert + " --time-budget -1");
-  EXPECT_EQ(run.exit, kExitBadInput);
+  CommandRun run = Execute(cert + " --time-budget -1");
+  EXPECT_EQ(run.exit_code, kExitBadInput);
   EXPECT_NE(run.err.find("--time-budget"), std::string::npos) << run.err;
   run = Execute("");
-  EXPECT_EQ(run.exit, kExitBadInput) << "CERT is required";
+  EXPECT_EQ(run.exit_code, kExitBadInput) << "CERT is required";
   run = Execute(cert + " --no-such-option");
-  EXPECT_EQ(run.exit, kExitBadInput);
+  EXPECT_EQ(run.exit_code, kExitBadInput);
   run = Execute((dir_ / "missing.json").string());
-  EXPECT_EQ(run.exit, kExitBadInput);
+  EXPECT_EQ(run.exit_code, kExitBadInput);
   EXPECT_NE(run.err.find("missing.json"), std::string::npos) << run.err;
   run = Execute(cert + " --model " + Write("bad.yaml", "format: wg2-robot-model/1\nname: [unclosed\n"));
-  EXPECT_EQ(run.exit, kExitBadInput);
+  EXPECT_EQ(run.exit_code, kExitBadInput);
   EXPECT_NE(run.err.find("bad.yaml"), std::string::npos) << run.err;
 }
 

@@ -15,7 +15,7 @@ wg2_add_gtest(identification_inertia_test
   LIBS wg2_identification wg2_identification_testing wg2_testing)
 wg2_add_gtest(identification_command_test
   SOURCES command_test.cc
-  LIBS wg2_identification_testing wg2_io)
+  LIBS wg2_identification_testing wg2_testing)
 target_compile_definitions(identification_command_test PRIVATE
   WG2_IDENTIFY_FRICTION_EXE="$<TARGET_FILE:wg2-identify-friction>"
   WG2_IDENTIFY_INERTIA_EXE="$<TARGET_FILE:wg2-identify-inertia>")

@@ -1,12 +1,8 @@
 // wg2-identify-friction and wg2-identify-inertia as commands: exit codes, the model-file update
 // (only the identified lines change, the result reloads), the plot, and clear refusals of bad logs.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -16,14 +12,12 @@
 #include "observer/io/builtin_models.h"
 #include "observer/io/model_yaml.h"
 #include "tests/design/identification/sim_logs.h"
+#include "tests/testing/command_run.h"
 
 namespace wg2 {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::CommandRun;
 
 std::string Dir() {
   static const std::string dir = [] {
@@ -36,14 +30,7 @@ std::string Dir() {
 
 CommandRun RunCommand(const std::string& exe, const std::string& args) {
   static int calls = 0;
-  const std::string stem = Dir() + "/run" + std::to_string(++calls);
-  const std::string command = exe + " " + args + " > " + stem + ".out 2> " + stem + ".err";
-  const int status = std::system(command.c_str());
-  CommandRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = ReadTextFile(stem + ".out");
-  run.err = ReadTextFile(stem + ".err");
-  return run;
+  return testing::RunCommand(exe, args, Dir() + "/run" + std::to_string(++calls));
 }
 
 // Constant-velocity logs of joint 2 (the paper's eq 11 truth) as files: the --log arguments.
