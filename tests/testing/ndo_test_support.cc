@@ -9,7 +9,7 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
-#include "observer/io/model_hash.h"
+#include "tests/testing/test_certificates.h"
 
 namespace wg2::testing {
 namespace {
@@ -77,14 +77,7 @@ SampledFigures Sample(const RobotModel& model) {
 Certificate Build(const RobotModel& model, const SampledFigures& f, const Eigen::MatrixXd& Y,
                   double omega_max, double rate_hz) {
   const int n = model.dof();
-  Certificate c;
-  c.model_name = model.name;
-  c.model_sha256 = ModelSha256(model);
-  for (const JointSpec& j : model.joints) {
-    c.q_min.push_back(j.q_min);
-    c.q_max.push_back(j.q_max);
-    c.dq_max.push_back(j.dq_max);
-  }
+  Certificate c = CertificateOfModel(model);
   c.rate_hz = rate_hz > 0.0 ? rate_hz : model.rate_hz;
   c.zeta_upper = f.zeta;
   c.zeta_lower = f.zeta / 1.05;

@@ -152,8 +152,7 @@ void RestateDerivedFields(const RobotModel& model, Certificate* c, int grid) {
   c->lmi_min_eigenvalue = l - 1e-3 * std::fabs(l);
 }
 
-Certificate BuildTestCertificate(const RobotModel& model, const TestCertificateOptions& o) {
-  const int n = model.dof();
+Certificate CertificateOfModel(const RobotModel& model) {
   Certificate c;
   c.model_name = model.name;
   c.model_sha256 = ModelSha256(model);
@@ -162,6 +161,12 @@ Certificate BuildTestCertificate(const RobotModel& model, const TestCertificateO
     c.q_max.push_back(j.q_max);
     c.dq_max.push_back(j.dq_max);
   }
+  return c;
+}
+
+Certificate BuildTestCertificate(const RobotModel& model, const TestCertificateOptions& o) {
+  const int n = model.dof();
+  Certificate c = CertificateOfModel(model);
   if (!o.q_min.empty()) c.q_min = o.q_min;
   if (!o.q_max.empty()) c.q_max = o.q_max;
   if (!o.dq_max.empty()) c.dq_max = o.dq_max;

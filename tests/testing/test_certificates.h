@@ -35,6 +35,10 @@ struct TestCertificateOptions {
   std::vector<double> q_min, q_max, dq_max;
 };
 
+// What every certificate built in test code starts from: the model's name and SHA-256 and its
+// workspace (position and velocity limits), no gains yet.
+Certificate CertificateOfModel(const RobotModel& model);
+
 // The certificate for `model` (see the file comment); all derived fields (X, Gamma, Gamma_inv,
 // L range, ultimate bound, lmi_min_eigenvalue, SHA-256) are consistent with the gains.
 Certificate BuildTestCertificate(const RobotModel& model, const TestCertificateOptions& options = {});
