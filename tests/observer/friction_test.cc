@@ -181,12 +181,7 @@ TEST(Friction, PiecewiseJetDerivativeIsThePrintedSlope) {
 //   d tau_fri/d dq = (Fs - Fc) exp(-(dq/vs)^2) (-2 dq / vs^2) tanh(dq/ve)
 //                    + (Fc + (Fs - Fc) exp(-(dq/vs)^2)) (1 - tanh^2(dq/ve)) / ve + b.
 TEST(Friction, SmoothFormValueAndJetDerivativeMatchTheClosedForm) {
-  SmoothFriction s;
-  s.coulomb = 0.11;
-  s.stiction = 0.16;
-  s.stribeck_velocity = 0.3;
-  s.smoothing_velocity = 0.01;
-  s.viscous = 0.05;
+  const SmoothFriction s = testing::SmoothFrictionOf(0.11, 0.16, 0.3, 0.01, 0.05);
   auto value = [&](double v) {
     return (s.coulomb + (s.stiction - s.coulomb) *
                             std::exp(-(v / s.stribeck_velocity) * (v / s.stribeck_velocity))) *

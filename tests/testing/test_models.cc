@@ -32,11 +32,7 @@ JointFriction CoulombViscous(double coulomb, double viscous, double band) {
   f.simplified =
       Piecewise({-band, band}, {viscous, inner_slope, viscous}, {-coulomb, 0.0, coulomb});
   f.has_smooth = true;
-  f.smooth.coulomb = coulomb;
-  f.smooth.stiction = 1.2 * coulomb;
-  f.smooth.stribeck_velocity = 0.2;
-  f.smooth.smoothing_velocity = 0.01;
-  f.smooth.viscous = viscous;
+  f.smooth = SmoothFrictionOf(coulomb, 1.2 * coulomb, 0.2, 0.01, viscous);
   return f;
 }
 
@@ -51,6 +47,14 @@ void SetInertia(double ixx, double iyy, double izz, double ixy, double iyz, doub
   link->ixz = ixz;
 }
 
+// Position range [rad or m], velocity limit [rad/s or m/s] and torque limit [N*m or N].
+void SetLimits(double q_min, double q_max, double dq_max, double torque_limit, JointSpec* joint) {
+  joint->q_min = q_min;
+  joint->q_max = q_max;
+  joint->dq_max = dq_max;
+  joint->torque_limit = torque_limit;
+}
+
 JointSpec Revolute(std::string name, DhRow dh, double direction) {
   JointSpec joint;
   joint.name = std::move(name);
@@ -61,6 +65,11 @@ JointSpec Revolute(std::string name, DhRow dh, double direction) {
 }
 
 }  // namespace
+
+SmoothFriction SmoothFrictionOf(double coulomb, double stiction, double stribeck_velocity,
+                                double smoothing_velocity, double viscous) {
+  return SmoothFriction{coulomb, stiction, stribeck_velocity, smoothing_velocity, viscous};
+}
 
 RobotModel Wg2ModelFromSpec() {
   // Units: the paper gives lengths in mm and inertias in kg*cm^2. The values below are written as
@@ -78,18 +87,12 @@ RobotModel Wg2ModelFromSpec() {
   JointSpec ps = Revolute("ps", DhRow{0.0, -kPi / 2, 0.085, -kPi / 2}, 1.0);  // d1 = 0.085 m (spec)
 
   ps.gear_ratio = 15.0;  // spec section 1: 15:1
-  ps.q_min = -kPi / 2;   // spec section 4
-  ps.q_max = kPi / 2;
-  ps.dq_max = 2.0;
-  ps.torque_limit = 2.0;  // not in the spec or paper: the example file's assumption
-  ps.link.mass = 2.176;   // Table 2
+  // Spec section 4; the torque limit is not in the spec or paper: the example file's assumption.
+  SetLimits(-kPi / 2, kPi / 2, 2.0, 2.0, &ps);
+  ps.link.mass = 2.176;  // Table 2
   ps.link.com = {-1.6e-3, 17.8e-3, -5.9e-3};
-  ps.link.ixx = 1161e-4;
-  ps.link.iyy = 327e-4;
-  ps.link.izz = 1071e-4;
-  ps.link.ixy = -3e-4;  // spec table order: Ixy, Iyz, Ixz = -3, -29, -77
-  ps.link.iyz = -29e-4;
-  ps.link.ixz = -77e-4;
+  // Spec table order: Ixy, Iyz, Ixz = -3, -29, -77.
+  SetInertia(1161e-4, 327e-4, 1071e-4, -3e-4, -29e-4, -77e-4, &ps.link);
   // Eq 10 (original) and eq 12 (simplified), pieces in increasing velocity.
   ps.friction.original = Piecewise({-0.5, 0.0, 0.5},                    //
                                    {-0.0042, 0.0475, 0.0523, -0.0036},  //
@@ -102,18 +105,11 @@ RobotModel Wg2ModelFromSpec() {
   JointSpec fe = Revolute("fe", DhRow{0.05, 0.0, 0.0, -kPi / 2}, -1.0);  // a2 = 0.05 m (spec)
 
   fe.gear_ratio = 16.0;  // spec section 1: 16:1
-  fe.q_min = -kPi / 3;   // spec section 4
-  fe.q_max = kPi / 3;
-  fe.dq_max = 2.0;
-  fe.torque_limit = 1.0;  // not in the spec or paper: the example file's assumption
-  fe.link.mass = 0.216;   // Table 2
+  // Spec section 4; the torque limit is not in the spec or paper: the example file's assumption.
+  SetLimits(-kPi / 3, kPi / 3, 2.0, 1.0, &fe);
+  fe.link.mass = 0.216;  // Table 2
   fe.link.com = {-48.7e-3, -4.3e-3, 53.3e-3};
-  fe.link.ixx = 9e-4;
-  fe.link.iyy = 9e-4;
-  fe.link.izz = 12e-4;
-  fe.link.ixy = 0.0;
-  fe.link.iyz = 0.0;
-  fe.link.ixz = -2e-4;
+  SetInertia(9e-4, 9e-4, 12e-4, 0.0, 0.0, -2e-4, &fe.link);
   // Eq 11 (original) and eq 13 (simplified).
   fe.friction.original = Piecewise({0.0}, {-0.0065, -0.0077}, {-0.0776, 0.0527});
   fe.friction.simplified =
@@ -134,10 +130,7 @@ RobotModel ThreeDofPrismaticArm() {
 
   // Every DH entry nonzero in every row, including the one the joint moves (its value at q = 0).
   JointSpec j1 = Revolute("shoulder", DhRow{0.11, 0.7, 0.21, 0.3}, 1.0);
-  j1.q_min = -2.0;
-  j1.q_max = 2.0;
-  j1.dq_max = 1.5;
-  j1.torque_limit = 40.0;
+  SetLimits(-2.0, 2.0, 1.5, 40.0, &j1);
   j1.link.mass = 3.1;
   j1.link.com = {-0.04, 0.02, -0.08};
   SetInertia(0.031, 0.027, 0.019, 0.002, -0.003, 0.0015, &j1.link);
@@ -148,20 +141,14 @@ RobotModel ThreeDofPrismaticArm() {
   j2.type = JointType::kPrismatic;
   j2.dh = DhRow{0.05, -0.4, 0.15, 0.5};  // d = 0.15 m at q2 = 0
   j2.direction = -1.0;                   // d_2 = 0.15 - q2
-  j2.q_min = -0.1;                       // [m]
-  j2.q_max = 0.12;
-  j2.dq_max = 0.5;          // [m/s]
-  j2.torque_limit = 150.0;  // [N]
+  SetLimits(-0.1, 0.12, 0.5, 150.0, &j2);  // [m], [m/s], [N]
   j2.link.mass = 1.7;
   j2.link.com = {0.01, -0.03, 0.06};
   SetInertia(0.012, 0.015, 0.009, -0.001, 0.0012, 0.0007, &j2.link);
   j2.friction = CoulombViscous(2.0, 8.0, 0.02);
 
   JointSpec j3 = Revolute("wrist", DhRow{0.12, 0.9, 0.03, -0.2}, 1.0);
-  j3.q_min = -1.5;
-  j3.q_max = 1.5;
-  j3.dq_max = 2.0;
-  j3.torque_limit = 8.0;
+  SetLimits(-1.5, 1.5, 2.0, 8.0, &j3);
   j3.link.mass = 0.8;
   j3.link.com = {-0.05, 0.01, 0.02};
   SetInertia(0.004, 0.0055, 0.0035, 0.0004, -0.0006, -0.0003, &j3.link);
@@ -187,10 +174,7 @@ RobotModel PlanarTwoLinkArm(const PlanarArmParameters& p) {
     // Frame {i} sits at the far end of link i with x_i along the link, so the COM, lc_i from
     // joint i, is at x = lc_i - l_i.
     JointSpec joint = Revolute(names[i], DhRow{lengths[i], 0.0, 0.0, 0.0}, 1.0);
-    joint.q_min = -kPi;
-    joint.q_max = kPi;
-    joint.dq_max = 3.0;
-    joint.torque_limit = 30.0;
+    SetLimits(-kPi, kPi, 3.0, 30.0, &joint);
     joint.link.mass = masses[i];
     joint.link.com = {com_distances[i] - lengths[i], 0.0, 0.0};
     // A slender bar along x: Iyy = Izz = I, Ixx small; Ixx + Iyy >= Izz keeps it physical.
@@ -216,20 +200,14 @@ RobotModel FastHeavyArm() {
   model.friction_placement = FrictionPlacement::kInside;
 
   JointSpec base = Revolute("turntable", DhRow{0.1, kPi / 2, 0.3, 0.0}, 1.0);
-  base.q_min = -kPi;
-  base.q_max = kPi;
-  base.dq_max = 8.0;
-  base.torque_limit = 120.0;
+  SetLimits(-kPi, kPi, 8.0, 120.0, &base);
   base.link.mass = 4.0;
   base.link.com = {-0.05, -0.1, 0.0};
   SetInertia(0.05, 0.04, 0.06, 0.002, 0.0, -0.001, &base.link);
   base.friction = CoulombViscous(1.0, 0.2, 0.1);
 
   JointSpec arm = Revolute("shoulder", DhRow{0.6, 0.0, 0.0, 0.0}, -1.0);
-  arm.q_min = -kPi / 2;
-  arm.q_max = kPi / 2;
-  arm.dq_max = 10.0;
-  arm.torque_limit = 100.0;
+  SetLimits(-kPi / 2, kPi / 2, 10.0, 100.0, &arm);
   arm.link.mass = 5.0;
   arm.link.com = {-0.2, 0.01, 0.02};  // 0.4 m from the shoulder
   SetInertia(0.012, 0.16, 0.155, 0.003, 0.001, -0.002, &arm.link);

@@ -35,6 +35,12 @@ RobotModel PlanarTwoLinkArm(const PlanarArmParameters& p = {});
 // case for the dM/dt bound and the gain design.
 RobotModel FastHeavyArm();
 
+// The smooth friction form of robot_model.h from its parameters, in the struct's order: Coulomb
+// and stiction levels [N*m], Stribeck and smoothing velocities [rad/s], viscous coefficient
+// [N*m*s/rad].
+SmoothFriction SmoothFrictionOf(double coulomb, double stiction, double stribeck_velocity,
+                                double smoothing_velocity, double viscous);
+
 // A joint-space state [rad, m; rad/s, m/s].
 struct JointState {
   Eigen::VectorXd q;

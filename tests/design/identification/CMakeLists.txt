@@ -6,7 +6,7 @@ wg2_target_defaults(wg2_identification_testing)
 
 wg2_add_gtest(identification_friction_test
   SOURCES friction_identification_test.cc
-  LIBS wg2_identification wg2_identification_testing)
+  LIBS wg2_identification wg2_identification_testing wg2_testing)
 wg2_add_gtest(identification_model_update_test
   SOURCES model_update_test.cc
   LIBS wg2_identification wg2_io)

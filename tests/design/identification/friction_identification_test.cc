@@ -17,6 +17,7 @@
 #include "observer/io/builtin_models.h"
 #include "observer/io/input_error.h"
 #include "tests/design/identification/sim_logs.h"
+#include "tests/testing/test_models.h"
 
 namespace wg2 {
 namespace {
@@ -31,13 +32,7 @@ constexpr int kCycles = 2;  // back-and-forth runs per velocity
 
 // A continuous (Stribeck) friction for the smooth-form comparison, close to the paper's joint 1.
 SmoothFriction StribeckTruth() {
-  SmoothFriction s;
-  s.coulomb = 0.11;
-  s.stiction = 0.15;
-  s.stribeck_velocity = 0.08;
-  s.smoothing_velocity = 0.02;
-  s.viscous = 0.01;
-  return s;
+  return testing::SmoothFrictionOf(0.11, 0.15, 0.08, 0.02, 0.01);
 }
 
 RobotModel StribeckPlant() {
