@@ -13,15 +13,12 @@
 #include "observer/dynamics.h"
 #include "observer/math/jet.h"
 #include "observer/robot_model.h"
+#include "tests/observer/dynamics_test_support.h"
 #include "tests/testing/kdl_oracle.h"
 #include "tests/testing/test_models.h"
 
-namespace wg2 {
+namespace wg2::testing {
 namespace {
-
-using testing::JointState;
-using testing::ReferenceScales;
-using testing::RelativeError;
 
 // The identities below hold exactly in real arithmetic; in double each side is a few hundred
 // operations on terms of the size of the reference scale, so a correct implementation is within
@@ -32,17 +29,7 @@ constexpr double kIdentityTolerance = 1e-12;
 constexpr int kStates = 300;
 constexpr double kBeyondWorkspace = 3.0;  // box three times the workspace (RandomStates)
 
-// The largest joint count among the test models: Jets carry this many derivatives.
-constexpr int kMaxDof = 3;
-using JetQ = ceres::Jet<double, kMaxDof>;  // derivatives with respect to q
-using JetT = ceres::Jet<double, 1>;        // derivative with respect to time
-
 using DynamicsDataX = DynamicsData<double, Eigen::Dynamic>;
-
-std::vector<RobotModel> AllModels() {
-  return {testing::Wg2ModelFromSpec(), testing::ThreeDofPrismaticArm(), testing::FastHeavyArm(),
-          testing::PlanarTwoLinkArm()};
-}
 
 // ----------------------------------------------------------------------------------------------
 // Structure of the Euler-Lagrange equations.
@@ -53,8 +40,8 @@ TEST(DynamicsInvariants, MdotMinusTwoCIsSkewSymmetric) {
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
-    const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 21)) {
+    const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 21)) {
       ComputeDynamics(chain, s.q, s.dq, &data);
       const Eigen::MatrixXd S = data.Mdot - 2.0 * data.C;
       const double v = s.dq.cwiseAbs().maxCoeff();
@@ -74,9 +61,9 @@ TEST(DynamicsInvariants, ChristoffelFormIsSymmetric) {
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
-    const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-    const std::vector<JointState> xs = testing::RandomStates(model, kStates, kBeyondWorkspace, 22);
-    const std::vector<JointState> ys = testing::RandomStates(model, kStates, kBeyondWorkspace, 23);
+    const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+    const std::vector<JointState> xs = RandomStates(model, kStates, kBeyondWorkspace, 22);
+    const std::vector<JointState> ys = RandomStates(model, kStates, kBeyondWorkspace, 23);
     for (int k = 0; k < kStates; ++k) {
       const Eigen::VectorXd& q = xs[k].q;
       const Eigen::VectorXd& x = xs[k].dq;
@@ -91,21 +78,26 @@ TEST(DynamicsInvariants, ChristoffelFormIsSymmetric) {
   }
 }
 
+// Our kinetic energy at s, 1/2 dq^T M(q) dq, equals `reference` (computed without our M) to
+// kIdentityTolerance of the energy's scale, inertia |dq|_inf^2.
+void ExpectKineticEnergy(const RobotModel& model, const ChainXd& chain, const JointState& s,
+                         double reference, double inertia_scale, DynamicsDataX* data) {
+  ComputeMassMatrix(chain, s.q, data);
+  const double v = s.dq.cwiseAbs().maxCoeff();
+  EXPECT_NEAR(0.5 * s.dq.dot(data->M * s.dq), reference, kIdentityTolerance * inertia_scale * v * v)
+      << model.name;
+}
+
 // Kinetic energy by KDL: the twists of ChainFkSolverVel_recursive and each link's
 // RigidBodyInertia. Neither M nor any Jacobian of ours is involved.
 TEST(DynamicsInvariants, KineticEnergyMatchesKdlLinkTwists) {
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
-    testing::KdlOracle oracle(model);
-    const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 24)) {
-      ComputeMassMatrix(chain, s.q, &data);
-      const double energy = 0.5 * s.dq.dot(data.M * s.dq);
-      const double v = s.dq.cwiseAbs().maxCoeff();
-      EXPECT_NEAR(energy, oracle.KineticEnergy(s.q, s.dq),
-                  kIdentityTolerance * scales.inertia * v * v)
-          << model.name;
+    KdlOracle oracle(model);
+    const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 24)) {
+      ExpectKineticEnergy(model, chain, s, oracle.KineticEnergy(s.q, s.dq), scales.inertia, &data);
     }
   }
 }
@@ -115,18 +107,11 @@ TEST(DynamicsInvariants, KineticEnergyMatchesKdlLinkTwists) {
 // T = sum_i 1/2 m_i |v_i|^2 + 1/2 w_i^T R_i I_i R_i^T w_i.
 TEST(DynamicsInvariants, KineticEnergyMatchesTimeDerivativeOfPoses) {
   for (const RobotModel& model : AllModels()) {
-    const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
-    const ChainTpl<JetT, Eigen::Dynamic> jet_chain = MakeChain<JetT, Eigen::Dynamic>(model);
-    DynamicsDataX data(chain.dof());
-    DynamicsData<JetT, Eigen::Dynamic> jet_data(chain.dof());
-    const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 25)) {
-      VectorN<JetT, Eigen::Dynamic> q_of_t(chain.dof());
-      for (int i = 0; i < chain.dof(); ++i) {
-        q_of_t(i).a = s.q(i);
-        q_of_t(i).v(0) = s.dq(i);
-      }
-      ForwardKinematics(jet_chain, q_of_t, &jet_data);
+    DoubleAndJetChains<JetT> chains(model);
+    auto& [chain, jet_chain, data, jet_data] = chains;
+    const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 25)) {
+      ForwardKinematics(jet_chain, JetsAlongDq(s.q, s.dq), &jet_data);
       double energy = 0.0;
       for (int i = 0; i < chain.dof(); ++i) {
         Eigen::Vector3d v;
@@ -148,11 +133,7 @@ TEST(DynamicsInvariants, KineticEnergyMatchesTimeDerivativeOfPoses) {
         energy +=
             0.5 * joint.link.mass * v.squaredNorm() + 0.5 * w.dot(R * inertia * R.transpose() * w);
       }
-      ComputeMassMatrix(chain, s.q, &data);
-      const double v = s.dq.cwiseAbs().maxCoeff();
-      EXPECT_NEAR(0.5 * s.dq.dot(data.M * s.dq), energy,
-                  kIdentityTolerance * scales.inertia * v * v)
-          << model.name;
+      ExpectKineticEnergy(model, chain, s, energy, scales.inertia, &data);
     }
   }
 }
@@ -161,17 +142,13 @@ TEST(DynamicsInvariants, KineticEnergyMatchesTimeDerivativeOfPoses) {
 // differentiated by Jets.
 TEST(DynamicsInvariants, GravityIsTheGradientOfThePotentialEnergy) {
   for (const RobotModel& model : AllModels()) {
-    const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
-    const ChainTpl<JetQ, Eigen::Dynamic> jet_chain = MakeChain<JetQ, Eigen::Dynamic>(model);
-    DynamicsDataX data(chain.dof());
-    DynamicsData<JetQ, Eigen::Dynamic> jet_data(chain.dof());
-    const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
+    DoubleAndJetChains<JetQ> chains(model);
+    auto& [chain, jet_chain, data, jet_data] = chains;
+    const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
     const Eigen::Vector3d g(model.gravity[0], model.gravity[1], model.gravity[2]);
     ASSERT_LE(chain.dof(), kMaxDof);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 26)) {
-      VectorN<JetQ, Eigen::Dynamic> q(chain.dof());
-      for (int i = 0; i < chain.dof(); ++i) q(i) = JetQ(s.q(i), i);
-      ForwardKinematics(jet_chain, q, &jet_data);
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 26)) {
+      ForwardKinematics(jet_chain, JetsOfQ(s.q), &jet_data);
       JetQ potential(0.0);
       for (int i = 0; i < chain.dof(); ++i) {
         const double m = model.joints[i].link.mass;
@@ -194,10 +171,10 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
     EXPECT_GT(eigenvalues.minCoeff(), 0.0) << model.name << " M =\n" << M;
     EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M).info(), Eigen::Success) << model.name;
   };
-  const RobotModel wg2 = testing::Wg2ModelFromSpec();
+  const RobotModel wg2 = Wg2ModelFromSpec();
   const Chain2d chain = MakeChain<double, 2>(wg2);
   DynamicsData<double, 2> data(2);
-  const double wg2_inertia = testing::ScalesOf(wg2, 1.0).inertia;
+  const double wg2_inertia = ScalesOf(wg2, 1.0).inertia;
   constexpr int kGrid = 41;
   for (int a = 0; a < kGrid; ++a) {
     for (int b = 0; b < kGrid; ++b) {
@@ -213,8 +190,8 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain_x = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data_x(chain_x.dof());
-    const double inertia = testing::ScalesOf(model, 1.0).inertia;
-    for (const JointState& s : testing::RandomStates(model, kStates, 1.0, 27)) {
+    const double inertia = ScalesOf(model, 1.0).inertia;
+    for (const JointState& s : RandomStates(model, kStates, 1.0, 27)) {
       ComputeMassMatrix(chain_x, s.q, &data_x);
       expect_spd(model, data_x.M, inertia);
     }
@@ -227,15 +204,15 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
 // d1 shifts the whole chain along z0, which is joint 1's axis and perpendicular to gravity (spec
 // sections 1 and 3): neither the kinetic nor the potential energy changes, nor do M, C, G, Mdot.
 TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
-  const RobotModel wg2 = testing::Wg2ModelFromSpec();
+  const RobotModel wg2 = Wg2ModelFromSpec();
   const Chain2d chain = MakeChain<double, 2>(wg2);
   DynamicsData<double, 2> reference(2), data(2);
-  const ReferenceScales scales = testing::ScalesOf(wg2, kBeyondWorkspace);
+  const ReferenceScales scales = ScalesOf(wg2, kBeyondWorkspace);
   for (const double d1 : {0.0, -0.3, 0.5, 2.0}) {
     RobotModel moved = wg2;
     moved.joints[0].dh.d = d1;
     const Chain2d moved_chain = MakeChain<double, 2>(moved);
-    for (const JointState& s : testing::RandomStates(wg2, kStates, kBeyondWorkspace, 28)) {
+    for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 28)) {
       const Eigen::Vector2d q = s.q, dq = s.dq;
       ComputeDynamics(chain, q, dq, &reference);
       ComputeDynamics(moved_chain, q, dq, &data);
@@ -251,11 +228,11 @@ TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
 // Turning the whole chain about joint 1's axis changes no distance or relative orientation, so M
 // does not depend on q1 (true of any serial chain's first joint): dM/dq1 = 0.
 TEST(DynamicsInvariants, Wg2MassMatrixDoesNotDependOnQ1) {
-  const RobotModel wg2 = testing::Wg2ModelFromSpec();
+  const RobotModel wg2 = Wg2ModelFromSpec();
   const Chain2d chain = MakeChain<double, 2>(wg2);
   DynamicsData<double, 2> reference(2), data(2);
-  const double inertia = testing::ScalesOf(wg2, kBeyondWorkspace).inertia;
-  for (const JointState& s : testing::RandomStates(wg2, kStates, kBeyondWorkspace, 29)) {
+  const double inertia = ScalesOf(wg2, kBeyondWorkspace).inertia;
+  for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 29)) {
     ComputeMassMatrixDerivatives(chain, Eigen::Vector2d(0.0, s.q(1)), &reference);
     ComputeMassMatrixDerivatives(chain, Eigen::Vector2d(s.q), &data);
     EXPECT_LE(RelativeError(data.M, reference.M, inertia), kIdentityTolerance);
@@ -268,7 +245,7 @@ TEST(DynamicsInvariants, Wg2MassMatrixDoesNotDependOnQ1) {
 // dynamics. Changing the others (within physical inertias) changes nothing, which is also why they
 // cannot be identified from joint data.
 TEST(DynamicsInvariants, Wg2DynamicsSeeOnlyIyyAndTheOffAxisComOfLink1) {
-  const RobotModel wg2 = testing::Wg2ModelFromSpec();
+  const RobotModel wg2 = Wg2ModelFromSpec();
   RobotModel changed = wg2;
   LinkInertia& link1 = changed.joints[0].link;
   link1.ixx = 0.09;
@@ -281,8 +258,8 @@ TEST(DynamicsInvariants, Wg2DynamicsSeeOnlyIyyAndTheOffAxisComOfLink1) {
   const Chain2d chain = MakeChain<double, 2>(wg2);
   const Chain2d changed_chain = MakeChain<double, 2>(changed);
   DynamicsData<double, 2> reference(2), data(2);
-  const ReferenceScales scales = testing::ScalesOf(wg2, kBeyondWorkspace);
-  for (const JointState& s : testing::RandomStates(wg2, kStates, kBeyondWorkspace, 32)) {
+  const ReferenceScales scales = ScalesOf(wg2, kBeyondWorkspace);
+  for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 32)) {
     const Eigen::Vector2d q = s.q, dq = s.dq;
     ComputeDynamics(chain, q, dq, &reference);
     ComputeDynamics(changed_chain, q, dq, &data);
@@ -303,12 +280,12 @@ TEST(DynamicsInvariants, Wg2DynamicsSeeOnlyIyyAndTheOffAxisComOfLink1) {
 // Closed form: the planar two-link arm (Spong, Hutchinson and Vidyasagar, sec. 7.4.1).
 
 TEST(DynamicsInvariants, PlanarTwoLinkArmMatchesTheTextbookClosedForm) {
-  const testing::PlanarArmParameters p;
-  const RobotModel model = testing::PlanarTwoLinkArm(p);
+  const PlanarArmParameters p;
+  const RobotModel model = PlanarTwoLinkArm(p);
   const Chain2d chain = MakeChain<double, 2>(model);
   DynamicsData<double, 2> data(2);
-  const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 30)) {
+  const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 30)) {
     const double q1 = s.q(0), q2 = s.q(1), dq1 = s.dq(0), dq2 = s.dq(1);
     const double c2 = std::cos(q2), s2 = std::sin(q2);
     Eigen::Matrix2d M;
@@ -348,8 +325,8 @@ TEST(DynamicsInvariants, ForwardKinematicsMatchesKdlFrames) {
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
-    testing::KdlOracle oracle(model);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 31)) {
+    KdlOracle oracle(model);
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 31)) {
       ForwardKinematics(chain, s.q, &data);
       const std::vector<Eigen::Isometry3d> frames = oracle.LinkFrames(s.q);
       for (int i = 0; i < chain.dof(); ++i) {
@@ -372,4 +349,4 @@ TEST(DynamicsInvariants, ForwardKinematicsMatchesKdlFrames) {
 }
 
 }  // namespace
-}  // namespace wg2
+}  // namespace wg2::testing

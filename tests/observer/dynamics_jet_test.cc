@@ -11,14 +11,11 @@
 #include "observer/dynamics.h"
 #include "observer/math/jet.h"
 #include "observer/robot_model.h"
+#include "tests/observer/dynamics_test_support.h"
 #include "tests/testing/test_models.h"
 
-namespace wg2 {
+namespace wg2::testing {
 namespace {
-
-using testing::JointState;
-using testing::ReferenceScales;
-using testing::RelativeError;
 
 // dM/dq_k and Mdot in closed form against the Jet derivative of M: both are exact derivatives
 // evaluated in double, so they differ by rounding only (see dynamics_invariants_test.cc).
@@ -37,15 +34,6 @@ constexpr double kSizeVariantTolerance = 1e-14;
 constexpr int kStates = 200;
 constexpr double kBeyondWorkspace = 3.0;
 
-constexpr int kMaxDof = 3;
-using JetQ = ceres::Jet<double, kMaxDof>;  // derivatives with respect to q
-using JetT = ceres::Jet<double, 1>;        // derivative with respect to time
-
-std::vector<RobotModel> AllModels() {
-  return {testing::Wg2ModelFromSpec(), testing::ThreeDofPrismaticArm(), testing::FastHeavyArm(),
-          testing::PlanarTwoLinkArm()};
-}
-
 // Entry (r, c) of derivative k of a matrix of Jets.
 template <int K>
 Eigen::MatrixXd JetDerivative(
@@ -59,18 +47,14 @@ Eigen::MatrixXd JetDerivative(
 
 TEST(DynamicsJet, MassMatrixDerivativesMatchJetAutodiff) {
   for (const RobotModel& model : AllModels()) {
-    const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
-    const ChainTpl<JetQ, Eigen::Dynamic> jet_chain = MakeChain<JetQ, Eigen::Dynamic>(model);
-    DynamicsData<double, Eigen::Dynamic> data(chain.dof());
-    DynamicsData<JetQ, Eigen::Dynamic> jet_data(chain.dof());
-    const double inertia = testing::ScalesOf(model, kBeyondWorkspace).inertia;
+    DoubleAndJetChains<JetQ> chains(model);
+    auto& [chain, jet_chain, data, jet_data] = chains;
+    const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
     const int n = chain.dof();
     ASSERT_LE(n, kMaxDof);
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 41)) {
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 41)) {
       ComputeMassMatrixDerivatives(chain, s.q, &data);
-      VectorN<JetQ, Eigen::Dynamic> q(n);
-      for (int i = 0; i < n; ++i) q(i) = JetQ(s.q(i), i);
-      ComputeMassMatrix(jet_chain, q, &jet_data);
+      ComputeMassMatrix(jet_chain, JetsOfQ(s.q), &jet_data);
       for (int k = 0; k < n; ++k) {
         EXPECT_LE(RelativeError(data.dM_dq[k], JetDerivative(jet_data.M, k), inertia),
                   kDerivativeTolerance)
@@ -84,9 +68,9 @@ TEST(DynamicsJet, MassMatrixDerivativesMatchCentralDifferences) {
   for (const RobotModel& model : AllModels()) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsData<double, Eigen::Dynamic> data(chain.dof()), plus(chain.dof()), minus(chain.dof());
-    const double inertia = testing::ScalesOf(model, kBeyondWorkspace).inertia;
+    const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
     const int n = chain.dof();
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 42)) {
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 42)) {
       ComputeMassMatrixDerivatives(chain, s.q, &data);
       for (int k = 0; k < n; ++k) {
         const Eigen::VectorXd step = kCentralDifferenceStep * Eigen::VectorXd::Unit(n, k);
@@ -103,20 +87,12 @@ TEST(DynamicsJet, MassMatrixDerivativesMatchCentralDifferences) {
 // Mdot = dM(q + t dq)/dt at t = 0: one Jet direction along dq, no partial derivatives involved.
 TEST(DynamicsJet, MdotMatchesJetTimeDerivativeAlongDq) {
   for (const RobotModel& model : AllModels()) {
-    const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
-    const ChainTpl<JetT, Eigen::Dynamic> jet_chain = MakeChain<JetT, Eigen::Dynamic>(model);
-    DynamicsData<double, Eigen::Dynamic> data(chain.dof());
-    DynamicsData<JetT, Eigen::Dynamic> jet_data(chain.dof());
-    const double inertia = testing::ScalesOf(model, kBeyondWorkspace).inertia;
-    const int n = chain.dof();
-    for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 43)) {
+    DoubleAndJetChains<JetT> chains(model);
+    auto& [chain, jet_chain, data, jet_data] = chains;
+    const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
+    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 43)) {
       ComputeDynamics(chain, s.q, s.dq, &data);
-      VectorN<JetT, Eigen::Dynamic> q_of_t(n);
-      for (int i = 0; i < n; ++i) {
-        q_of_t(i).a = s.q(i);
-        q_of_t(i).v(0) = s.dq(i);
-      }
-      ComputeMassMatrix(jet_chain, q_of_t, &jet_data);
+      ComputeMassMatrix(jet_chain, JetsAlongDq(s.q, s.dq), &jet_data);
       EXPECT_LE(RelativeError(data.Mdot, JetDerivative(jet_data.M, 0),
                               inertia * s.dq.cwiseAbs().maxCoeff()),
                 kDerivativeTolerance)
@@ -131,8 +107,8 @@ void ExpectFixedAndDynamicAgree(const RobotModel& model) {
   const ChainXd dynamic_chain = MakeChain<double, Eigen::Dynamic>(model);
   DynamicsData<double, 2> fixed(2);
   DynamicsData<double, Eigen::Dynamic> dynamic(2);
-  const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 44)) {
+  const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 44)) {
     const Eigen::Vector2d q = s.q, dq = s.dq;
     ComputeDynamics(fixed_chain, q, dq, &fixed);
     ComputeDynamics(dynamic_chain, s.q, s.dq, &dynamic);
@@ -150,24 +126,24 @@ void ExpectFixedAndDynamicAgree(const RobotModel& model) {
 }
 
 TEST(DynamicsJet, FixedAndDynamicSizeAgreeInDouble) {
-  ExpectFixedAndDynamicAgree(testing::Wg2ModelFromSpec());
-  ExpectFixedAndDynamicAgree(testing::FastHeavyArm());
-  ExpectFixedAndDynamicAgree(testing::PlanarTwoLinkArm());
+  ExpectFixedAndDynamicAgree(Wg2ModelFromSpec());
+  ExpectFixedAndDynamicAgree(FastHeavyArm());
+  ExpectFixedAndDynamicAgree(PlanarTwoLinkArm());
 }
 
 // The whole of ComputeDynamics compiles for Jets at N = 2 and at Eigen::Dynamic, and the two agree
 // in values and derivatives; the values also equal the double computation.
 TEST(DynamicsJet, FixedAndDynamicSizeAgreeInJets) {
   using Jet2 = ceres::Jet<double, 2>;
-  const RobotModel model = testing::Wg2ModelFromSpec();
+  const RobotModel model = Wg2ModelFromSpec();
   const ChainTpl<Jet2, 2> fixed_chain = MakeChain<Jet2, 2>(model);
   const ChainTpl<Jet2, Eigen::Dynamic> dynamic_chain = MakeChain<Jet2, Eigen::Dynamic>(model);
   const Chain2d double_chain = MakeChain<double, 2>(model);
   DynamicsData<Jet2, 2> fixed(2);
   DynamicsData<Jet2, Eigen::Dynamic> dynamic(2);
   DynamicsData<double, 2> reference(2);
-  const ReferenceScales scales = testing::ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : testing::RandomStates(model, kStates, kBeyondWorkspace, 45)) {
+  const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
+  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 45)) {
     VectorN<Jet2, 2> q, dq;
     for (int i = 0; i < 2; ++i) {
       q(i) = Jet2(s.q(i), i);
@@ -204,4 +180,4 @@ TEST(DynamicsJet, FixedAndDynamicSizeAgreeInJets) {
 }
 
 }  // namespace
-}  // namespace wg2
+}  // namespace wg2::testing
