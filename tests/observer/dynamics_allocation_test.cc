@@ -30,6 +30,24 @@ constexpr int kCalls = 1000;
 volatile double g_sink = 0.0;
 void* volatile g_escape = nullptr;
 
+struct AllocationCounts {
+  long new_calls = 0, malloc_calls = 0;
+};
+
+// What `call(k)` for k = 0 .. kCalls - 1 allocates, counted at both levels.
+template <typename Call>
+AllocationCounts CountAllocations(const Call& call) {
+  AllocationCounter counter;
+  for (int k = 0; k < kCalls; ++k) call(k);
+  return {counter.new_calls(), counter.malloc_calls()};
+}
+
+// Both counts zero: operator new and the C allocator (`what` names the call in a failure).
+void ExpectNoAllocation(const AllocationCounts& counts, const std::string& what = "") {
+  EXPECT_EQ(counts.new_calls, 0) << what;
+  EXPECT_EQ(counts.malloc_calls, 0) << what;
+}
+
 // The counters see allocations at all: without these, counters that never count would let the
 // zero-allocation tests pass vacuously.
 TEST(AllocationCounter, SeesOperatorNew) {
@@ -89,43 +107,31 @@ class FixedSizeAllocation : public ::testing::Test {
 };
 
 TEST_F(FixedSizeAllocation, ComputeDynamicsAllocatesNothing) {
-  AllocationCounter counter;
-  for (int k = 0; k < kCalls; ++k) {
+  ExpectNoAllocation(CountAllocations([&](int k) {
     ComputeDynamics(chain_, q_[k], dq_[k], &data_);
     g_sink = data_.C_dq(0) + data_.G(1) + data_.Mdot(0, 1);
-  }
-  EXPECT_EQ(counter.new_calls(), 0);
-  EXPECT_EQ(counter.malloc_calls(), 0);
+  }));
 }
 
 TEST_F(FixedSizeAllocation, ComputeMassMatrixAllocatesNothing) {
-  AllocationCounter counter;
-  for (int k = 0; k < kCalls; ++k) {
+  ExpectNoAllocation(CountAllocations([&](int k) {
     ComputeMassMatrix(chain_, q_[k], &data_);
     g_sink = data_.M(0, 1);
-  }
-  EXPECT_EQ(counter.new_calls(), 0);
-  EXPECT_EQ(counter.malloc_calls(), 0);
+  }));
 }
 
 TEST_F(FixedSizeAllocation, ComputeGravityAllocatesNothing) {
-  AllocationCounter counter;
-  for (int k = 0; k < kCalls; ++k) {
+  ExpectNoAllocation(CountAllocations([&](int k) {
     ComputeGravity(chain_, q_[k], &data_);
     g_sink = data_.G(0);
-  }
-  EXPECT_EQ(counter.new_calls(), 0);
-  EXPECT_EQ(counter.malloc_calls(), 0);
+  }));
 }
 
 TEST_F(FixedSizeAllocation, ComputeMassMatrixDerivativesAllocatesNothing) {
-  AllocationCounter counter;
-  for (int k = 0; k < kCalls; ++k) {
+  ExpectNoAllocation(CountAllocations([&](int k) {
     ComputeMassMatrixDerivatives(chain_, q_[k], &data_);
     g_sink = data_.dM_dq[1](0, 0);
-  }
-  EXPECT_EQ(counter.new_calls(), 0);
-  EXPECT_EQ(counter.malloc_calls(), 0);
+  }));
 }
 
 // The Eigen::Dynamic path (any joint count, buffers sized at construction of DynamicsData) must
@@ -146,44 +152,26 @@ TEST_P(DynamicSizeAllocation, AllocatesNothing) {
   const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
   DynamicsData<double, Eigen::Dynamic> data(chain.dof());
   const std::vector<testing::JointState> states = testing::RandomStates(model, kCalls, 3.0, 52);
-  struct Counts {
-    long new_calls = 0, malloc_calls = 0;
-  } dynamics, mass, gravity;
-  {
-    AllocationCounter counter;
-    for (const testing::JointState& s : states) {
-      ComputeDynamics(chain, s.q, s.dq, &data);
-      g_sink = data.C_dq(0) + data.G(0);
-    }
-    dynamics = {counter.new_calls(), counter.malloc_calls()};
-  }
-  {
-    AllocationCounter counter;
-    for (const testing::JointState& s : states) {
-      ComputeMassMatrix(chain, s.q, &data);
-      g_sink = data.M(0, 0);
-    }
-    mass = {counter.new_calls(), counter.malloc_calls()};
-  }
-  {
-    AllocationCounter counter;
-    for (const testing::JointState& s : states) {
-      ComputeGravity(chain, s.q, &data);
-      g_sink = data.G(0);
-    }
-    gravity = {counter.new_calls(), counter.malloc_calls()};
-  }
+  const AllocationCounts dynamics = CountAllocations([&](int k) {
+    ComputeDynamics(chain, states[k].q, states[k].dq, &data);
+    g_sink = data.C_dq(0) + data.G(0);
+  });
+  const AllocationCounts mass = CountAllocations([&](int k) {
+    ComputeMassMatrix(chain, states[k].q, &data);
+    g_sink = data.M(0, 0);
+  });
+  const AllocationCounts gravity = CountAllocations([&](int k) {
+    ComputeGravity(chain, states[k].q, &data);
+    g_sink = data.G(0);
+  });
   std::printf(
       "[ allocations ] %s, Eigen::Dynamic, %d calls (operator new / malloc): "
       "ComputeDynamics %ld / %ld, ComputeMassMatrix %ld / %ld, ComputeGravity %ld / %ld\n",
       model.name.c_str(), kCalls, dynamics.new_calls, dynamics.malloc_calls, mass.new_calls,
       mass.malloc_calls, gravity.new_calls, gravity.malloc_calls);
-  EXPECT_EQ(dynamics.new_calls, 0);
-  EXPECT_EQ(dynamics.malloc_calls, 0);
-  EXPECT_EQ(mass.new_calls, 0);
-  EXPECT_EQ(mass.malloc_calls, 0);
-  EXPECT_EQ(gravity.new_calls, 0);
-  EXPECT_EQ(gravity.malloc_calls, 0);
+  ExpectNoAllocation(dynamics, "ComputeDynamics");
+  ExpectNoAllocation(mass, "ComputeMassMatrix");
+  ExpectNoAllocation(gravity, "ComputeGravity");
 }
 
 INSTANTIATE_TEST_SUITE_P(TestModels, DynamicSizeAllocation,
