@@ -57,6 +57,20 @@ RobotModel Wg2WithoutFriction() {
   return model;
 }
 
+// The suites run for each friction placement (spec section 6), named as in the model file.
+const auto kBothPlacements =
+    ::testing::Values(FrictionPlacement::kInside, FrictionPlacement::kAfter);
+std::string PlacementName(const ::testing::TestParamInfo<FrictionPlacement>& info) {
+  return std::string(ToString(info.param));
+}
+
+// The default options but for the friction placement.
+NdoOptions WithPlacement(FrictionPlacement placement) {
+  NdoOptions options;
+  options.friction_placement = placement;
+  return options;
+}
+
 struct Sample {
   double t;
   Eigen::Vector2d q, dq, tau, tau_int, tau_d;
@@ -164,9 +178,7 @@ TEST_P(NdoConvergence, ConstantDisturbanceAtTheCertifiedRate) {
   // "after" estimates tau_d = tau_int - tau_fri(dq), constant only without friction.
   const RobotModel model = placement == FrictionPlacement::kAfter ? Wg2WithoutFriction() : Wg2();
   const Certificate cert = testing::SampledCertificate(model, kOmegaMax);
-  NdoOptions options;
-  options.friction_placement = placement;
-  Ndo2 ndo(testing::NdoTestAccess::Gains(model, cert), options);
+  Ndo2 ndo(testing::NdoTestAccess::Gains(model, cert), WithPlacement(placement));
   const double alpha = cert.alpha;
   ASSERT_GT(alpha, 10.0);
   const Eigen::Vector2d disturbance(0.25, -0.08);  // [N*m], constant tau_int
@@ -210,11 +222,7 @@ TEST_P(NdoConvergence, ConstantDisturbanceAtTheCertifiedRate) {
   EXPECT_GT(e_at_1, 0.5 * std::exp(-kOmegaMax / alpha) * e0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Placements, NdoConvergence,
-                         ::testing::Values(FrictionPlacement::kInside, FrictionPlacement::kAfter),
-                         [](const ::testing::TestParamInfo<FrictionPlacement>& info) {
-                           return std::string(ToString(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Placements, NdoConvergence, kBothPlacements, PlacementName);
 
 // Spec section 7: for |d tau_d/dt| <= kappa the error stays within ultimate_bound_per_kappa * kappa
 // (from a zero start error). The bound is loose (cond(X) ~ 28 for WG2); the observer is also held to
@@ -444,9 +452,7 @@ class NdoPlacement : public ::testing::TestWithParam<FrictionPlacement> {};
 
 TEST_P(NdoPlacement, ResetStartsTauDHatAtTheGivenValue) {
   const RobotModel model = Wg2();
-  NdoOptions options;
-  options.friction_placement = GetParam();
-  Ndo2 ndo(testing::SampledGains(model, kOmegaMax), options);
+  Ndo2 ndo(testing::SampledGains(model, kOmegaMax), WithPlacement(GetParam()));
   const std::vector<Sample> samples =
       ExactSignals(model, 1000.0, 0.05, [](double) { return Eigen::Vector2d(0.1, 0.2); });
   for (int k = 0; k < 20; ++k) ndo.Step(samples[k].q, samples[k].dq, samples[k].tau);
@@ -466,8 +472,7 @@ TEST_P(NdoPlacement, OutputsRelateThroughTheFrictionModel) {
   // Spec section 6: tau_d_hat = tau_int_hat - tau_fri_hat(dq) in both placements, with tau_fri_hat
   // the model's friction at the measured dq.
   const RobotModel model = Wg2();
-  NdoOptions options;
-  options.friction_placement = GetParam();
+  NdoOptions options = WithPlacement(GetParam());
   options.friction_form = FrictionForm::kOriginal;
   Ndo2 ndo(testing::SampledGains(model, kOmegaMax), options);
   const std::vector<Sample> samples =
@@ -481,20 +486,13 @@ TEST_P(NdoPlacement, OutputsRelateThroughTheFrictionModel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Placements, NdoPlacement,
-                         ::testing::Values(FrictionPlacement::kInside, FrictionPlacement::kAfter),
-                         [](const ::testing::TestParamInfo<FrictionPlacement>& info) {
-                           return std::string(ToString(info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(Placements, NdoPlacement, kBothPlacements, PlacementName);
 
 TEST(NdoPlacementEquivalence, WithoutFrictionBothPlacementsAgree) {
   const RobotModel model = Wg2WithoutFriction();
   const Certificate cert = testing::SampledCertificate(model, kOmegaMax);
-  NdoOptions inside, after;
-  inside.friction_placement = FrictionPlacement::kInside;
-  after.friction_placement = FrictionPlacement::kAfter;
-  Ndo2 a(testing::NdoTestAccess::Gains(model, cert), inside);
-  Ndo2 b(testing::NdoTestAccess::Gains(model, cert), after);
+  Ndo2 a(testing::NdoTestAccess::Gains(model, cert), WithPlacement(FrictionPlacement::kInside));
+  Ndo2 b(testing::NdoTestAccess::Gains(model, cert), WithPlacement(FrictionPlacement::kAfter));
   for (const Sample& s :
        ExactSignals(model, 1000.0, 1.0, [](double t) { return Eigen::Vector2d(std::cos(3 * t), 0.2); })) {
     EXPECT_EQ(a.Step(s.q, s.dq, s.tau).tau_int_hat, b.Step(s.q, s.dq, s.tau).tau_int_hat);
@@ -506,11 +504,8 @@ TEST(NdoPlacementEquivalence, InsideEstimatesTheInteractionDirectly) {
   // tau_d = tau_int - tau_fri(dq), each tracking its own target.
   const RobotModel model = Wg2();
   const Certificate cert = testing::SampledCertificate(model, kOmegaMax);
-  NdoOptions inside, after;
-  inside.friction_placement = FrictionPlacement::kInside;
-  after.friction_placement = FrictionPlacement::kAfter;
-  Ndo2 a(testing::NdoTestAccess::Gains(model, cert), inside);
-  Ndo2 b(testing::NdoTestAccess::Gains(model, cert), after);
+  Ndo2 a(testing::NdoTestAccess::Gains(model, cert), WithPlacement(FrictionPlacement::kInside));
+  Ndo2 b(testing::NdoTestAccess::Gains(model, cert), WithPlacement(FrictionPlacement::kAfter));
   const std::vector<Sample> samples =
       ExactSignals(model, 1000.0, 3.0, [](double) { return Eigen::Vector2d(0.15, -0.05); });
   double worst_inside = 0.0;
