@@ -3,15 +3,7 @@
 # written by wg2-simulate replayed by wg2-replay to a byte-identical estimates file.
 #   command_exit_codes.sh BIN_DIR WORK_DIR
 set -uo pipefail
-bin=$1 work=$2
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect() {  # expect CODE command...
-  local code=$1; shift
-  "$@" > out.txt 2> err.txt
-  local got=$?
-  [ "$got" -eq "$code" ] || { cat out.txt err.txt >&2; fail "exit $got (expected $code): $*"; }
-}
+. "$(dirname "$0")/../testing/command_checks.sh" "$1" "$2"
 expect 0 "$bin/wg2-design-gains" --omega-max 20 --out gains.json
 printf 't,tau_int1,tau_int2\n0,0,0\n1,0,0\n1.01,0.2,-0.05\n' > profile.csv
 expect 0 "$bin/wg2-simulate" --cert gains.json --profile profile.csv --duration 3 --torque-noise 0.001 \

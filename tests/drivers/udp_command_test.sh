@@ -5,15 +5,8 @@
 # with --peer. Assertions are on counts only, never on times.
 #   udp_command_test.sh BIN_DIR WORK_DIR
 set -uo pipefail
-bin=$1 work=$2
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; cat bridge.log >&2 2>/dev/null; exit 1; }
-expect() {  # expect CODE command...
-  local code=$1; shift
-  "$@" > out.txt 2> err.txt
-  local got=$?
-  [ "$got" -eq "$code" ] || { cat out.txt err.txt >&2; fail "exit $got (expected $code): $*"; }
-}
+show_on_failure=bridge.log  # the served bridge's stderr
+. "$(dirname "$0")/../testing/command_checks.sh" "$1" "$2"
 expect 0 "$bin/wg2-design-gains" --omega-max 20 --out gains.json
 expect 1 "$bin/wg2-observer-udp" --cert gains.json --listen 127.0.0.1:notaport
 grep -q -- "--listen" err.txt || fail "bad --listen not named"
