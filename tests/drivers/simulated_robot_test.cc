@@ -18,8 +18,15 @@
 namespace wg2 {
 namespace {
 
-
 RobotModel Wg2() { return testing::Wg2ModelFromSpec(); }
+
+// The default options (the paper-like sinusoid, the real robot's sensors) for a run of `duration`
+// seconds.
+SimulatedRobotOptions OptionsFor(double duration) {
+  SimulatedRobotOptions options;
+  options.duration = duration;
+  return options;
+}
 
 // Every sample of a run.
 RecordedLog SimulateLog(const RobotModel& model, const SimulatedRobotOptions& options) {
@@ -47,8 +54,7 @@ TEST(SimulatedRobot, ConservesEnergyWithoutControlFrictionOrUser) {
   // kp = kd = 0, no friction, no user: the RK4 plant alone, released from a tilted pose with a
   // push. Energy drift over 5 s stays at RK4's level (h = 0.1 ms).
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 5.0;
+  SimulatedRobotOptions options = OptionsFor(5.0);
   options.kp = {0.0, 0.0};
   options.kd = {0.0, 0.0};
   options.true_friction = TrueFriction::kNone;
@@ -74,9 +80,7 @@ TEST(SimulatedRobot, ConservesEnergyWithoutControlFrictionOrUser) {
 
 TEST(SimulatedRobot, EncoderQuantizesToCountsOfTheMotor) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 1.0;
-  const RecordedLog log = SimulateLog(model, options);
+  const RecordedLog log = SimulateLog(model, OptionsFor(1.0));
   for (int i = 0; i < 2; ++i) {
     const double counts_per_rad = 4096.0 * model.joints[i].gear_ratio / (2 * kPi);
     // Every measured position is phase + whole counts: differences are whole counts.
@@ -89,8 +93,7 @@ TEST(SimulatedRobot, EncoderQuantizesToCountsOfTheMotor) {
 
 TEST(SimulatedRobot, VelocityIsTheFilteredBackwardDifference) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 0.5;
+  SimulatedRobotOptions options = OptionsFor(0.5);
   options.velocity_filter_hz = 25.0;
   const RecordedLog log = SimulateLog(model, options);
   const double h = 1.0 / model.rate_hz;
@@ -106,8 +109,7 @@ TEST(SimulatedRobot, VelocityIsTheFilteredBackwardDifference) {
 
 TEST(SimulatedRobot, SaturatesTheMotorTorque) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 1.0;
+  SimulatedRobotOptions options = OptionsFor(1.0);
   options.kp = {500.0, 500.0};  // far too stiff: the step to the start of the sinusoid saturates
   options.trajectory.phase = {0.0, 0.0};
   options.trajectory.kind = TrajectoryKind::kSinusoid;
@@ -122,8 +124,7 @@ TEST(SimulatedRobot, SaturatesTheMotorTorque) {
 
 TEST(SimulatedRobot, TruthColumnsAreWhatThePlantFelt) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 2.0;
+  SimulatedRobotOptions options = OptionsFor(2.0);
   options.profile = TorqueProfile({0.0, 1.0, 2.0}, Eigen::MatrixXd{{0.0, 0.2, 0.0}, {0.1, 0.1, -0.1}});
   const RecordedLog log = SimulateLog(model, options);
   SimulatedRobot robot(model, model.rate_hz, options);
@@ -144,9 +145,7 @@ TEST(SimulatedRobot, TruthColumnsAreWhatThePlantFelt) {
 
 TEST(SimulatedRobot, TracksThePaperLikeSinusoid) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 10.0;
-  const RecordedLog log = SimulateLog(model, options);
+  const RecordedLog log = SimulateLog(model, OptionsFor(10.0));
   // The default: amplitude half the half-range, peak velocity half the limit.
   for (int i = 0; i < 2; ++i) {
     double worst = 0.0;
@@ -163,8 +162,7 @@ TEST(SimulatedRobot, TracksThePaperLikeSinusoid) {
 
 TEST(SimulatedRobot, ConstantVelocityRunsHoldTheirSpeed) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 8.0;
+  SimulatedRobotOptions options = OptionsFor(8.0);
   options.trajectory.kind = TrajectoryKind::kConstantVelocity;
   options.trajectory.velocity = {0.8, 0.0};  // joint 1 only; joint 2 holds
   const RecordedLog log = SimulateLog(model, options);
@@ -181,8 +179,7 @@ TEST(SimulatedRobot, ConstantVelocityRunsHoldTheirSpeed) {
 
 TEST(SimulatedRobot, RunsAreReproducibleFromTheSeed) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 1.0;
+  SimulatedRobotOptions options = OptionsFor(1.0);
   options.torque_noise = 0.002;
   options.trajectory.kind = TrajectoryKind::kExciting;
   const RecordedLog a = SimulateLog(model, options), b = SimulateLog(model, options);
@@ -195,8 +192,7 @@ TEST(SimulatedRobot, RunsAreReproducibleFromTheSeed) {
 
 TEST(SimulatedRobot, ExcitingTrajectoryStaysWithinTheVelocityLimit) {
   const RobotModel model = Wg2();
-  SimulatedRobotOptions options;
-  options.duration = 30.0;
+  SimulatedRobotOptions options = OptionsFor(30.0);
   options.trajectory.kind = TrajectoryKind::kExciting;
   SimulatedRobot robot(model, model.rate_hz, options);
   Eigen::VectorXd q(2), dq(2);
