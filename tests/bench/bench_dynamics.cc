@@ -28,6 +28,26 @@ const std::vector<testing::JointState>& Wg2States() {
   return states;
 }
 
+// The benchmark loop: one evaluate(k) per iteration on the next state index k, wrapping through
+// kStateCount states; ClobberMemory after each so that the results are written every time.
+template <typename Evaluate>
+void CycleThroughStates(benchmark::State& state, const Evaluate& evaluate) {
+  std::size_t k = 0;
+  for (auto _ : state) {
+    evaluate(k);
+    benchmark::ClobberMemory();
+    k = (k + 1) & (kStateCount - 1);
+  }
+}
+
+// Keeps M, C dq and G observable: what both ours and KDL compute.
+template <typename Outputs>
+void KeepMassCoriolisGravity(const Outputs& out) {
+  benchmark::DoNotOptimize(out.M.data());
+  benchmark::DoNotOptimize(out.C_dq.data());
+  benchmark::DoNotOptimize(out.G.data());
+}
+
 // M, C (with C dq), G and dM/dt (and every dM/dq_k) for WG2 in one ComputeDynamics call, fixed N
 // = 2.
 void BM_Dynamics_WG2(benchmark::State& state) {
@@ -38,16 +58,11 @@ void BM_Dynamics_WG2(benchmark::State& state) {
     q.emplace_back(s.q);
     dq.emplace_back(s.dq);
   }
-  std::size_t k = 0;
-  for (auto _ : state) {
+  CycleThroughStates(state, [&](std::size_t k) {
     ComputeDynamics(chain, q[k], dq[k], &data);
-    benchmark::DoNotOptimize(data.M.data());
-    benchmark::DoNotOptimize(data.C_dq.data());
-    benchmark::DoNotOptimize(data.G.data());
+    KeepMassCoriolisGravity(data);
     benchmark::DoNotOptimize(data.Mdot.data());
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStateCount - 1);
-  }
+  });
 }
 BENCHMARK(BM_Dynamics_WG2);
 
@@ -56,16 +71,11 @@ void BM_Dynamics_WG2_Dynamic(benchmark::State& state) {
   const ChainXd chain = MakeChain<double, Eigen::Dynamic>(testing::Wg2ModelFromSpec());
   DynamicsData<double, Eigen::Dynamic> data(2);
   const std::vector<testing::JointState>& states = Wg2States();
-  std::size_t k = 0;
-  for (auto _ : state) {
+  CycleThroughStates(state, [&](std::size_t k) {
     ComputeDynamics(chain, states[k].q, states[k].dq, &data);
-    benchmark::DoNotOptimize(data.M.data());
-    benchmark::DoNotOptimize(data.C_dq.data());
-    benchmark::DoNotOptimize(data.G.data());
+    KeepMassCoriolisGravity(data);
     benchmark::DoNotOptimize(data.Mdot.data());
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStateCount - 1);
-  }
+  });
 }
 BENCHMARK(BM_Dynamics_WG2_Dynamic);
 
@@ -79,15 +89,10 @@ void BM_Dynamics_KDL(benchmark::State& state) {
   out.C_dq.resize(2);
   out.G.resize(2);
   const std::vector<testing::JointState>& states = Wg2States();
-  std::size_t k = 0;
-  for (auto _ : state) {
+  CycleThroughStates(state, [&](std::size_t k) {
     oracle.Evaluate(states[k].q, states[k].dq, &out);
-    benchmark::DoNotOptimize(out.M.data());
-    benchmark::DoNotOptimize(out.C_dq.data());
-    benchmark::DoNotOptimize(out.G.data());
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStateCount - 1);
-  }
+    KeepMassCoriolisGravity(out);
+  });
 }
 BENCHMARK(BM_Dynamics_KDL);
 
