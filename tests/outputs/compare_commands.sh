@@ -80,6 +80,7 @@ mask() {
     -e 's/\(T s, /(T s, /' \
     -e 's/"(Solve_Succeeded)", ([0-9]+), [0-9.e+-]+/"\1", \2, T/' \
     -e 's/[0-9a-f]{64}/SHA/g' \
+    -e '/\] running: /d' \
     "$@"
 }
 
