@@ -12,10 +12,23 @@
 namespace wg2::verify {
 namespace {
 
-
 IntervalMatrix Transposed(const IntervalMatrix& a) { return a.transpose(); }
 
+// The double values a point enclosure stands for (its midpoints: the values up to a few ulps).
+MassValues MidpointValues(const MassEnclosure& mass) {
+  MassValues values;
+  values.M = Midpoint(mass.M);
+  values.dM.resize(mass.dM.size());
+  for (size_t k = 0; k < mass.dM.size(); ++k) values.dM[k] = Midpoint(mass.dM[k]);
+  return values;
+}
+
 }  // namespace
+
+double Objective::Scale(const MassValues& mass, const Eigen::VectorXd& v) const {
+  const EigenEstimate e = Estimate(mass, v);
+  return e.ok ? std::fabs(e.value) : 0.0;
+}
 
 // ---- AffineObjective ----
 
@@ -28,30 +41,28 @@ double AffineObjective::LowerBound(const CellEnclosure& cell, const Eigen::Vecto
   return GeneralizedLambdaMinLowerBound(a, b_.EncloseCentred(cell, v));
 }
 
-EigenEstimate AffineObjective::Estimate(const Eigen::MatrixXd& M,
-                                        const std::vector<Eigen::MatrixXd>& dM,
-                                        const Eigen::VectorXd& v) const {
-  const Eigen::MatrixXd a = a_.At(M, dM, v);
-  return GeneralizedLambdaMinEstimate(a, b_is_identity_ ? Eigen::MatrixXd() : b_.At(M, dM, v));
+EigenEstimate AffineObjective::Estimate(const MassValues& mass, const Eigen::VectorXd& v) const {
+  const Eigen::MatrixXd a = a_.At(mass, v);
+  return GeneralizedLambdaMinEstimate(a, b_is_identity_ ? Eigen::MatrixXd() : b_.At(mass, v));
 }
 
-double AffineObjective::UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
-                                     const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
-  *state_dq = v;
-  const IntervalMatrix a = a_.At(M, dM, v);
-  const IntervalMatrix b = b_is_identity_ ? IntervalIdentity(static_cast<int>(M.rows())) : b_.At(M, dM, v);
+StateBound AffineObjective::UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const {
+  StateBound bound;
+  bound.dq = v;
+  const IntervalMatrix a = a_.At(mass, v);
+  const IntervalMatrix b =
+      b_is_identity_ ? IntervalIdentity(static_cast<int>(mass.M.rows())) : b_.At(mass, v);
   const EigenEstimate e = GeneralizedLambdaMinEstimate(
       Midpoint(a), b_is_identity_ ? Eigen::MatrixXd() : Eigen::MatrixXd(Midpoint(b)));
-  if (!e.ok) return kInf;
-  return RayleighQuotientUpperBound(a, b, e.vector);
+  if (e.ok) bound.upper = RayleighQuotientUpperBound(a, b, e.vector);
+  return bound;
 }
 
-double AffineObjective::Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                              const Eigen::VectorXd& v) const {
-  const Eigen::MatrixXd a = a_.At(M, dM, v);
+double AffineObjective::Scale(const MassValues& mass, const Eigen::VectorXd& v) const {
+  const Eigen::MatrixXd a = a_.At(mass, v);
   if (b_is_identity_) return a.cwiseAbs().rowwise().sum().maxCoeff();
-  const EigenEstimate lo = GeneralizedLambdaMinEstimate(a, b_.At(M, dM, v));
-  const EigenEstimate hi = GeneralizedLambdaMinEstimate(-a, b_.At(M, dM, v));
+  const EigenEstimate lo = GeneralizedLambdaMinEstimate(a, b_.At(mass, v));
+  const EigenEstimate hi = GeneralizedLambdaMinEstimate(-a, b_.At(mass, v));
   if (!lo.ok || !hi.ok) return 0.0;
   return std::max(std::fabs(lo.value), std::fabs(hi.value));
 }
@@ -79,7 +90,7 @@ IntervalMatrix DiscreteObjective::Remainder(const IntervalMatrix& M, const Inter
 }
 
 double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
-  const int n = static_cast<int>(cell.M_centre.rows());
+  const int n = static_cast<int>(cell.at_centre.M.rows());
   AffineMatrixFunction mass;
   mass.mass_coefficient = 1.0;
   AffineMatrixFunction mdot;
@@ -109,12 +120,11 @@ double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::Vec
   return GeneralizedLambdaMinLowerBound(a, m);
 }
 
-EigenEstimate DiscreteObjective::Estimate(const Eigen::MatrixXd& M,
-                                          const std::vector<Eigen::MatrixXd>& dM,
-                                          const Eigen::VectorXd& v) const {
+EigenEstimate DiscreteObjective::Estimate(const MassValues& mass, const Eigen::VectorXd& v) const {
+  const Eigen::MatrixXd& M = mass.M;
   const Eigen::Index n = M.rows();
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
-  for (Eigen::Index k = 0; k < n; ++k) D += v(k) * dM[k];
+  for (Eigen::Index k = 0; k < n; ++k) D += v(k) * mass.dM[k];
   const double h = h_.mid();
   const Eigen::MatrixXd Minv = M.inverse();
   const Eigen::MatrixXd YtMinv = Y_.transpose() * Minv;
@@ -125,21 +135,16 @@ EigenEstimate DiscreteObjective::Estimate(const Eigen::MatrixXd& M,
   return GeneralizedLambdaMinEstimate(a, M);
 }
 
-double DiscreteObjective::UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>&,
-                                       const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const {
+StateBound DiscreteObjective::UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const {
   // At rest: q_k = q_{k-1}, D = 0 exactly.
-  *state_dq = Eigen::VectorXd::Zero(v.size());
+  StateBound bound;
+  bound.dq = Eigen::VectorXd::Zero(v.size());
+  const IntervalMatrix& M = mass.M;
   const IntervalMatrix D = IntervalMatrix::Zero(M.rows(), M.cols());
   const IntervalMatrix a = Interval(0.5) * Ysum_ + Remainder(M, D);
   const EigenEstimate e = GeneralizedLambdaMinEstimate(Midpoint(a), Midpoint(M));
-  if (!e.ok) return kInf;
-  return RayleighQuotientUpperBound(a, M, e.vector);
-}
-
-double DiscreteObjective::Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                                const Eigen::VectorXd& v) const {
-  const EigenEstimate e = Estimate(M, dM, v);
-  return e.ok ? std::fabs(e.value) : 0.0;
+  if (e.ok) bound.upper = RayleighQuotientUpperBound(a, M, e.vector);
+  return bound;
 }
 
 // ---- Search ----
@@ -161,10 +166,9 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   SearchResult result;
   const std::vector<Eigen::VectorXd> vertices = VelocityVertices(dq_max, objective.uses_velocity());
   int best_vertex = -1;
-  auto consider = [&](const Eigen::VectorXd& q, const Eigen::MatrixXd& M,
-                      const std::vector<Eigen::MatrixXd>& dM) {
+  auto consider = [&](const Eigen::VectorXd& q, const MassValues& mass) {
     for (size_t v = 0; v < vertices.size(); ++v) {
-      const EigenEstimate e = objective.Estimate(M, dM, vertices[v]);
+      const EigenEstimate e = objective.Estimate(mass, vertices[v]);
       if (e.ok && std::isfinite(e.value) && e.value < result.estimate) {
         result.estimate = e.value;
         result.argmin_q = q;
@@ -172,7 +176,7 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
       }
     }
   };
-  for (const WorkspaceTree::Sample& s : tree->samples()) consider(s.q, s.M, s.dM);
+  for (const WorkspaceTree::Sample& s : tree->samples()) consider(s.q, s.mass);
 
   auto bound = [&](int node, double parent_lower) {
     const CellEnclosure& cell = tree->cell(node);
@@ -180,23 +184,15 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     for (const Eigen::VectorXd& v : vertices) {
       lower = std::min(lower, objective.LowerBound(cell, v));
     }
-    std::vector<Eigen::MatrixXd> dM(cell.dM_centre.size());
-    for (size_t k = 0; k < dM.size(); ++k) dM[k] = Midpoint(cell.dM_centre[k]);
-    consider(cell.centre, Midpoint(cell.M_centre), dM);
+    consider(cell.centre, MidpointValues(cell.at_centre));
     ++result.cells;
     // A cell inherits its parent's bound (it is a subset).
     return std::max(lower, parent_lower);
   };
 
   double scale = 0.0;
-  {
-    const CellEnclosure& root = tree->cell(WorkspaceTree::kRoot);
-    std::vector<Eigen::MatrixXd> dM(root.dM_centre.size());
-    for (size_t k = 0; k < dM.size(); ++k) dM[k] = Midpoint(root.dM_centre[k]);
-    for (const Eigen::VectorXd& v : vertices) {
-      scale = std::max(scale, objective.Scale(Midpoint(root.M_centre), dM, v));
-    }
-  }
+  const MassValues root_centre = MidpointValues(tree->cell(WorkspaceTree::kRoot).at_centre);
+  for (const Eigen::VectorXd& v : vertices) scale = std::max(scale, objective.Scale(root_centre, v));
   const double floor_gap = std::max(options.abs_gap, options.scale_gap * scale);
 
   int splits_since_check = 0;
@@ -243,10 +239,10 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     open.push({bound(b, lower), b});
   }
   if (best_vertex >= 0) {
-    IntervalMatrix M;
-    std::vector<IntervalMatrix> dM;
-    tree->EnclosePoint(result.argmin_q, &M, &dM);
-    result.upper = objective.UpperBoundAt(M, dM, vertices[best_vertex], &result.argmin_dq);
+    const MassEnclosure at_argmin = tree->EnclosePoint(result.argmin_q);
+    const StateBound argmin_bound = objective.UpperBoundAt(at_argmin, vertices[best_vertex]);
+    result.upper = argmin_bound.upper;
+    result.argmin_dq = argmin_bound.dq;
     // q_1 does not matter (workspace_tree.h); report the point the bound was computed at.
     result.argmin_q(0) = tree->cell(WorkspaceTree::kRoot).lo(0);
   }

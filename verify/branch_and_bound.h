@@ -23,7 +23,14 @@
 
 namespace wg2::verify {
 
-// f(q, v) and the three ways the search needs to evaluate it.
+// A rigorous upper bound of f at one concrete state: the point q of the enclosures it was computed
+// from, at the velocity dq.
+struct StateBound {
+  double upper = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd dq;
+};
+
+// f(q, v) and the ways the search needs to evaluate it.
 class Objective {
  public:
   virtual ~Objective() = default;
@@ -31,16 +38,14 @@ class Objective {
   // Rigorous lower bound of f over the cell at velocity vertex v; -inf when none is proven.
   virtual double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const = 0;
   // Double estimate at a point from the double M and dM/dq_k there.
-  virtual EigenEstimate Estimate(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                                 const Eigen::VectorXd& v) const = 0;
+  virtual EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const = 0;
   // Rigorous upper bound of f at a concrete state, from point enclosures of M and dM/dq_k at q and
-  // the sample's velocity v; *state_dq is the velocity of the state the bound is about (v itself,
+  // the sample's velocity v; the bound's dq is the velocity of the state it is about (v itself,
   // except for objectives whose samples are not states: see DiscreteObjective).
-  virtual double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
-                              const Eigen::VectorXd& v, Eigen::VectorXd* state_dq) const = 0;
-  // The size of f's values near a point (the largest |eigenvalue| of the pencil), for gaps.
-  virtual double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                       const Eigen::VectorXd& v) const = 0;
+  virtual StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const = 0;
+  // The size of f's values near a point, for gaps: |f| there (the estimate's magnitude), unless an
+  // objective knows a better one.
+  virtual double Scale(const MassValues& mass, const Eigen::VectorXd& v) const;
 };
 
 // f = lambda_min(A(q, v), B(q)) with A, B affine in M and dM/dt (B = I when `b` is unset).
@@ -49,12 +54,10 @@ class AffineObjective final : public Objective {
   AffineObjective(AffineMatrixFunction a, bool b_is_identity, AffineMatrixFunction b = {});
   bool uses_velocity() const override { return a_.uses_velocity() || b_.uses_velocity(); }
   double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
-  EigenEstimate Estimate(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                         const Eigen::VectorXd& v) const override;
-  double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v,
-                      Eigen::VectorXd* state_dq) const override;
-  double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-               const Eigen::VectorXd& v) const override;
+  EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const override;
+  StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
+  // The largest |eigenvalue| of the pencil (A, B): f itself can be far smaller than A and B.
+  double Scale(const MassValues& mass, const Eigen::VectorXd& v) const override;
 
  private:
   AffineMatrixFunction a_, b_;
@@ -78,12 +81,8 @@ class DiscreteObjective final : public Objective {
                     const CellEnclosure& root, const std::vector<int>& branch_joints);
   bool uses_velocity() const override { return true; }
   double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
-  EigenEstimate Estimate(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                         const Eigen::VectorXd& v) const override;
-  double UpperBoundAt(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v,
-                      Eigen::VectorXd* state_dq) const override;
-  double Scale(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-               const Eigen::VectorXd& v) const override;
+  EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const override;
+  StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
 
  private:
   // The terms of A beyond the zeroth order in h: h/2 (Y^T M^-1 Y - Y^T M^-1 D - D M^-1 Y) -

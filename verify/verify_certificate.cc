@@ -557,11 +557,9 @@ struct Eq8Stage {
 double Eq8EigenvalueAt(const Context& ctx, const verify::WorkspaceTree& tree, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& dq) {
   const int n = ctx.n;
-  Eigen::MatrixXd M;
-  std::vector<Eigen::MatrixXd> dM;
-  tree.EvaluatePoint(q, &M, &dM);
+  const verify::MassValues mass = tree.EvaluatePoint(q);
   Eigen::MatrixXd mdot = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 0; k < n; ++k) mdot += dq(k) * dM[k];
+  for (int k = 0; k < n; ++k) mdot += dq(k) * mass.dM[k];
   const Eigen::MatrixXd X = ctx.Y.inverse();
   const Eigen::MatrixXd e8 = X + X.transpose() - X.transpose() * mdot * X - ctx.cert.Gamma;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(0.5 * (e8 + e8.transpose()));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "observer/math/interval.h"
 #include "observer/math/mass_matrix_eval.h"
@@ -25,16 +26,25 @@ constexpr int kMaxSamples = 1200;
 class DynamicsEvaluator {
  public:
   virtual ~DynamicsEvaluator() = default;
-  virtual void Point(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) = 0;
+  virtual MassEnclosure Point(const Eigen::VectorXd& q) = 0;
   // Over the box [lo, hi] with the derivative along joint `seed`: value parts (naive enclosures)
   // and derivative parts (slopes).
-  virtual void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IntervalMatrix* M,
-                    std::vector<IntervalMatrix>* dM, IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) = 0;
-  virtual void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
-                           std::vector<Eigen::MatrixXd>* dM) = 0;
+  virtual void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, MassEnclosure* naive,
+                    IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) = 0;
+  virtual MassValues PointDouble(const Eigen::VectorXd& q) = 0;
 };
 
 namespace {
+
+// M and dM/dq_k of the dynamics' data (joint count N, fixed or dynamic) as dynamic-size matrices.
+template <typename Scalar, int N>
+MassAndPartials<MatrixN<Scalar, Eigen::Dynamic>> MassOf(const DynamicsData<Scalar, N>& data, int n) {
+  MassAndPartials<MatrixN<Scalar, Eigen::Dynamic>> mass;
+  mass.M = data.M;
+  mass.dM.resize(n);
+  for (int k = 0; k < n; ++k) mass.dM[k] = data.dM_dq[k];
+  return mass;
+}
 
 template <int N>
 class DynamicsEvaluatorN final : public DynamicsEvaluator {
@@ -42,45 +52,38 @@ class DynamicsEvaluatorN final : public DynamicsEvaluator {
   explicit DynamicsEvaluatorN(const RobotModel& model)
       : n_(model.dof()), interval_(model), jet_(model), double_(model) {}
 
-  void Point(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) override {
+  MassEnclosure Point(const Eigen::VectorXd& q) override {
     VectorN<Interval, N> qi(n_);
     for (int i = 0; i < n_; ++i) qi(i) = Interval(q(i));
-    const DynamicsData<Interval, N>& data = interval_.Evaluate(qi);
-    *M = data.M;
-    dM->resize(n_);
-    for (int k = 0; k < n_; ++k) (*dM)[k] = data.dM_dq[k];
+    return MassOf(interval_.Evaluate(qi), n_);
   }
 
-  void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, IntervalMatrix* M,
-            std::vector<IntervalMatrix>* dM, IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) override {
+  void Cell(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int seed, MassEnclosure* naive,
+            IntervalMatrix* M_slope, std::vector<IntervalMatrix>* dM_slope) override {
     VectorN<IntervalJet, N> qj(n_);
     for (int i = 0; i < n_; ++i) {
       qj(i) = (i == seed) ? IntervalJet(Interval(lo(i), hi(i)), 0) : IntervalJet(Interval(lo(i), hi(i)));
     }
     const DynamicsData<IntervalJet, N>& data_j = jet_.Evaluate(qj);
-    M->resize(n_, n_);
+    naive->M.resize(n_, n_);
     M_slope->resize(n_, n_);
-    dM->assign(n_, IntervalMatrix(n_, n_));
+    naive->dM.assign(n_, IntervalMatrix(n_, n_));
     dM_slope->assign(n_, IntervalMatrix(n_, n_));
     for (int a = 0; a < n_; ++a) {
       for (int b = 0; b < n_; ++b) {
-        (*M)(a, b) = data_j.M(a, b).a;
+        naive->M(a, b) = data_j.M(a, b).a;
         (*M_slope)(a, b) = data_j.M(a, b).v(0);
         for (int k = 0; k < n_; ++k) {
-          (*dM)[k](a, b) = data_j.dM_dq[k](a, b).a;
+          naive->dM[k](a, b) = data_j.dM_dq[k](a, b).a;
           (*dM_slope)[k](a, b) = data_j.dM_dq[k](a, b).v(0);
         }
       }
     }
   }
 
-  void PointDouble(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
-                   std::vector<Eigen::MatrixXd>* dM) override {
+  MassValues PointDouble(const Eigen::VectorXd& q) override {
     const VectorN<double, N> qd = q;
-    const DynamicsData<double, N>& data = double_.Evaluate(qd);
-    *M = data.M;
-    dM->resize(n_);
-    for (int k = 0; k < n_; ++k) (*dM)[k] = data.dM_dq[k];
+    return MassOf(double_.Evaluate(qd), n_);
   }
 
  private:
@@ -101,37 +104,34 @@ IntervalMatrix WeightedMass(const IntervalMatrix& M, const IntervalVector& w) {
 
 }  // namespace
 
-IntervalMatrix AffineMatrixFunction::At(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM,
-                                 const Eigen::VectorXd& v) const {
-  const Eigen::Index n = M.rows();
+IntervalMatrix AffineMatrixFunction::At(const MassEnclosure& mass, const Eigen::VectorXd& v) const {
+  const Eigen::Index n = mass.M.rows();
   IntervalMatrix f = constant.size() ? constant : IntervalMatrix(IntervalMatrix::Zero(n, n));
-  if (mass_coefficient != 0.0) f += Interval(mass_coefficient) * WeightedMass(M, weights);
+  if (mass_coefficient != 0.0) f += Interval(mass_coefficient) * WeightedMass(mass.M, weights);
   if (mdot_coefficient != 0.0) {
     IntervalMatrix mdot = IntervalMatrix::Zero(n, n);
     for (Eigen::Index k = 0; k < n; ++k) {
-      if (v(k) != 0.0) mdot += Interval(v(k)) * dM[k];
+      if (v(k) != 0.0) mdot += Interval(v(k)) * mass.dM[k];
     }
     f += Interval(mdot_coefficient) * mdot;
   }
   return f;
 }
 
-Eigen::MatrixXd AffineMatrixFunction::At(const Eigen::MatrixXd& M,
-                                         const std::vector<Eigen::MatrixXd>& dM,
-                                         const Eigen::VectorXd& v) const {
-  const Eigen::Index n = M.rows();
+Eigen::MatrixXd AffineMatrixFunction::At(const MassValues& mass, const Eigen::VectorXd& v) const {
+  const Eigen::Index n = mass.M.rows();
   Eigen::MatrixXd f = constant.size() ? Midpoint(constant) : Eigen::MatrixXd::Zero(n, n);
   if (mass_coefficient != 0.0) {
-    Eigen::MatrixXd wmw = M;
+    Eigen::MatrixXd wmw = mass.M;
     if (weights.size()) {
       const Eigen::VectorXd w = Midpoint(weights);
-      wmw = w.asDiagonal() * M * w.asDiagonal();
+      wmw = w.asDiagonal() * mass.M * w.asDiagonal();
     }
     f += mass_coefficient * wmw;
   }
   if (mdot_coefficient != 0.0) {
     Eigen::MatrixXd mdot = Eigen::MatrixXd::Zero(n, n);
-    for (Eigen::Index k = 0; k < n; ++k) mdot += v(k) * dM[k];
+    for (Eigen::Index k = 0; k < n; ++k) mdot += v(k) * mass.dM[k];
     f += mdot_coefficient * mdot;
   }
   return f;
@@ -139,10 +139,10 @@ Eigen::MatrixXd AffineMatrixFunction::At(const Eigen::MatrixXd& M,
 
 CentredEnclosure AffineMatrixFunction::EncloseCentred(const CellEnclosure& cell,
                                                      const Eigen::VectorXd& v) const {
-  const Eigen::Index n = cell.M_centre.rows();
+  const Eigen::Index n = cell.at_centre.M.rows();
   CentredEnclosure out;
-  out.naive = At(cell.M_naive, cell.dM_naive, v);
-  out.centre = At(cell.M_centre, cell.dM_centre, v);
+  out.naive = At(cell.naive, v);
+  out.centre = At(cell.at_centre, v);
   out.offsets = cell.offset;
   for (size_t b = 0; b < cell.offset.size(); ++b) {
     // The slope of F along branch b: F without its constant, applied to the slopes.
@@ -203,7 +203,7 @@ WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_m
     }
     Sample sample;
     sample.q = q;
-    evaluator_->PointDouble(q, &sample.M, &sample.dM);
+    sample.mass = evaluator_->PointDouble(q);
     samples_.push_back(std::move(sample));
   }
 }
@@ -218,25 +218,20 @@ int WorkspaceTree::AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
   c.hi = hi;
   c.centre = 0.5 * (lo + hi);
   for (int j : branch_) c.centre(j) = std::clamp(c.centre(j), lo(j), hi(j));
-  evaluator_->Point(c.centre, &c.M_centre, &c.dM_centre);
+  c.at_centre = evaluator_->Point(c.centre);
   const int dims = static_cast<int>(branch_.size());
   c.M_slope.resize(dims);
   c.dM_slope.resize(dims);
   c.offset.resize(dims);
   if (dims == 0) {
     // A single point: the enclosures at the centre are the enclosures over the cell.
-    c.M_naive = c.M_centre;
-    c.dM_naive = c.dM_centre;
+    c.naive = c.at_centre;
   }
   for (int d = 0; d < dims; ++d) {
     const int j = branch_[d];
-    IntervalMatrix M_naive;
-    std::vector<IntervalMatrix> dM_naive;
-    evaluator_->Cell(lo, hi, j, &M_naive, &dM_naive, &c.M_slope[d], &c.dM_slope[d]);
-    if (d == 0) {
-      c.M_naive = M_naive;
-      c.dM_naive = dM_naive;
-    }
+    MassEnclosure naive;
+    evaluator_->Cell(lo, hi, j, &naive, &c.M_slope[d], &c.dM_slope[d]);
+    if (d == 0) c.naive = std::move(naive);
     // The exact set {q_j - c_j : q in the cell} is [lo - c, hi - c], enclosed outward.
     c.offset[d] = Interval((Interval(lo(j)) - Interval(c.centre(j))).lower(),
                            (Interval(hi(j)) - Interval(c.centre(j))).upper());
@@ -279,18 +274,18 @@ std::pair<int, int> WorkspaceTree::Children(int node) {
   return {a, b};
 }
 
-void WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q, IntervalMatrix* M,
-                                 std::vector<IntervalMatrix>* dM) const {
+Eigen::VectorXd WorkspaceTree::WithFixedJoint1(const Eigen::VectorXd& q) const {
   Eigen::VectorXd p = q;
   p(0) = nodes_[kRoot].cell.lo(0);
-  evaluator_->Point(p, M, dM);
+  return p;
 }
 
-void WorkspaceTree::EvaluatePoint(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
-                                  std::vector<Eigen::MatrixXd>* dM) const {
-  Eigen::VectorXd p = q;
-  p(0) = nodes_[kRoot].cell.lo(0);
-  evaluator_->PointDouble(p, M, dM);
+MassEnclosure WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q) const {
+  return evaluator_->Point(WithFixedJoint1(q));
+}
+
+MassValues WorkspaceTree::EvaluatePoint(const Eigen::VectorXd& q) const {
+  return evaluator_->PointDouble(WithFixedJoint1(q));
 }
 
 }  // namespace wg2::verify

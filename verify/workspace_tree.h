@@ -41,13 +41,22 @@
 
 namespace wg2::verify {
 
+// M and its partial derivatives dM/dq_k, k = 0..n-1, which every function verify/ evaluates is
+// built from, so they travel together: double values at a point (MassValues), or enclosures at a
+// point or over a cell (MassEnclosure).
+template <typename Matrix>
+struct MassAndPartials {
+  Matrix M;
+  std::vector<Matrix> dM;  // dM/dq_k
+};
+using MassValues = MassAndPartials<Eigen::MatrixXd>;
+using MassEnclosure = MassAndPartials<IntervalMatrix>;
+
 // Enclosures over one cell [lo, hi] of the q-box (lo(0) == hi(0): q_1 is fixed, file comment).
 struct CellEnclosure {
   Eigen::VectorXd lo, hi, centre;  // [rad or m], all n joints
-  IntervalMatrix M_centre;                // M at the centre (point-interval evaluation)
-  std::vector<IntervalMatrix> dM_centre;  // dM/dq_k at the centre, k = 0..n-1
-  IntervalMatrix M_naive;                 // M over the cell
-  std::vector<IntervalMatrix> dM_naive;   // dM/dq_k over the cell
+  MassEnclosure at_centre;         // M and dM/dq_k at the centre (point-interval evaluation)
+  MassEnclosure naive;             // M and dM/dq_k over the cell
   std::vector<IntervalMatrix> M_slope;                // [b] dM/dq_{branch b} over the cell
   std::vector<std::vector<IntervalMatrix>> dM_slope;  // [b][k] d(dM/dq_k)/dq_{branch b} over the cell
   std::vector<Interval> offset;                // [b] the cell minus its centre along branch b
@@ -67,10 +76,9 @@ struct AffineMatrixFunction {
   IntervalMatrix Enclose(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
     return EncloseCentred(cell, v).Flat();
   }
-  // At one point, from enclosures of M and dM/dq_k there (interval) or their values (double).
-  IntervalMatrix At(const IntervalMatrix& M, const std::vector<IntervalMatrix>& dM, const Eigen::VectorXd& v) const;
-  Eigen::MatrixXd At(const Eigen::MatrixXd& M, const std::vector<Eigen::MatrixXd>& dM,
-                     const Eigen::VectorXd& v) const;
+  // From enclosures of M and dM/dq_k (interval) or their values at a point (double).
+  IntervalMatrix At(const MassEnclosure& mass, const Eigen::VectorXd& v) const;
+  Eigen::MatrixXd At(const MassValues& mass, const Eigen::VectorXd& v) const;
   bool uses_velocity() const { return mdot_coefficient != 0.0; }
 };
 
@@ -102,15 +110,13 @@ class WorkspaceTree {
   // Double values on a grid of the q-box (for estimates, never for bounds).
   struct Sample {
     Eigen::VectorXd q;
-    Eigen::MatrixXd M;
-    std::vector<Eigen::MatrixXd> dM;
+    MassValues mass;
   };
   const std::vector<Sample>& samples() const { return samples_; }
   // Point-interval enclosures of M and dM/dq_k at q (q_1 is replaced by the fixed value: file comment).
-  void EnclosePoint(const Eigen::VectorXd& q, IntervalMatrix* M, std::vector<IntervalMatrix>* dM) const;
+  MassEnclosure EnclosePoint(const Eigen::VectorXd& q) const;
   // Double values at q.
-  void EvaluatePoint(const Eigen::VectorXd& q, Eigen::MatrixXd* M,
-                     std::vector<Eigen::MatrixXd>* dM) const;
+  MassValues EvaluatePoint(const Eigen::VectorXd& q) const;
 
  private:
   struct Node {
@@ -119,6 +125,8 @@ class WorkspaceTree {
     int child[2] = {-1, -1};
   };
   int AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int depth);
+  // q with q_1 at the value the tree fixes it at (file comment).
+  Eigen::VectorXd WithFixedJoint1(const Eigen::VectorXd& q) const;
 
   int n_;
   std::vector<int> branch_;

@@ -91,7 +91,7 @@ TEST(WorkspaceTree, EnclosuresContainTheDoubleDynamicsEverywhereInTheCell) {
         const Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n, n) - 3.0 * M + 0.7 * Md;
         for (int i = 0; i < n; ++i) {
           for (int j = 0; j < n; ++j) {
-            ASSERT_TRUE(Contains(cell.M_naive(i, j), M(i, j))) << model.name << " M naive";
+            ASSERT_TRUE(Contains(cell.naive.M(i, j), M(i, j))) << model.name << " M naive";
             ASSERT_TRUE(Contains(fe(i, j), F(i, j)))
                 << model.name << " F(" << i << "," << j << ") = " << F(i, j) << " not in " << fe(i, j);
           }
