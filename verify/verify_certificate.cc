@@ -199,8 +199,9 @@ IntervalMatrix Sym(const IntervalMatrix& a) { return SymmetricPart(a); }
 // Each hypothesis is one stage: a function of the inputs (Context, fixed before the first stage
 // runs), of the workspace tree it searches on, and of the results of the earlier stages it needs,
 // which it receives as arguments. It returns its HypothesisResult with the figures it found in a
-// result struct (XStage, ZetaStage, ...), and reads nothing else: Run (after the stages) calls them
-// in report order and assembles the report, so the data flow between hypotheses is visible there.
+// result struct (XStage, ZetaStage, ...), which names its hypothesis (the report's id and title),
+// and reads nothing else: Run (after the stages) calls them in report order and assembles the
+// report, so the data flow between hypotheses is visible there.
 
 // The inputs every stage may read.
 struct Context {
@@ -304,7 +305,7 @@ HypothesisResult CheckModel(const Context& ctx) {
 
 // ---- x_invertible ----
 struct XStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("x_invertible", kTitleX);
   double sigma_min = 0.0;         // figures.sigma_min_X
   double inverse_residual = 0.0;  // figures.inverse_residual
 };
@@ -312,7 +313,6 @@ struct XStage {
 XStage CheckX(const Context& ctx) {
   XStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("x_invertible", kTitleX);
   const int n = ctx.n;
   const IntervalMatrix Xi = ToInterval(ctx.cert.X);
   const IntervalMatrix I = IntervalIdentity(n);
@@ -385,7 +385,7 @@ HypothesisResult CheckGamma(const Context& ctx) {
 // zeta_true = max over q and the velocity vertices of lambda_max(dM/dt): dM/dt(q, -v) = -dM/dt(q, v)
 // makes that the 2-norm, and the 2-norm is convex in dq, so its maximum is at a vertex.
 struct ZetaStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("zeta", kTitleZeta);
   // Verify's bracket of sup |dM/dt|_2 (report.zeta_upper, figures.zeta_lower), the lower end
   // attained at (state_q, state_dq) (figures.zeta_state_q/dq).
   double upper = kInf, lower = 0.0;
@@ -408,7 +408,6 @@ double LmiZetaEstimate(const Context& ctx) {
 ZetaStage CheckZeta(const Context& ctx, verify::WorkspaceTree* tree) {
   ZetaStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("zeta", kTitleZeta);
   AffineMatrixFunction minus_mdot;
   minus_mdot.mdot_coefficient = -1.0;
   const AffineObjective objective(minus_mdot, true);
@@ -446,7 +445,7 @@ ZetaStage CheckZeta(const Context& ctx, verify::WorkspaceTree* tree) {
 
 // ---- mass_bounds ----
 struct MassStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("mass_bounds", kTitleMass);
   double m_lower = 0.0;       // figures.m_lower: inf_q lambda_min(M(q)) >= m_lower
   bool m_star_proven = false;  // M_star >= M(q) on the q-box (feeds alpha's LMI rate)
 };
@@ -454,7 +453,6 @@ struct MassStage {
 MassStage CheckMass(const Context& ctx, verify::WorkspaceTree* tree) {
   MassStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("mass_bounds", kTitleMass);
   const Certificate& cert = ctx.cert;
   AffineMatrixFunction star_minus_m;
   star_minus_m.constant = Sym(ToInterval(cert.M_star));
@@ -493,7 +491,7 @@ MassStage CheckMass(const Context& ctx, verify::WorkspaceTree* tree) {
 
 // ---- lmi ----
 struct LmiStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("lmi", kTitleLmi);
   double margin = 0.0;  // figures.lmi_margin (0 when no zeta was proven)
 };
 
@@ -512,7 +510,6 @@ IntervalMatrix Lmi(const Context& ctx, const Interval& zeta) {
 LmiStage CheckLmi(const Context& ctx, const ZetaStage& zeta) {
   LmiStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("lmi", kTitleLmi);
   if (!std::isfinite(zeta.upper)) {
     Undecide(&h, "no bound of |dM/dt|_2 was proven");
     return s;
@@ -549,7 +546,7 @@ LmiStage CheckLmi(const Context& ctx, const ZetaStage& zeta) {
 // In the congruent form Y^T (eq 8) Y = Y + Y^T - dM/dt - Y^T Gamma Y >= 0 (Y invertible), which
 // needs no inverse; lambda_min of eq 8 itself >= lambda_min(that) / sigma_max(Y)^2.
 struct Eq8Stage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("eq8", kTitleEq8);
   double margin = 0.0;  // figures.eq8_margin (0 unless proven)
 };
 
@@ -569,7 +566,6 @@ double Eq8EigenvalueAt(const Context& ctx, const verify::WorkspaceTree& tree, co
 Eq8Stage CheckEq8(const Context& ctx, verify::WorkspaceTree* tree) {
   Eq8Stage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("eq8", kTitleEq8);
   const IntervalMatrix& Yi = ctx.Yi;
   const IntervalMatrix G = Sym(ToInterval(ctx.cert.Gamma));
   AffineMatrixFunction f;
@@ -604,7 +600,7 @@ Eq8Stage CheckEq8(const Context& ctx, verify::WorkspaceTree* tree) {
 
 // ---- bandwidth ----
 struct BandwidthStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("bandwidth", kTitleBandwidth);
   // Verify's bracket of the largest eigenvalue of L over the q-box, the lower end at lambda_max_q
   // (for hypothesis discrete; no bound when Y is not symmetric positive definite).
   double lambda_max_upper = kInf, lambda_max_lower = 0.0;
@@ -718,7 +714,6 @@ void DecideBandwidth(const Context& ctx, const BandwidthSearches& b, BandwidthSt
 
 BandwidthStage CheckBandwidth(const Context& ctx, verify::WorkspaceTree* tree) {
   BandwidthStage s;
-  s.hypothesis = Make("bandwidth", kTitleBandwidth);
   if (!BandwidthPrecondition(ctx, &s.hypothesis)) return s;
   const BandwidthSearches b = SearchBandwidth(ctx, tree);
   const SearchResult &fmax = b.fmax, &fmin = b.fmin;
@@ -738,7 +733,7 @@ BandwidthStage CheckBandwidth(const Context& ctx, verify::WorkspaceTree* tree) {
 // dV/dt = -u^T (Y + Y^T - dM/dt) u with u = X e and V = u^T M u, so V decays at least at 2 alpha
 // exactly where Y + Y^T - dM/dt - 2 alpha M >= 0: alpha_direct = min lambda_min(Y + Y^T - dM/dt, 2M).
 struct AlphaStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("alpha", kTitleAlpha);
   // The search for alpha_direct (figures.alpha_direct = search.lower, alpha_direct_attained =
   // search.estimate), which hypotheses ultimate_bound and discrete use.
   SearchResult search;
@@ -750,7 +745,6 @@ AlphaStage CheckAlpha(const Context& ctx, verify::WorkspaceTree* tree, const Zet
                       const MassStage& mass) {
   AlphaStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("alpha", kTitleAlpha);
   const Certificate& cert = ctx.cert;
   AffineMatrixFunction a;
   a.constant = ctx.Ysum;
@@ -792,7 +786,7 @@ AlphaStage CheckAlpha(const Context& ctx, verify::WorkspaceTree* tree, const Zet
 // sqrt(P_max) kappa, and |e|^2 <= V / P_min, where P_max, P_min bound the eigenvalues of X^T M X,
 // which are those of the pencil (M, Y^T Y). So |e| is ultimately below sqrt(P_max / P_min) kappa / alpha.
 struct UltimateBoundStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("ultimate_bound", kTitleBound);
   double bound = kInf;  // figures.ultimate_bound_per_kappa [s]
 };
 
@@ -800,7 +794,6 @@ UltimateBoundStage CheckUltimateBound(const Context& ctx, verify::WorkspaceTree*
                                       const AlphaStage& alpha) {
   UltimateBoundStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("ultimate_bound", kTitleBound);
   AffineMatrixFunction yty;
   yty.constant = ctx.Yi.transpose() * ctx.Yi;
   AffineMatrixFunction mass, minus_mass;
@@ -830,7 +823,7 @@ UltimateBoundStage CheckUltimateBound(const Context& ctx, verify::WorkspaceTree*
 
 // ---- discrete ----
 struct DiscreteStage {
-  HypothesisResult hypothesis;
+  HypothesisResult hypothesis = Make("discrete", kTitleDiscrete);
   double rho = kInf;                // figures.discrete_rho: V_k <= rho^2 V_{k-1}
   double alpha_d = -kInf;           // figures.discrete_alpha = -ln(rho) / h, lower bound
   double step_bandwidth = kInf;     // figures.discrete_step_bandwidth: h lambda_max, upper bound
@@ -910,7 +903,6 @@ DiscreteStage CheckDiscrete(const Context& ctx, verify::WorkspaceTree* tree, con
                             const BandwidthStage& bandwidth) {
   DiscreteStage s;
   HypothesisResult& h = s.hypothesis;
-  h = Make("discrete", kTitleDiscrete);
   const Certificate& cert = ctx.cert;
   const int n = ctx.n;
   const double delta = kDiscretizationTolerance;
