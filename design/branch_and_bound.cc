@@ -39,10 +39,9 @@ struct CentreValue {
 // The box bound of the header comment. Fills node->upper and node->split_slot, and the real value
 // at the centre (midpoint of the point-interval enclosure: the double value up to a few ulps).
 void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, CentreValue* centre) {
-  const Eigen::VectorXd c = 0.5 * (node->lo + node->hi);
-  std::vector<IntervalMatrix> at_centre;
-  std::vector<std::vector<IntervalMatrix>> slopes;
-  family.Enclose(node->lo, node->hi, c, split, &at_centre, &slopes);
+  const PositionBox box{node->lo, node->hi, 0.5 * (node->lo + node->hi)};
+  const Eigen::VectorXd& c = box.centre;
+  auto [at_centre, slopes] = family.Enclose(box, split);
   const int d = static_cast<int>(split.size());
   std::vector<Interval> delta_lo(d), delta_hi(d), delta(d);
   std::vector<double> half(d);

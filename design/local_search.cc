@@ -49,10 +49,8 @@ class NegativeLambdaMax : public ceres::FirstOrderFunction {
 
   bool Evaluate(const double* t, double* cost, double* gradient) const override {
     const Eigen::VectorXd q = PointOf(t);
-    std::vector<Eigen::MatrixXd> values;
-    std::vector<std::vector<Eigen::MatrixXd>> gradients;
-    family_->Evaluate(q, split_, &values, gradient != nullptr ? &gradients : nullptr);
-    const Eigen::MatrixXd& a = values[member_];
+    const FamilyValues at_q = family_->Evaluate(q, split_, gradient != nullptr);
+    const Eigen::MatrixXd& a = at_q.values[member_];
     if (!a.allFinite()) return false;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
     const Eigen::Index top = a.rows() - 1;
@@ -60,7 +58,7 @@ class NegativeLambdaMax : public ceres::FirstOrderFunction {
     if (gradient != nullptr) {
       const Eigen::VectorXd u = eig.eigenvectors().col(top);
       for (std::size_t s = 0; s < split_.size(); ++s) {
-        const double dlambda = u.dot(gradients[member_][s] * u);
+        const double dlambda = u.dot(at_q.gradients[member_][s] * u);
         gradient[s] = -dlambda * h_(s) * std::cos(t[s]);
       }
     }
@@ -88,8 +86,7 @@ struct Candidate {
 
 double EvaluateMaximum(MatrixFamily& family, const Eigen::VectorXd& q,
                        const std::vector<int>& split, int* member) {
-  std::vector<Eigen::MatrixXd> values;
-  family.Evaluate(q, split, &values, nullptr);
+  const std::vector<Eigen::MatrixXd> values = family.Evaluate(q, split, false).values;
   double best = -kInf;
   for (std::size_t l = 0; l < values.size(); ++l) {
     const double v = LambdaMax(values[l]);

@@ -71,18 +71,16 @@ Eigen::VectorXd MdotFamily::Velocity(int l) const {
   return (l % 2 == 0) ? v : Eigen::VectorXd(-v);
 }
 
-void MdotFamily::Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                         const Eigen::VectorXd& c, const std::vector<int>& split,
-                         std::vector<IntervalMatrix>* at_centre,
-                         std::vector<std::vector<IntervalMatrix>>* slopes) {
+FamilyEnclosure MdotFamily::Enclose(const PositionBox& box, const std::vector<int>& split) {
   std::vector<IntervalMatrix> dM_c;
-  enclose_.Enclose(PointBox(c), nullptr, &dM_c);
-  const IntervalVector box = Box(lo, hi);
+  enclose_.Enclose(PointBox(box.centre), nullptr, &dM_c);
+  const IntervalVector q_box = Box(box.lo, box.hi);
   // d2[s][j] encloses d/dq_{split[s]} dM/dq_j over the box.
   std::vector<std::vector<IntervalMatrix>> d2(split.size());
-  for (std::size_t s = 0; s < split.size(); ++s) enclose_second_.Enclose(box, split[s], &d2[s]);
-  at_centre->assign(count(), IntervalMatrix());
-  slopes->assign(count(), std::vector<IntervalMatrix>(split.size()));
+  for (std::size_t s = 0; s < split.size(); ++s) enclose_second_.Enclose(q_box, split[s], &d2[s]);
+  FamilyEnclosure out;
+  out.at_centre.assign(count(), IntervalMatrix());
+  out.slopes.assign(count(), std::vector<IntervalMatrix>(split.size()));
   for (std::size_t v = 0; v < vertices_.size(); ++v) {
     IntervalMatrix a = IntervalMatrix::Zero(n_, n_);
     std::vector<IntervalMatrix> da(split.size(), IntervalMatrix::Zero(n_, n_));
@@ -91,39 +89,41 @@ void MdotFamily::Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
       a += dM_c[j] * vj;
       for (std::size_t s = 0; s < split.size(); ++s) da[s] += d2[s][j] * vj;
     }
-    (*at_centre)[2 * v] = a;
-    (*at_centre)[2 * v + 1] = -a;
+    out.at_centre[2 * v] = a;
+    out.at_centre[2 * v + 1] = -a;
     for (std::size_t s = 0; s < split.size(); ++s) {
-      (*slopes)[2 * v][s] = da[s];
-      (*slopes)[2 * v + 1][s] = -da[s];
+      out.slopes[2 * v][s] = da[s];
+      out.slopes[2 * v + 1][s] = -da[s];
     }
   }
+  return out;
 }
 
-void MdotFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
-                          std::vector<Eigen::MatrixXd>* values,
-                          std::vector<std::vector<Eigen::MatrixXd>>* gradients) {
+FamilyValues MdotFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
+                                  bool with_gradients) {
   std::vector<Eigen::MatrixXd> dM;
   value_.Evaluate(q, nullptr, &dM);
   std::vector<std::vector<Eigen::MatrixXd>> d2(split.size());
-  if (gradients != nullptr) {
+  FamilyValues out;
+  if (with_gradients) {
     for (std::size_t s = 0; s < split.size(); ++s) second_.Evaluate(q, split[s], &d2[s]);
-    gradients->assign(count(), std::vector<Eigen::MatrixXd>(split.size()));
+    out.gradients.assign(count(), std::vector<Eigen::MatrixXd>(split.size()));
   }
-  values->assign(count(), Eigen::MatrixXd());
+  out.values.assign(count(), Eigen::MatrixXd());
   for (std::size_t v = 0; v < vertices_.size(); ++v) {
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_, n_);
     for (int j : dependent_) a += vertices_[v](j) * dM[j];
-    (*values)[2 * v] = a;
-    (*values)[2 * v + 1] = -a;
-    if (gradients == nullptr) continue;
+    out.values[2 * v] = a;
+    out.values[2 * v + 1] = -a;
+    if (!with_gradients) continue;
     for (std::size_t s = 0; s < split.size(); ++s) {
       Eigen::MatrixXd da = Eigen::MatrixXd::Zero(n_, n_);
       for (int j : dependent_) da += vertices_[v](j) * d2[s][j];
-      (*gradients)[2 * v][s] = da;
-      (*gradients)[2 * v + 1][s] = -da;
+      out.gradients[2 * v][s] = da;
+      out.gradients[2 * v + 1][s] = -da;
     }
   }
+  return out;
 }
 
 AffineMassFamily::AffineMassFamily(const RobotModel& model, const Eigen::MatrixXd& K, double sigma,
@@ -148,33 +148,33 @@ IntervalMatrix AffineMassFamily::Weighted(const IntervalMatrix& m) const {
   return out;
 }
 
-void AffineMassFamily::Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                               const Eigen::VectorXd& c, const std::vector<int>& split,
-                               std::vector<IntervalMatrix>* at_centre,
-                               std::vector<std::vector<IntervalMatrix>>* slopes) {
+FamilyEnclosure AffineMassFamily::Enclose(const PositionBox& box, const std::vector<int>& split) {
   IntervalMatrix M_c;
-  enclose_.Enclose(PointBox(c), &M_c, nullptr);
+  enclose_.Enclose(PointBox(box.centre), &M_c, nullptr);
   std::vector<IntervalMatrix> dM;
-  enclose_.Enclose(Box(lo, hi), nullptr, &dM);
-  at_centre->assign(1, ToInterval(K_) + Weighted(M_c));
-  slopes->assign(1, std::vector<IntervalMatrix>(split.size()));
-  for (std::size_t s = 0; s < split.size(); ++s) (*slopes)[0][s] = Weighted(dM[split[s]]);
+  enclose_.Enclose(Box(box.lo, box.hi), nullptr, &dM);
+  FamilyEnclosure out;
+  out.at_centre.assign(1, ToInterval(K_) + Weighted(M_c));
+  out.slopes.assign(1, std::vector<IntervalMatrix>(split.size()));
+  for (std::size_t s = 0; s < split.size(); ++s) out.slopes[0][s] = Weighted(dM[split[s]]);
+  return out;
 }
 
-void AffineMassFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
-                                std::vector<Eigen::MatrixXd>* values,
-                                std::vector<std::vector<Eigen::MatrixXd>>* gradients) {
+FamilyValues AffineMassFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
+                                        bool with_gradients) {
   Eigen::MatrixXd M;
   std::vector<Eigen::MatrixXd> dM;
   value_.Evaluate(q, &M, &dM);
   const Eigen::MatrixXd W = sqrt_w_.asDiagonal();
-  values->assign(1, K_ + sigma_ * W * M * W);
-  if (gradients != nullptr) {
-    gradients->assign(1, std::vector<Eigen::MatrixXd>(split.size()));
+  FamilyValues out;
+  out.values.assign(1, K_ + sigma_ * W * M * W);
+  if (with_gradients) {
+    out.gradients.assign(1, std::vector<Eigen::MatrixXd>(split.size()));
     for (std::size_t s = 0; s < split.size(); ++s) {
-      (*gradients)[0][s] = sigma_ * W * dM[split[s]] * W;
+      out.gradients[0][s] = sigma_ * W * dM[split[s]] * W;
     }
   }
+  return out;
 }
 
 }  // namespace wg2

@@ -30,20 +30,34 @@
 
 namespace wg2 {
 
+// A box [lo, hi] of joint positions with its centre (coordinates not split have lo = hi = centre).
+struct PositionBox {
+  Eigen::VectorXd lo, hi, centre;
+};
+
+// The enclosures of a family over a box: at_centre[l] encloses A_l(centre); slopes[l][s] encloses
+// dA_l/dq_{split[s]} over the whole box.
+struct FamilyEnclosure {
+  std::vector<IntervalMatrix> at_centre;
+  std::vector<std::vector<IntervalMatrix>> slopes;
+};
+
+// The real values of a family at a point q: values[l] = A_l(q); gradients[l][s] =
+// dA_l/dq_{split[s]}(q) (empty unless asked for).
+struct FamilyValues {
+  std::vector<Eigen::MatrixXd> values;
+  std::vector<std::vector<Eigen::MatrixXd>> gradients;
+};
+
 class MatrixFamily {
  public:
   virtual ~MatrixFamily() = default;
   virtual int count() const = 0;
-  // For the box [lo, hi] with centre c (coordinates not in `split` have lo = hi = c):
-  // at_centre[l] encloses A_l(c); slopes[l][s] encloses dA_l/dq_{split[s]} over the whole box.
-  virtual void Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                       const Eigen::VectorXd& c, const std::vector<int>& split,
-                       std::vector<IntervalMatrix>* at_centre,
-                       std::vector<std::vector<IntervalMatrix>>* slopes) = 0;
-  // values[l] = A_l(q); gradients[l][s] = dA_l/dq_{split[s]}(q) unless gradients is null.
-  virtual void Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
-                        std::vector<Eigen::MatrixXd>* values,
-                        std::vector<std::vector<Eigen::MatrixXd>>* gradients) = 0;
+  // Enclosures over `box`, which spans the coordinates in `split` (the others are at its centre).
+  virtual FamilyEnclosure Enclose(const PositionBox& box, const std::vector<int>& split) = 0;
+  // Real values at q, with the gradients along the coordinates in `split` when with_gradients.
+  virtual FamilyValues Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
+                                bool with_gradients) = 0;
 };
 
 // {+dM/dt(q, v), -dM/dt(q, v)} for the velocity vertices v of prod_j [-dq_max_j, dq_max_j] over the
@@ -52,12 +66,8 @@ class MdotFamily : public MatrixFamily {
  public:
   MdotFamily(const RobotModel& model, std::vector<int> dependent);
   int count() const override { return static_cast<int>(2 * vertices_.size()); }
-  void Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const Eigen::VectorXd& c,
-               const std::vector<int>& split, std::vector<IntervalMatrix>* at_centre,
-               std::vector<std::vector<IntervalMatrix>>* slopes) override;
-  void Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
-                std::vector<Eigen::MatrixXd>* values,
-                std::vector<std::vector<Eigen::MatrixXd>>* gradients) override;
+  FamilyEnclosure Enclose(const PositionBox& box, const std::vector<int>& split) override;
+  FamilyValues Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split, bool with_gradients) override;
   // The velocity of family member l (the state at which a value is attained).
   Eigen::VectorXd Velocity(int l) const;
 
@@ -78,12 +88,8 @@ class AffineMassFamily : public MatrixFamily {
   AffineMassFamily(const RobotModel& model, const Eigen::MatrixXd& K, double sigma,
                    const Eigen::VectorXd& w);
   int count() const override { return 1; }
-  void Enclose(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const Eigen::VectorXd& c,
-               const std::vector<int>& split, std::vector<IntervalMatrix>* at_centre,
-               std::vector<std::vector<IntervalMatrix>>* slopes) override;
-  void Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
-                std::vector<Eigen::MatrixXd>* values,
-                std::vector<std::vector<Eigen::MatrixXd>>* gradients) override;
+  FamilyEnclosure Enclose(const PositionBox& box, const std::vector<int>& split) override;
+  FamilyValues Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split, bool with_gradients) override;
 
  private:
   IntervalMatrix Weighted(const IntervalMatrix& m) const;  // sigma W m W, in intervals
