@@ -192,10 +192,7 @@ class LmiNlp : public Ipopt::TNLP {
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
                   Number* values) override {
     if (values == nullptr) {
-      for (std::size_t e = 0; e < jac_.size(); ++e) {
-        iRow[e] = jac_[e].row;
-        jCol[e] = jac_[e].col;
-      }
+      WriteStructure(jac_, iRow, jCol);
       return true;
     }
     for (std::size_t e = 0; e < jac_.size(); ++e) {
@@ -214,10 +211,7 @@ class LmiNlp : public Ipopt::TNLP {
               Index, Index* iRow, Index* jCol, Number* values) override {
     (void)obj_factor;  // the objective is linear
     if (values == nullptr) {
-      for (std::size_t e = 0; e < hess_.size(); ++e) {
-        iRow[e] = hess_[e].row;
-        jCol[e] = hess_[e].col;
-      }
+      WriteStructure(hess_, iRow, jCol);
       return true;
     }
     for (std::size_t e = 0; e < hess_.size(); ++e) {
@@ -252,6 +246,15 @@ class LmiNlp : public Ipopt::TNLP {
   };
 
   int L(std::size_t b, int i, int k) const { return var_offset_[b] + PackedLowerIndex(i, k); }
+
+  // Ipopt's structure request (values == nullptr): the row and column of every nonzero, in order.
+  template <typename Entry>
+  static void WriteStructure(const std::vector<Entry>& entries, Index* iRow, Index* jCol) {
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      iRow[e] = entries[e].row;
+      jCol[e] = entries[e].col;
+    }
+  }
 
   const Sdp& sdp_;
   std::vector<int> var_offset_, con_offset_;
