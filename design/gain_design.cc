@@ -69,6 +69,13 @@ Eigen::MatrixXd WeightedMass(const Eigen::MatrixXd& M, const Eigen::VectorXd& om
   return s.asDiagonal() * M * s.asDiagonal();
 }
 
+// The sizes of the gain SDPs of GainSdpInput: n joints, p = n(n+1)/2 entries of a symmetric n x n
+// matrix (Y, Gamma_inv) stored by PackedLowerIndex.
+struct SdpSizes {
+  explicit SdpSizes(const GainSdpInput& in) : n(static_cast<int>(in.M_star.rows())), p(n * (n + 1) / 2) {}
+  int n, p;
+};
+
 // Scales of GainSdpInput: Y / y_scale and alpha / alpha_scale are O(1).
 struct Scales {
   double y = 1.0, alpha = 1.0, m = 1.0;
@@ -91,7 +98,7 @@ double SmallestCap(const GainSdpInput& in, const Scales& s) {
 }
 
 void AddCapBlocks(const GainSdpInput& in, const Scales& s, int y_offset, Sdp* sdp) {
-  const int n = static_cast<int>(in.M_star.rows());
+  const int n = SdpSizes(in).n;
   for (std::size_t k = 0; k < in.M_samples.size(); ++k) {
     LmiBlock cap;
     cap.name = "cap" + std::to_string(k);
@@ -106,8 +113,7 @@ void AddCapBlocks(const GainSdpInput& in, const Scales& s, int y_offset, Sdp* sd
 // Stage 1 (alpha_floor < 0) or stage 2 of the rate objective, scaled. Variables: y (n(n+1)/2),
 // alpha.
 Sdp RateSdp(const GainSdpInput& in, const Scales& s, double alpha_floor_scaled) {
-  const int n = static_cast<int>(in.M_star.rows());
-  const int p = n * (n + 1) / 2;
+  const auto [n, p] = SdpSizes(in);
   const int a = p;  // index of alpha
   const bool stage2 = alpha_floor_scaled >= 0.0;
   Sdp sdp;
@@ -142,8 +148,7 @@ Sdp RateSdp(const GainSdpInput& in, const Scales& s, double alpha_floor_scaled) 
 
 // A strictly feasible point of stage 1: Y = gamma I below every sampled cap, alpha low enough.
 Eigen::VectorXd RateInterior(const GainSdpInput& in, const Scales& s) {
-  const int n = static_cast<int>(in.M_star.rows());
-  const int p = n * (n + 1) / 2;
+  const auto [n, p] = SdpSizes(in);
   const Eigen::MatrixXd M_hat = in.M_star / s.m;
   const double gamma = 0.5 * SmallestCap(in, s);
   const double slack = 2.0 * gamma - in.zeta / s.y;  // lambda of 2Y - zeta I
@@ -191,8 +196,7 @@ bool DesignOptions::IsValid(int dof, std::string* why) const {
 RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) {
   RateStages out;
   const Scales s = ScalesOf(in);
-  const int n = static_cast<int>(in.M_star.rows());
-  const int p = n * (n + 1) / 2;
+  const auto [n, p] = SdpSizes(in);
   Sdp stage1 = RateSdp(in, s, -1.0);
   const Eigen::VectorXd interior = RateInterior(in, s);
   stage1.x0 = interior;
@@ -224,8 +228,7 @@ RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) 
 PaperStage SolvePaperStage(const GainSdpInput& in, const IpoptOptions& options) {
   PaperStage out;
   const Scales s = ScalesOf(in);
-  const int n = static_cast<int>(in.M_star.rows());
-  const int p = n * (n + 1) / 2;
+  const auto [n, p] = SdpSizes(in);
   const int t = 2 * p;  // variables: y (p), g (p), t
   Sdp sdp;
   sdp.c = Eigen::VectorXd::Zero(2 * p + 1);
