@@ -61,13 +61,27 @@ void GetArray(const std::uint8_t* p, std::array<double, kUdpMaxJoints>* values, 
   for (int i = 0; i < kUdpMaxJoints; ++i) (*values)[i] = i < dof ? GetF64(p + 8 * i) : 0.0;
 }
 
+// What tells the two datagrams apart on the wire: their size, magic, kind and where the CRC sits
+// (the last four bytes).
+struct FrameLayout {
+  std::size_t size;
+  std::uint32_t magic;
+  std::uint8_t kind;
+  std::size_t crc_offset;
+};
+constexpr FrameLayout kStateFrame{kUdpStateSize, kUdpStateMagic, kUdpKindState, state_offset::kCrc};
+constexpr FrameLayout kEstimateFrame{kUdpEstimateSize, kUdpEstimateMagic, kUdpKindEstimate,
+                                     estimate_offset::kCrc};
+constexpr const FrameLayout& FrameOf(const UdpStateDatagram&) { return kStateFrame; }
+constexpr const FrameLayout& FrameOf(const UdpEstimateDatagram&) { return kEstimateFrame; }
+
 // The header of either datagram (its dof, session, sequence and t).
 template <typename Datagram>
-void PutHeader(std::uint8_t* p, std::uint32_t magic, std::uint8_t kind, const Datagram& d) noexcept {
+void PutHeader(std::uint8_t* p, const FrameLayout& frame, const Datagram& d) noexcept {
   namespace o = header_offset;
-  PutU32(p + o::kMagic, magic);
+  PutU32(p + o::kMagic, frame.magic);
   PutU16(p + o::kVersion, kUdpVersion);
-  p[o::kKind] = kind;
+  p[o::kKind] = frame.kind;
   p[o::kDof] = d.dof;
   PutU32(p + o::kSession, d.session);
   PutU32(p + o::kSequence, d.sequence);
@@ -82,18 +96,72 @@ void GetHeader(const std::uint8_t* p, Datagram* d) noexcept {
   d->t = GetF64(p + o::kT);
 }
 
+// Each datagram's payload, between the header and the CRC, in the order of its byte table.
+void PutPayload(const UdpStateDatagram& s, std::uint8_t* p) noexcept {
+  namespace o = state_offset;
+  PutArray(p + o::kQ, s.q, s.dof);
+  PutArray(p + o::kDq, s.dq, s.dof);
+  PutArray(p + o::kTau, s.tau, s.dof);
+  PutU32(p + o::kReserved, 0);
+}
+void GetPayload(const std::uint8_t* p, UdpStateDatagram* s) noexcept {
+  namespace o = state_offset;
+  GetArray(p + o::kQ, &s->q, s->dof);
+  GetArray(p + o::kDq, &s->dq, s->dof);
+  GetArray(p + o::kTau, &s->tau, s->dof);
+}
+void PutPayload(const UdpEstimateDatagram& e, std::uint8_t* p) noexcept {
+  namespace o = estimate_offset;
+  PutU32(p + o::kStatus, e.status);
+  PutU32(p + o::kFlags, e.bridge_flags);
+  PutArray(p + o::kTauD, e.tau_d_hat, e.dof);
+  PutArray(p + o::kTauFri, e.tau_fri_hat, e.dof);
+  PutArray(p + o::kTauInt, e.tau_int_hat, e.dof);
+  PutU32(p + o::kLost, e.lost);
+}
+void GetPayload(const std::uint8_t* p, UdpEstimateDatagram* e) noexcept {
+  namespace o = estimate_offset;
+  e->status = GetU32(p + o::kStatus);
+  e->bridge_flags = GetU32(p + o::kFlags);
+  GetArray(p + o::kTauD, &e->tau_d_hat, e->dof);
+  GetArray(p + o::kTauFri, &e->tau_fri_hat, e->dof);
+  GetArray(p + o::kTauInt, &e->tau_int_hat, e->dof);
+  e->lost = GetU32(p + o::kLost);
+}
+
 // The checks common to both datagrams, in the documented order.
-UdpDecodeStatus CheckFrame(const std::uint8_t* data, std::size_t size, std::size_t expected_size,
-                           std::uint32_t magic, std::uint8_t kind, std::size_t crc_offset) noexcept {
-  if (size < expected_size) return UdpDecodeStatus::kShort;
-  if (size > expected_size) return UdpDecodeStatus::kMalformed;
+UdpDecodeStatus CheckFrame(const std::uint8_t* data, std::size_t size,
+                           const FrameLayout& frame) noexcept {
+  if (size < frame.size) return UdpDecodeStatus::kShort;
+  if (size > frame.size) return UdpDecodeStatus::kMalformed;
   namespace o = header_offset;
-  if (GetU32(data + o::kMagic) != magic) return UdpDecodeStatus::kMalformed;
+  if (GetU32(data + o::kMagic) != frame.magic) return UdpDecodeStatus::kMalformed;
   if (GetU16(data + o::kVersion) != kUdpVersion) return UdpDecodeStatus::kWrongVersion;
-  if (GetU32(data + crc_offset) != UdpCrc32(data, crc_offset)) return UdpDecodeStatus::kBadCrc;
+  if (GetU32(data + frame.crc_offset) != UdpCrc32(data, frame.crc_offset)) {
+    return UdpDecodeStatus::kBadCrc;
+  }
   const std::uint8_t dof = data[o::kDof];
-  if (data[o::kKind] != kind || dof < 1 || dof > kUdpMaxJoints) return UdpDecodeStatus::kMalformed;
+  if (data[o::kKind] != frame.kind || dof < 1 || dof > kUdpMaxJoints) {
+    return UdpDecodeStatus::kMalformed;
+  }
   return UdpDecodeStatus::kOk;
+}
+
+// Header, payload, CRC: the whole datagram.
+template <typename Datagram>
+void Encode(const Datagram& d, std::uint8_t* p) noexcept {
+  const FrameLayout& frame = FrameOf(d);
+  PutHeader(p, frame, d);
+  PutPayload(d, p);
+  PutU32(p + frame.crc_offset, UdpCrc32(p, frame.crc_offset));
+}
+template <typename Datagram>
+UdpDecodeStatus Decode(const std::uint8_t* data, std::size_t size, Datagram* out) noexcept {
+  const UdpDecodeStatus status = CheckFrame(data, size, FrameOf(*out));
+  if (status != UdpDecodeStatus::kOk) return status;
+  GetHeader(data, out);
+  GetPayload(data, out);
+  return status;
 }
 
 }  // namespace
@@ -115,58 +183,21 @@ std::uint32_t UdpCrc32(const std::uint8_t* data, std::size_t size) noexcept {
 }
 
 void EncodeState(const UdpStateDatagram& s, UdpStateBytes* bytes) noexcept {
-  namespace o = state_offset;
-  std::uint8_t* p = bytes->data();
-  const int dof = s.dof;
-  PutHeader(p, kUdpStateMagic, kUdpKindState, s);
-  PutArray(p + o::kQ, s.q, dof);
-  PutArray(p + o::kDq, s.dq, dof);
-  PutArray(p + o::kTau, s.tau, dof);
-  PutU32(p + o::kReserved, 0);
-  PutU32(p + o::kCrc, UdpCrc32(p, o::kCrc));
+  Encode(s, bytes->data());
 }
 
 void EncodeEstimate(const UdpEstimateDatagram& e, UdpEstimateBytes* bytes) noexcept {
-  namespace o = estimate_offset;
-  std::uint8_t* p = bytes->data();
-  const int dof = e.dof;
-  PutHeader(p, kUdpEstimateMagic, kUdpKindEstimate, e);
-  PutU32(p + o::kStatus, e.status);
-  PutU32(p + o::kFlags, e.bridge_flags);
-  PutArray(p + o::kTauD, e.tau_d_hat, dof);
-  PutArray(p + o::kTauFri, e.tau_fri_hat, dof);
-  PutArray(p + o::kTauInt, e.tau_int_hat, dof);
-  PutU32(p + o::kLost, e.lost);
-  PutU32(p + o::kCrc, UdpCrc32(p, o::kCrc));
+  Encode(e, bytes->data());
 }
 
 UdpDecodeStatus DecodeState(const std::uint8_t* data, std::size_t size,
                             UdpStateDatagram* out) noexcept {
-  namespace o = state_offset;
-  const UdpDecodeStatus status =
-      CheckFrame(data, size, kUdpStateSize, kUdpStateMagic, kUdpKindState, o::kCrc);
-  if (status != UdpDecodeStatus::kOk) return status;
-  GetHeader(data, out);
-  GetArray(data + o::kQ, &out->q, out->dof);
-  GetArray(data + o::kDq, &out->dq, out->dof);
-  GetArray(data + o::kTau, &out->tau, out->dof);
-  return status;
+  return Decode(data, size, out);
 }
 
 UdpDecodeStatus DecodeEstimate(const std::uint8_t* data, std::size_t size,
                                UdpEstimateDatagram* out) noexcept {
-  namespace o = estimate_offset;
-  const UdpDecodeStatus status =
-      CheckFrame(data, size, kUdpEstimateSize, kUdpEstimateMagic, kUdpKindEstimate, o::kCrc);
-  if (status != UdpDecodeStatus::kOk) return status;
-  GetHeader(data, out);
-  out->status = GetU32(data + o::kStatus);
-  out->bridge_flags = GetU32(data + o::kFlags);
-  GetArray(data + o::kTauD, &out->tau_d_hat, out->dof);
-  GetArray(data + o::kTauFri, &out->tau_fri_hat, out->dof);
-  GetArray(data + o::kTauInt, &out->tau_int_hat, out->dof);
-  out->lost = GetU32(data + o::kLost);
-  return status;
+  return Decode(data, size, out);
 }
 
 }  // namespace wg2
