@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "observer/io/input_error.h"
 
@@ -365,31 +366,46 @@ double LatencyHistogram::Quantile(double q) const noexcept {
 // ---------------------------------------------------------------------------------------------
 // The socket loop.
 
-UdpBridge::UdpBridge(const CertifiedGains& gains, const UdpBridgeOptions& options)
-    : options_(options), core_(gains, options) {
-  const UdpPeer local = ResolveUdpEndpoint(options.listen, "--listen");
-  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) {
+UniqueFd::UniqueFd(UniqueFd&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
+
+UniqueFd& UniqueFd::operator=(UniqueFd&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = std::exchange(other.fd_, -1);
+  }
+  return *this;
+}
+
+UniqueFd::~UniqueFd() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+namespace {
+
+// A non-blocking IPv4 UDP socket bound to `listen`. Throws InputError naming --listen.
+UniqueFd BindUdpSocket(const UdpEndpoint& listen) {
+  const UdpPeer local = ResolveUdpEndpoint(listen, "--listen");
+  UniqueFd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (fd.get() < 0) {
     throw InputError("", 0, "--listen", std::string("cannot open a UDP socket: ") + std::strerror(errno));
   }
   const sockaddr_in addr = ToSockaddr(local);
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError("", 0, "--listen",
-                     "cannot bind " + options.listen.ToString() + ": " + std::strerror(err));
+  if (::bind(fd.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const int err = errno;  // building the message may change errno
+    throw InputError("", 0, "--listen", "cannot bind " + listen.ToString() + ": " + std::strerror(err));
   }
+  return fd;
 }
 
-UdpBridge::~UdpBridge() {
-  if (fd_ >= 0) ::close(fd_);
-}
+}  // namespace
+
+UdpBridge::UdpBridge(const CertifiedGains& gains, const UdpBridgeOptions& options)
+    : options_(options), core_(gains, options), socket_(BindUdpSocket(options.listen)) {}
 
 UdpEndpoint UdpBridge::local_endpoint() const {
   sockaddr_in addr{};
   socklen_t len = sizeof addr;
-  getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
+  getsockname(socket_.get(), reinterpret_cast<sockaddr*>(&addr), &len);
   char host[INET_ADDRSTRLEN] = "";
   inet_ntop(AF_INET, &addr.sin_addr, host, sizeof host);
   return UdpEndpoint{host, ntohs(addr.sin_port)};
@@ -448,7 +464,7 @@ void UdpBridge::Run(const std::atomic<bool>& stop, const UdpBridgeRunOptions& ru
   double next_stats = start + options_.stats_interval_seconds;
   std::uint8_t buffer[2048];  // larger than any valid datagram: longer ones are seen as such
   UdpEstimateBytes reply;
-  pollfd pfd{fd_, POLLIN, 0};
+  pollfd pfd{socket_.get(), POLLIN, 0};
   while (!stop.load(std::memory_order_relaxed)) {
     double now = MonotonicSeconds();
     if (run.duration_seconds > 0.0 && now - start >= run.duration_seconds) break;
@@ -460,14 +476,14 @@ void UdpBridge::Run(const std::atomic<bool>& stop, const UdpBridgeRunOptions& ru
         sockaddr_in from{};
         socklen_t from_len = sizeof from;
         // MSG_TRUNC: the datagram's real length, so that an oversized one is refused as such.
-        const ssize_t n = ::recvfrom(fd_, buffer, sizeof buffer, MSG_TRUNC | MSG_DONTWAIT,
+        const ssize_t n = ::recvfrom(socket_.get(), buffer, sizeof buffer, MSG_TRUNC | MSG_DONTWAIT,
                                      reinterpret_cast<sockaddr*>(&from), &from_len);
         if (n < 0) break;  // EAGAIN: drained (or an error to be retried at the next poll)
         const double received = MonotonicSeconds();
         const UdpPeer peer{ntohl(from.sin_addr.s_addr), ntohs(from.sin_port)};
         if (core_.Handle(buffer, static_cast<std::size_t>(n), peer, received, &reply)) {
-          ::sendto(fd_, reply.data(), reply.size(), 0, reinterpret_cast<const sockaddr*>(&from),
-                   from_len);
+          ::sendto(socket_.get(), reply.data(), reply.size(), 0,
+                   reinterpret_cast<const sockaddr*>(&from), from_len);
           const double latency = MonotonicSeconds() - received;
           interval_latency_.Add(latency);
           total_latency_.Add(latency);

@@ -202,14 +202,27 @@ struct UdpBridgeRunOptions {
   double duration_seconds = 0.0;  // > 0: stop after this long [s]; 0: until *stop
 };
 
+// Owns a file descriptor (the bridge's socket) and closes it when destroyed, also when a
+// constructor throws after opening it. Move-only; -1 holds none.
+class UniqueFd {
+ public:
+  explicit UniqueFd(int fd = -1) noexcept : fd_(fd) {}
+  UniqueFd(UniqueFd&& other) noexcept;
+  UniqueFd& operator=(UniqueFd&& other) noexcept;
+  ~UniqueFd();
+
+  int get() const noexcept { return fd_; }
+
+ private:
+  int fd_;
+};
+
+// Neither copyable nor movable (its core is not).
 class UdpBridge {
  public:
   // Binds the socket (not real-time). Throws InputError naming --listen when it cannot bind, and
   // what UdpBridgeCore throws.
   UdpBridge(const CertifiedGains& gains, const UdpBridgeOptions& options);
-  ~UdpBridge();
-  UdpBridge(const UdpBridge&) = delete;
-  UdpBridge& operator=(const UdpBridge&) = delete;
 
   // The address actually bound (the port the system chose for port 0).
   UdpEndpoint local_endpoint() const;
@@ -227,7 +240,7 @@ class UdpBridge {
 
   UdpBridgeOptions options_;
   UdpBridgeCore core_;
-  int fd_ = -1;
+  UniqueFd socket_;  // bound, non-blocking IPv4 UDP
   LatencyHistogram interval_latency_, total_latency_;
   int events_this_interval_ = 0;
   std::uint64_t suppressed_events_ = 0;
