@@ -193,13 +193,6 @@ PlotQuantity ParsePlotQuantity(const std::string& text, const std::string& optio
   return ParseChoice(kPlotQuantityNames, text, option);
 }
 
-void SetObserverFriction(const std::string& form, const std::string& placement, ObserverArgs* args) {
-  if (!form.empty()) args->friction_form = ParseFrictionForm(form, "--friction-form");
-  if (!placement.empty()) {
-    args->friction_placement = ParseFrictionPlacement(placement, "--friction-placement");
-  }
-}
-
 int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   if (args.out_path.empty()) throw InputError("", 0, "--out", "is required");
   const bool observe = !args.observer.cert_path.empty();

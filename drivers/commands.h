@@ -39,9 +39,6 @@ struct ObserverArgs {
   double verify_budget_seconds = 120.0;         // --verify-budget
 };
 
-// --friction-form and --friction-placement as given (empty: the model's) into *args.
-void SetObserverFriction(const std::string& form, const std::string& placement, ObserverArgs* args);
-
 struct SimulateArgs {
   std::string model_path;        // --model (empty: built-in WG2): the observer's model
   std::string plant_model_path;  // --plant-model (empty: the same): the simulated robot's truth

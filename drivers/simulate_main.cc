@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "drivers/commands.h"
+#include "drivers/observer_command_options.h"
 #include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
@@ -18,8 +19,8 @@ int main(int argc, char** argv) {
                "true friction with an unmodelled term) and run the certified observer on it."};
   wg2::SimulateArgs args;
   wg2::SimulatedRobotOptions& sim = args.simulation;
-  std::string form, placement, true_friction = "simplified+viscous", trajectory = "sinusoid",
-                                plot_quantity = "auto";
+  wg2::ObserverCommandOptions observer_options;
+  std::string true_friction = "simplified+viscous", trajectory = "sinusoid";
   bool no_quantization = false;
   app.add_option("--model", args.model_path, "robot model YAML of the observer (default: the built-in WG2)");
   app.add_option("--plant-model", args.plant_model_path,
@@ -30,11 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", args.out_path, "recorded log CSV to write")->required();
   app.add_option("--estimates", args.estimates_path, "observer estimates CSV to write (needs --cert)");
   app.add_option("--plot", args.plot_path, "PNG of the estimates against the truth (needs --cert)");
-  app.add_option("--plot-quantity", plot_quantity, "auto, interaction or friction")->capture_default_str();
-  app.add_option("--friction-form", form, "observer's friction model: original, simplified, smooth (default: the model's)");
-  app.add_option("--friction-placement", placement, "inside or after the observer (default: the model's)");
-  app.add_option("--verify-budget", args.observer.verify_budget_seconds,
-                 "time budget of the certificate's verification [s]")->capture_default_str();
+  // Worded for the observer: --true-friction is the simulated robot's.
+  observer_options.Add(&app, &args.observer,
+                       {"observer's friction model: original, simplified, smooth (default: the model's)",
+                        "inside or after the observer (default: the model's)"});
   app.add_option("--trajectory", trajectory, "hold, sinusoid, constant-velocity or exciting")->capture_default_str();
   app.add_option("--offset", sim.trajectory.offset, "trajectory centre per joint [rad]")->delimiter(',');
   app.add_option("--amplitude", sim.trajectory.amplitude, "trajectory amplitude per joint [rad]")->delimiter(',');
@@ -56,10 +56,10 @@ int main(int argc, char** argv) {
   app.add_option("--substeps", sim.substeps, "RK4 steps per sample period")->capture_default_str();
   app.add_option("--seed", sim.seed, "random seed (encoder phase, noise, exciting phases)")->capture_default_str();
   return wg2::RunCommand("wg2-simulate", app, argc, argv, [&] {
-    wg2::SetObserverFriction(form, placement, &args.observer);
+    observer_options.SetFriction(&args.observer);
     sim.true_friction = wg2::ParseTrueFriction(true_friction, "--true-friction");
     sim.trajectory.kind = wg2::ParseTrajectoryKind(trajectory, "--trajectory");
-    args.plot_quantity = wg2::ParsePlotQuantity(plot_quantity, "--plot-quantity");
+    args.plot_quantity = observer_options.plot_quantity();
     sim.quantize = !no_quantization;
     return wg2::RunSimulate(args, std::cout);
   });
