@@ -141,7 +141,7 @@ struct RoundedArithWidenedTrig : bi::rounded_arith_opp<double> {
   double div_down(const double& x, const double& y) { return -Store(Load(x) / -Load(y)); }
   double div_up(const double& x, const double& y) { return Store(Load(x) / Load(y)); }
   // sqrt is correctly rounded in every mode (IEEE 754).
-  double sqrt_down(const double& x) { return SqrtDown(x); }
+  double sqrt_down(const double& x) { return InMode(&downward, Sqrt, x); }
   double sqrt_up(const double& x) { return Store(std::sqrt(Load(x))); }
   // rint rounds in the current (upward) mode: ceil.
   double int_down(const double& x) { return -Store(std::rint(-Load(x))); }
@@ -153,10 +153,11 @@ struct RoundedArithWidenedTrig : bi::rounded_arith_opp<double> {
     return m;
   }
 
-  double sin_down(const double& x) { return WidenDown(SinAtNearest(x)); }
-  double sin_up(const double& x) { return WidenUp(SinAtNearest(x)); }
-  double cos_down(const double& x) { return WidenDown(CosAtNearest(x)); }
-  double cos_up(const double& x) { return WidenUp(CosAtNearest(x)); }
+  // The 1-ulp bound of the file comment is glibc's round-to-nearest one.
+  double sin_down(const double& x) { return WidenDown(InMode(&to_nearest, Sin, x)); }
+  double sin_up(const double& x) { return WidenUp(InMode(&to_nearest, Sin, x)); }
+  double cos_down(const double& x) { return WidenDown(InMode(&to_nearest, Cos, x)); }
+  double cos_up(const double& x) { return WidenUp(InMode(&to_nearest, Cos, x)); }
 
  private:
   static double Load(const double& x) {
@@ -168,22 +169,14 @@ struct RoundedArithWidenedTrig : bi::rounded_arith_opp<double> {
     const volatile double v = r;
     return v;
   }
-  double SqrtDown(const double& x) {
-    this->downward();
-    const double r = Store(std::sqrt(Load(x)));
-    this->upward();
-    return r;
-  }
-  // The 1-ulp bound of the file comment is glibc's round-to-nearest one.
-  double SinAtNearest(const double& x) {
-    this->to_nearest();
-    const double r = Store(std::sin(Load(x)));
-    this->upward();  // the invariant of rounded_arith_opp
-    return r;
-  }
-  double CosAtNearest(const double& x) {
-    this->to_nearest();
-    const double r = Store(std::cos(Load(x)));
+  static double Sqrt(double x) { return std::sqrt(x); }
+  static double Sin(double x) { return std::sin(x); }
+  static double Cos(double x) { return std::cos(x); }
+  // f(x) with the FPU switched to the mode set_mode selects (downward, to_nearest), then back to
+  // upward, the invariant of rounded_arith_opp.
+  double InMode(void (*set_mode)(), double (*f)(double), const double& x) {
+    set_mode();
+    const double r = Store(f(Load(x)));
     this->upward();
     return r;
   }
@@ -472,22 +465,32 @@ VectorN<Interval, N> MakeBox(const VectorN<double, N>& lo, const VectorN<double,
   return box;
 }
 
+namespace interval_internal {
+
+// The matrix of doubles with the shape of the Interval matrix Derived.
+template <typename Derived>
+using DoublesLike = Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime>;
+
+// f(entry) for each entry of a matrix of Interval.
+template <typename Derived, typename F>
+DoublesLike<Derived> EntryWise(const Eigen::MatrixBase<Derived>& x, F f) {
+  static_assert(std::is_same_v<typename Derived::Scalar, Interval>,
+                "wg2::Mid and wg2::Width take a matrix of Interval");
+  return x.unaryExpr(f);
+}
+
+}  // namespace interval_internal
+
 // Entry-wise midpoints (for sample points and branches, not bounds).
 template <typename Derived>
-Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> Mid(
-    const Eigen::MatrixBase<Derived>& x) {
-  static_assert(std::is_same_v<typename Derived::Scalar, Interval>,
-                "Mid takes a matrix of Interval");
-  return x.unaryExpr([](const Interval& v) { return v.mid(); });
+interval_internal::DoublesLike<Derived> Mid(const Eigen::MatrixBase<Derived>& x) {
+  return interval_internal::EntryWise(x, [](const Interval& v) { return v.mid(); });
 }
 
 // Entry-wise widths, rounded upward.
 template <typename Derived>
-Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> Width(
-    const Eigen::MatrixBase<Derived>& x) {
-  static_assert(std::is_same_v<typename Derived::Scalar, Interval>,
-                "Width takes a matrix of Interval");
-  return x.unaryExpr([](const Interval& v) { return v.width(); });
+interval_internal::DoublesLike<Derived> Width(const Eigen::MatrixBase<Derived>& x) {
+  return interval_internal::EntryWise(x, [](const Interval& v) { return v.width(); });
 }
 
 // Midpoint as the double representative (observer/math/scalar.h): for choosing a branch only.
