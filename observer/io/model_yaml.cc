@@ -94,6 +94,26 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
+// The mappings of numbers whose keys are all required (a joint's dh, its link's inertia, its smooth
+// friction): each key of the file with the member it fills, in the file's order. One table per
+// mapping serves the reader and the writer.
+template <typename Struct>
+struct NumberField {
+  const char* key;
+  double Struct::*member;
+};
+constexpr NumberField<DhRow> kDhFields[] = {
+    {"a", &DhRow::a}, {"alpha", &DhRow::alpha}, {"d", &DhRow::d}, {"theta", &DhRow::theta}};
+constexpr NumberField<LinkInertia> kInertiaFields[] = {
+    {"xx", &LinkInertia::ixx}, {"yy", &LinkInertia::iyy}, {"zz", &LinkInertia::izz},
+    {"xy", &LinkInertia::ixy}, {"yz", &LinkInertia::iyz}, {"xz", &LinkInertia::ixz}};
+constexpr NumberField<SmoothFriction> kSmoothFields[] = {
+    {"coulomb", &SmoothFriction::coulomb},
+    {"stiction", &SmoothFriction::stiction},
+    {"stribeck_velocity", &SmoothFriction::stribeck_velocity},
+    {"smoothing_velocity", &SmoothFriction::smoothing_velocity},
+    {"viscous", &SmoothFriction::viscous}};
+
 // Reads the YAML tree into a RobotModel, remembering the line of every field it visits so that the
 // physical checks of ValidateRobotModel can be reported at the right place in the file.
 class ModelReader {
@@ -227,6 +247,20 @@ class ModelReader {
     return values;
   }
 
+  // A mapping with exactly the keys of `fields`, each a number, into *out.
+  template <typename Struct, size_t N>
+  void ReadNumberMap(const YAML::Node& node, const std::string& field,
+                     const NumberField<Struct> (&fields)[N], Struct* out) {
+    ExpectMap(node, field);
+    std::vector<std::string> keys;
+    for (const NumberField<Struct>& f : fields) keys.push_back(f.key);
+    CheckKeys(node, field, keys, keys);
+    for (const NumberField<Struct>& f : fields) {
+      const std::string key = f.key;
+      out->*f.member = Number(node[key], field + "." + key);
+    }
+  }
+
   // A value of a choice (friction form, placement) from its name.
   template <typename Choice>
   Choice ReadChoice(const YAML::Node& node, const std::string& field,
@@ -267,13 +301,7 @@ class ModelReader {
       Fail(node["type"], field + ".type", "must be revolute or prismatic, got '" + type + "'");
     }
 
-    const YAML::Node dh = node["dh"];
-    ExpectMap(dh, field + ".dh");
-    CheckKeys(dh, field + ".dh", {"a", "alpha", "d", "theta"}, {"a", "alpha", "d", "theta"});
-    joint.dh.a = Number(dh["a"], field + ".dh.a");
-    joint.dh.alpha = Number(dh["alpha"], field + ".dh.alpha");
-    joint.dh.d = Number(dh["d"], field + ".dh.d");
-    joint.dh.theta = Number(dh["theta"], field + ".dh.theta");
+    ReadNumberMap(node["dh"], field + ".dh", kDhFields, &joint.dh);
 
     if (node["direction"]) joint.direction = Number(node["direction"], field + ".direction");
     if (node["gear_ratio"]) joint.gear_ratio = Number(node["gear_ratio"], field + ".gear_ratio");
@@ -300,17 +328,7 @@ class ModelReader {
     link.mass = Number(node["mass"], field + ".mass");
     const std::vector<double> com = Numbers(node["com"], field + ".com", 3);
     for (int k = 0; k < 3; ++k) link.com[k] = com[k];
-    const YAML::Node inertia = node["inertia"];
-    const std::string ifield = field + ".inertia";
-    ExpectMap(inertia, ifield);
-    CheckKeys(inertia, ifield, {"xx", "yy", "zz", "xy", "yz", "xz"},
-              {"xx", "yy", "zz", "xy", "yz", "xz"});
-    link.ixx = Number(inertia["xx"], ifield + ".xx");
-    link.iyy = Number(inertia["yy"], ifield + ".yy");
-    link.izz = Number(inertia["zz"], ifield + ".zz");
-    link.ixy = Number(inertia["xy"], ifield + ".xy");
-    link.iyz = Number(inertia["yz"], ifield + ".yz");
-    link.ixz = Number(inertia["xz"], ifield + ".xz");
+    ReadNumberMap(node["inertia"], field + ".inertia", kInertiaFields, &link);
     return link;
   }
 
@@ -326,20 +344,8 @@ class ModelReader {
                               ? ReadPiecewise(node["simplified"], field + ".simplified")
                               : ZeroFriction();
     if (node["smooth"]) {
-      const YAML::Node smooth = node["smooth"];
-      const std::string sfield = field + ".smooth";
-      ExpectMap(smooth, sfield);
-      const std::vector<std::string> keys = {"coulomb", "stiction", "stribeck_velocity",
-                                             "smoothing_velocity", "viscous"};
-      CheckKeys(smooth, sfield, keys, keys);
+      ReadNumberMap(node["smooth"], field + ".smooth", kSmoothFields, &friction.smooth);
       friction.has_smooth = true;
-      friction.smooth.coulomb = Number(smooth["coulomb"], sfield + ".coulomb");
-      friction.smooth.stiction = Number(smooth["stiction"], sfield + ".stiction");
-      friction.smooth.stribeck_velocity =
-          Number(smooth["stribeck_velocity"], sfield + ".stribeck_velocity");
-      friction.smooth.smoothing_velocity =
-          Number(smooth["smoothing_velocity"], sfield + ".smoothing_velocity");
-      friction.smooth.viscous = Number(smooth["viscous"], sfield + ".viscous");
     }
     return friction;
   }
@@ -372,6 +378,16 @@ void EmitNumbers(YAML::Emitter& out, const std::vector<double>& values) {
   out << YAML::Flow << YAML::BeginSeq;
   for (double v : values) out << Exact(v);
   out << YAML::EndSeq;
+}
+
+// A flow mapping of the `fields` of s.
+template <typename Struct, size_t N>
+void EmitNumberMap(YAML::Emitter& out, const Struct& s, const NumberField<Struct> (&fields)[N]) {
+  out << YAML::Flow << YAML::BeginMap;
+  for (const NumberField<Struct>& f : fields) {
+    out << YAML::Key << f.key << YAML::Value << Exact(s.*f.member);
+  }
+  out << YAML::EndMap;
 }
 
 void EmitPiecewise(YAML::Emitter& out, const PiecewiseLinearFriction& f) {
@@ -424,12 +440,8 @@ std::string RobotModelToYaml(const RobotModel& model) {
     out << YAML::BeginMap;
     out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << joint.name;
     out << YAML::Key << "type" << YAML::Value << ToString(joint.type);
-    out << YAML::Key << "dh" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "a" << YAML::Value << Exact(joint.dh.a);
-    out << YAML::Key << "alpha" << YAML::Value << Exact(joint.dh.alpha);
-    out << YAML::Key << "d" << YAML::Value << Exact(joint.dh.d);
-    out << YAML::Key << "theta" << YAML::Value << Exact(joint.dh.theta);
-    out << YAML::EndMap;
+    out << YAML::Key << "dh" << YAML::Value;
+    EmitNumberMap(out, joint.dh, kDhFields);
     out << YAML::Key << "direction" << YAML::Value << Exact(joint.direction);
     out << YAML::Key << "gear_ratio" << YAML::Value << Exact(joint.gear_ratio);
     out << YAML::Key << "position_limits" << YAML::Value;
@@ -441,28 +453,17 @@ std::string RobotModelToYaml(const RobotModel& model) {
     out << YAML::Key << "mass" << YAML::Value << Exact(link.mass);
     out << YAML::Key << "com" << YAML::Value;
     EmitNumbers(out, {link.com.begin(), link.com.end()});
-    out << YAML::Key << "inertia" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "xx" << YAML::Value << Exact(link.ixx);
-    out << YAML::Key << "yy" << YAML::Value << Exact(link.iyy);
-    out << YAML::Key << "zz" << YAML::Value << Exact(link.izz);
-    out << YAML::Key << "xy" << YAML::Value << Exact(link.ixy);
-    out << YAML::Key << "yz" << YAML::Value << Exact(link.iyz);
-    out << YAML::Key << "xz" << YAML::Value << Exact(link.ixz);
-    out << YAML::EndMap << YAML::EndMap;
+    out << YAML::Key << "inertia" << YAML::Value;
+    EmitNumberMap(out, link, kInertiaFields);
+    out << YAML::EndMap;
     out << YAML::Key << "friction" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "original" << YAML::Value;
     EmitPiecewise(out, joint.friction.original);
     out << YAML::Key << "simplified" << YAML::Value;
     EmitPiecewise(out, joint.friction.simplified);
     if (joint.friction.has_smooth) {
-      const SmoothFriction& s = joint.friction.smooth;
-      out << YAML::Key << "smooth" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "coulomb" << YAML::Value << Exact(s.coulomb);
-      out << YAML::Key << "stiction" << YAML::Value << Exact(s.stiction);
-      out << YAML::Key << "stribeck_velocity" << YAML::Value << Exact(s.stribeck_velocity);
-      out << YAML::Key << "smoothing_velocity" << YAML::Value << Exact(s.smoothing_velocity);
-      out << YAML::Key << "viscous" << YAML::Value << Exact(s.viscous);
-      out << YAML::EndMap;
+      out << YAML::Key << "smooth" << YAML::Value;
+      EmitNumberMap(out, joint.friction.smooth, kSmoothFields);
     }
     out << YAML::EndMap;
     out << YAML::EndMap;
