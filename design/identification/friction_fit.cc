@@ -9,6 +9,7 @@
 
 #include <ceres/ceres.h>
 
+#include "design/identification/option_checks.h"
 #include "design/identification/parametric_friction.h"
 #include "design/identification/robust_statistics.h"
 #include "observer/format.h"
@@ -593,24 +594,18 @@ void SetSmoothLaw(const SmoothParameters& p, const std::array<bool, 5>& held,
 }  // namespace
 
 bool FrictionFitOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& field, const std::string& reason) {
-    if (why != nullptr) *why = field + ": " + reason;
+  const OptionChecks check(why);
+  if (!check.NonNegative(loss_scale, "--loss-scale") || !check.Positive(near_zero_speed, "--near-zero")) {
     return false;
-  };
-  if (!(std::isfinite(loss_scale) && loss_scale >= 0.0)) {
-    return fail("--loss-scale", "must not be negative, got " + FormatNumber(loss_scale));
-  }
-  if (!(std::isfinite(near_zero_speed) && near_zero_speed > 0.0)) {
-    return fail("--near-zero", "must be positive, got " + FormatNumber(near_zero_speed));
   }
   if (!(min_smoothing_velocity > 0.0 && min_smoothing_velocity < 1.0)) {
-    return fail("--min-smoothing-velocity", "must lie in (0, 1) rad/s");
+    return check.Fail("--min-smoothing-velocity", "must lie in (0, 1) rad/s");
   }
   if (!(std::isfinite(smoothing_velocity) && smoothing_velocity >= 0.0)) {
-    return fail("--smoothing-velocity", "must not be negative");
+    return check.Fail("--smoothing-velocity", "must not be negative");
   }
-  if (max_iterations < 1) return fail("--max-iterations", "must be at least 1");
-  if (!(time_limit_seconds > 0.0)) return fail("--time-limit", "must be positive");
+  if (max_iterations < 1) return check.Fail("--max-iterations", "must be at least 1");
+  if (!(time_limit_seconds > 0.0)) return check.Fail("--time-limit", "must be positive");
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "design/identification/log_checks.h"
+#include "design/identification/option_checks.h"
 #include "design/identification/zero_phase_filter.h"
 #include "observer/chain.h"
 #include "observer/dynamics.h"
@@ -132,26 +133,18 @@ FrictionPoint SegmentPoint(const ChainXd& chain, DynamicsData<double, Eigen::Dyn
 }  // namespace
 
 bool SegmentOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& field, const std::string& reason) {
-    if (why != nullptr) *why = field + ": " + reason;
-    return false;
-  };
-  auto positive = [&fail](double v, const char* name) {
-    return (std::isfinite(v) && v > 0.0) || fail(name, "must be positive, got " + FormatNumber(v));
-  };
-  auto non_negative = [&fail](double v, const char* name) {
-    return (std::isfinite(v) && v >= 0.0) || fail(name, "must not be negative, got " + FormatNumber(v));
-  };
-  if (!positive(filter_hz, "--filter-hz") || !positive(min_speed, "--min-speed") ||
-      !non_negative(velocity_tolerance, "--velocity-tolerance") ||
-      !non_negative(velocity_tolerance_abs, "--velocity-tolerance-abs")) {
+  const OptionChecks check(why);
+  if (!check.Positive(filter_hz, "--filter-hz") || !check.Positive(min_speed, "--min-speed") ||
+      !check.NonNegative(velocity_tolerance, "--velocity-tolerance") ||
+      !check.NonNegative(velocity_tolerance_abs, "--velocity-tolerance-abs")) {
     return false;
   }
   if (!(trim_fraction >= 0.0 && trim_fraction < 0.5)) {
-    return fail("--trim-fraction", "must lie in [0, 0.5), got " + FormatNumber(trim_fraction));
+    return check.Fail("--trim-fraction", "must lie in [0, 0.5), got " + FormatNumber(trim_fraction));
   }
-  return non_negative(trim_seconds, "--trim-seconds") && non_negative(edge_seconds, "--edge-seconds") &&
-         positive(min_duration, "--min-duration");
+  return check.NonNegative(trim_seconds, "--trim-seconds") &&
+         check.NonNegative(edge_seconds, "--edge-seconds") &&
+         check.Positive(min_duration, "--min-duration");
 }
 
 std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const RecordedLog& log,

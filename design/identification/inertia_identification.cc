@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 
 #include "design/identification/log_checks.h"
+#include "design/identification/option_checks.h"
 #include "design/identification/robust_statistics.h"
 #include "design/identification/zero_phase_filter.h"
 #include "observer/chain.h"
@@ -255,26 +256,22 @@ std::string Term(double coefficient, const std::string& name, bool first) {
 }  // namespace
 
 bool InertiaIdentificationOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& field, const std::string& reason) {
-    if (why != nullptr) *why = field + ": " + reason;
+  const OptionChecks check(why);
+  if (!check.Positive(filter_hz, "--filter-hz") || !check.Positive(state_filter_hz, "--state-filter-hz")) {
     return false;
-  };
-  auto positive = [&fail](double v, const char* name) {
-    return (std::isfinite(v) && v > 0.0) || fail(name, "must be positive, got " + FormatNumber(v));
-  };
-  if (!positive(filter_hz, "--filter-hz") || !positive(state_filter_hz, "--state-filter-hz")) return false;
-  if (decimation < 1) return fail("--decimate", "must be at least 1");
+  }
+  if (decimation < 1) return check.Fail("--decimate", "must be at least 1");
   if (!(std::isfinite(edge_seconds) && edge_seconds >= 0.0)) {
-    return fail("--edge-seconds", "must not be negative");
+    return check.Fail("--edge-seconds", "must not be negative");
   }
   if (!(std::isfinite(prior_weight) && prior_weight >= 0.0)) {
-    return fail("--prior-weight", "must not be negative");
+    return check.Fail("--prior-weight", "must not be negative");
   }
   if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0)) {
-    return fail("--rank-tolerance", "must lie in (0, 1)");
+    return check.Fail("--rank-tolerance", "must lie in (0, 1)");
   }
-  if (!positive(min_range, "--min-range") || !positive(min_speed, "--min-speed")) return false;
-  if (max_iterations < 1) return fail("--max-iterations", "must be at least 1");
+  if (!check.Positive(min_range, "--min-range") || !check.Positive(min_speed, "--min-speed")) return false;
+  if (max_iterations < 1) return check.Fail("--max-iterations", "must be at least 1");
   return true;
 }
 
