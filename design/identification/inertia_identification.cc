@@ -29,6 +29,49 @@ constexpr double kZeroColumn = 1e-10;  // relative norm of a regressor column th
 
 using Jet10 = ceres::Jet<double, kLinkParameters>;
 
+// ---- one link's standard parameters pi (see the header) -----------------------------------------
+
+// The six entries of a symmetric inertia tensor in the order pi stores them after m and m c, which is
+// also LinkInertia's: xx, yy, zz, xy, yz, xz.
+struct InertiaEntry {
+  int row, col;
+  double LinkInertia::*member;
+};
+constexpr int kInertiaEntries = 6;
+constexpr InertiaEntry kInertiaLayout[kInertiaEntries] = {
+    {0, 0, &LinkInertia::ixx}, {1, 1, &LinkInertia::iyy}, {2, 2, &LinkInertia::izz},
+    {0, 1, &LinkInertia::ixy}, {1, 2, &LinkInertia::iyz}, {0, 2, &LinkInertia::ixz}};
+constexpr int kFirstInertiaParameter = kLinkParameters - kInertiaEntries;  // pi = (m, m c, I)
+
+// I, the inertia about the frame origin, from one link's pi.
+template <typename T>
+Eigen::Matrix<T, 3, 3> OriginInertia(const T* pi) {
+  Eigen::Matrix<T, 3, 3> I;
+  for (int k = 0; k < kInertiaEntries; ++k) {
+    const InertiaEntry& e = kInertiaLayout[k];
+    I(e.row, e.col) = I(e.col, e.row) = pi[kFirstInertiaParameter + k];
+  }
+  return I;
+}
+
+// The inertia entries of one link's pi from I (symmetric).
+void SetOriginInertia(const Eigen::Matrix3d& I, double* pi) {
+  for (int k = 0; k < kInertiaEntries; ++k) {
+    pi[kFirstInertiaParameter + k] = I(kInertiaLayout[k].row, kInertiaLayout[k].col);
+  }
+}
+
+// The model file's tensor, about the COM, as a matrix and back.
+Eigen::Matrix3d ComInertia(const LinkInertia& link) {
+  Eigen::Matrix3d Ic;
+  for (const InertiaEntry& e : kInertiaLayout) Ic(e.row, e.col) = Ic(e.col, e.row) = link.*e.member;
+  return Ic;
+}
+
+void SetComInertia(const Eigen::Matrix3d& Ic, LinkInertia* link) {
+  for (const InertiaEntry& e : kInertiaLayout) link->*e.member = Ic(e.row, e.col);
+}
+
 // ---- log-Cholesky parametrization of the pseudo-inertia (see the header) ------------------------
 
 // x = (alpha, d1, d2, d3, s12, s23, s13, t1, t2, t3) -> pi = (m, h, Ixx, Iyy, Izz, Ixy, Iyz, Ixz).
@@ -65,8 +108,7 @@ void LogCholeskyToStandard(const T* x, T* pi) {
 
 // The inverse: pi (physically consistent, J positive definite) -> x. False when J is not.
 bool StandardToLogCholesky(const double* pi, double* x) {
-  Eigen::Matrix3d I;
-  I << pi[4], pi[7], pi[9], pi[7], pi[5], pi[8], pi[9], pi[8], pi[6];
+  const Eigen::Matrix3d I = OriginInertia(pi);
   const Eigen::Matrix3d Sigma = 0.5 * I.trace() * Eigen::Matrix3d::Identity() - I;
   Eigen::Matrix4d J;
   J.topLeftCorner<3, 3>() = Sigma;
@@ -294,20 +336,14 @@ Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
   for (int i = 0; i < n; ++i) {
     const LinkInertia& l = model.joints[i].link;
     const Eigen::Vector3d c(l.com[0], l.com[1], l.com[2]);
-    Eigen::Matrix3d Ic;
-    Ic << l.ixx, l.ixy, l.ixz, l.ixy, l.iyy, l.iyz, l.ixz, l.iyz, l.izz;
+    const Eigen::Matrix3d Ic = ComInertia(l);
     const Eigen::Matrix3d Io = Ic + l.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     double* p = theta.data() + kLinkParameters * i;
     p[0] = l.mass;
     p[1] = l.mass * c(0);
     p[2] = l.mass * c(1);
     p[3] = l.mass * c(2);
-    p[4] = Io(0, 0);
-    p[5] = Io(1, 1);
-    p[6] = Io(2, 2);
-    p[7] = Io(0, 1);
-    p[8] = Io(1, 2);
-    p[9] = Io(0, 2);
+    SetOriginInertia(Io, p);
     if (names) {
       for (const char* name : kNames) names->push_back(name + std::to_string(i + 1));
     }
@@ -349,16 +385,10 @@ RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const
     LinkInertia& l = out.joints[i].link;
     l.mass = p[0];
     const Eigen::Vector3d c(p[1] / p[0], p[2] / p[0], p[3] / p[0]);
-    Eigen::Matrix3d Io;
-    Io << p[4], p[7], p[9], p[7], p[5], p[8], p[9], p[8], p[6];
+    const Eigen::Matrix3d Io = OriginInertia(p);
     const Eigen::Matrix3d Ic = Io - p[0] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     l.com = {c(0), c(1), c(2)};
-    l.ixx = Ic(0, 0);
-    l.iyy = Ic(1, 1);
-    l.izz = Ic(2, 2);
-    l.ixy = Ic(0, 1);
-    l.iyz = Ic(1, 2);
-    l.ixz = Ic(0, 2);
+    SetComInertia(Ic, &l);
   }
   int c = kLinkParameters * n;
   for (int i = 0; i < n; ++i) {
@@ -413,8 +443,7 @@ class RegressorEvaluator {
     ChainLink<Jet10>& link = chain_.links[i];
     link.mass = p[0];
     const Vector3<Jet10> c(p[1] / p[0], p[2] / p[0], p[3] / p[0]);
-    Matrix3<Jet10> Io;
-    Io << p[4], p[7], p[9], p[7], p[5], p[8], p[9], p[8], p[6];
+    const Matrix3<Jet10> Io = OriginInertia(p);
     link.com = c;
     // I_c = I_o - m (|c|^2 1 - c c^T): the parallel-axis theorem.
     link.inertia = Io - p[0] * (c.squaredNorm() * Matrix3<Jet10>::Identity() - c * c.transpose());
