@@ -18,10 +18,11 @@
 #include "design/box_samples.h"
 #include "design/branch_and_bound.h"
 #include "design/interval_linalg.h"
-#include "observer/math/constants.h"
-#include "observer/math/mass_matrix_eval.h"
 #include "design/matrix_family.h"
 #include "observer/io/model_hash.h"
+#include "observer/math/constants.h"
+#include "observer/math/dense_eigen.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "observer/stopwatch.h"
 
 namespace wg2 {
@@ -454,8 +455,7 @@ double GammaMarginLower(const Eigen::MatrixXd& Gamma, const Eigen::MatrixXd& X, 
 
 // Smallest eigenvalue of the pencil (A, B), B positive definite.
 double PencilMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sym(A), Sym(B),
-                                                                Eigen::EigenvaluesOnly);
+  GeneralizedSymmetricEigenSolver eig = GeneralizedSymmetricEigen(Sym(A), Sym(B), Eigen::EigenvaluesOnly);
   return eig.eigenvalues()(0);
 }
 
@@ -475,8 +475,7 @@ void LEigenvalueRange(const RobotModel& model, const WorkspaceBounds& bounds,
     Eigen::MatrixXd M;
     mass.Evaluate(q, &M, nullptr);
     // eig(Y M^-1) = eig(M^-1 Y): the pencil (Y, M).
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sym(Y), Sym(M),
-                                                                  Eigen::EigenvaluesOnly);
+    GeneralizedSymmetricEigenSolver eig = GeneralizedSymmetricEigen(Sym(Y), Sym(M), Eigen::EigenvaluesOnly);
     *min = std::min(*min, eig.eigenvalues().minCoeff());
     *max = std::max(*max, eig.eigenvalues().maxCoeff());
   }
@@ -556,7 +555,7 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   }
   cert.certified = true;
   LEigenvalueRange(model, bounds, cert.Y, &cert.L_eigenvalue_min, &cert.L_eigenvalue_max);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(cert.X);
+  SingularValueDecomposition svd = Svd(cert.X);
   const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
   cert.ultimate_bound_per_kappa =
       std::sqrt(LambdaMax(M_star) / bounds.m_min) * cond / cert.alpha;

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "observer/math/constants.h"
+#include "observer/math/dense_eigen.h"
 
 namespace wg2 {
 namespace {
@@ -90,13 +91,13 @@ bool CertainlyPositiveDefinite(const IntervalMatrix& a) {
 
 double LambdaMax(const Eigen::MatrixXd& s) {
   if (s.rows() == 1) return s(0, 0);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s, Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver solver = SymmetricEigen(s, Eigen::EigenvaluesOnly);
   return solver.eigenvalues()(s.rows() - 1);
 }
 
 double LambdaMin(const Eigen::MatrixXd& s) {
   if (s.rows() == 1) return s(0, 0);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s, Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver solver = SymmetricEigen(s, Eigen::EigenvaluesOnly);
   return solver.eigenvalues()(0);
 }
 

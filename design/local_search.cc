@@ -12,6 +12,7 @@
 #include "design/box_samples.h"
 #include "design/branch_and_bound.h"
 #include "observer/math/constants.h"
+#include "observer/math/dense_eigen.h"
 
 namespace wg2 {
 namespace {
@@ -52,7 +53,7 @@ class NegativeLambdaMax : public ceres::FirstOrderFunction {
     const FamilyValues at_q = family_->Evaluate(q, split_, gradient != nullptr);
     const Eigen::MatrixXd& a = at_q.values[member_];
     if (!a.allFinite()) return false;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
+    SymmetricEigenSolver eig = SymmetricEigen(a);
     const Eigen::Index top = a.rows() - 1;
     *cost = -eig.eigenvalues()(top);
     if (gradient != nullptr) {

@@ -12,6 +12,8 @@
 #include <IpTNLP.hpp>
 #include <IpoptConfig.h>
 
+#include "observer/math/dense_eigen.h"
+
 namespace wg2 {
 namespace {
 
@@ -145,7 +147,7 @@ class LmiNlp : public Ipopt::TNLP {
         continue;
       }
       // Cholesky of F (shifted into the interior when it is not positive definite).
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(F, Eigen::EigenvaluesOnly);
+      SymmetricEigenSolver eig = SymmetricEigen(F, Eigen::EigenvaluesOnly);
       const double lmin = eig.eigenvalues()(0);
       if (lmin < 1e-6 * scale) F += (1e-3 * scale - lmin) * Eigen::MatrixXd::Identity(size, size);
       Eigen::LLT<Eigen::MatrixXd> llt(F);
@@ -314,7 +316,7 @@ SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
     double lmin = std::numeric_limits<double>::infinity();
     for (const LmiBlock& block : sdp.blocks) {
       const Eigen::MatrixXd F = block.Evaluate(solution.x);
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(F, Eigen::EigenvaluesOnly);
+      SymmetricEigenSolver eig = SymmetricEigen(F, Eigen::EigenvaluesOnly);
       lmin = std::min(lmin, eig.eigenvalues()(0));
     }
     solution.min_block_eigenvalue = lmin;

@@ -7,7 +7,8 @@ add_library(wg2_observer STATIC
   model_summary.cc
   ndo.cc  # the run-time NDO (paper eqs 3-7, backward Euler; observer/ndo.h)
   array_ndo.cc
-  format.cc)
+  format.cc
+  math/dense_eigen.cc)  # Eigen's dense solvers of MatrixXd, compiled once (observer/math/dense_eigen.h)
 target_link_libraries(wg2_observer PUBLIC Eigen3::Eigen)
 wg2_target_defaults(wg2_observer)
 

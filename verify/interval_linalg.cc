@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 
 #include "observer/math/constants.h"
+#include "observer/math/dense_eigen.h"
 
 namespace wg2::verify {
 namespace {
@@ -155,7 +156,7 @@ double WeylOnly(const IntervalMatrix& a) {
   const IntervalMatrix s = SymmetricPart(a);
   if (!AllFinite(s)) return -kInf;
   const Eigen::MatrixXd c = Midpoint(s);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c, Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver solver = SymmetricEigen(c, Eigen::EigenvaluesOnly);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return -kInf;
   return WeylLowerBound(s, c, solver.eigenvalues()(0));
 }
@@ -235,12 +236,12 @@ double LambdaMinLowerBound(const CentredEnclosure& a) {
   const IntervalMatrix s = SymmetricPart(a.Flat());
   if (!AllFinite(s)) return -kInf;
   const Eigen::MatrixXd c = Midpoint(s);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> flat(c, Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver flat = SymmetricEigen(c, Eigen::EigenvaluesOnly);
   if (flat.info() != Eigen::Success || !flat.eigenvalues().allFinite()) return -kInf;
   const double lo = WeylLowerBound(s, c, flat.eigenvalues()(0));
   // Eigenvectors of the centre value (the centred form's expansion point).
   const Eigen::MatrixXd centre = Midpoint(SymmetricPart(a.centre));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(centre);
+  SymmetricEigenSolver solver = SymmetricEigen(centre);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return lo;
   return Refine(lo, solver.eigenvalues()(0), a, CentredEnclosure::Constant(IntervalIdentity(static_cast<int>(n))),
                 solver.eigenvectors());
@@ -266,7 +267,7 @@ double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEn
   const Eigen::MatrixXd ac = Midpoint(SymmetricPart(a.centre));
   const Eigen::MatrixXd bc = Midpoint(SymmetricPart(b.centre));
   if (Eigen::LLT<Eigen::MatrixXd>(bc).info() != Eigen::Success) return lo;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(ac, bc);
+  GeneralizedSymmetricEigenSolver solver = GeneralizedSymmetricEigen(ac, bc);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return lo;
   return Refine(lo, solver.eigenvalues()(0), a, b, solver.eigenvectors());
 }
@@ -276,7 +277,7 @@ EigenEstimate GeneralizedLambdaMinEstimate(const Eigen::MatrixXd& a, const Eigen
   const Eigen::MatrixXd as = 0.5 * (a + a.transpose());
   if (!as.allFinite()) return out;
   if (b.size() == 0) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(as);
+    SymmetricEigenSolver solver = SymmetricEigen(as);
     if (solver.info() != Eigen::Success) return out;
     out.ok = true;
     out.value = solver.eigenvalues()(0);
@@ -287,7 +288,7 @@ EigenEstimate GeneralizedLambdaMinEstimate(const Eigen::MatrixXd& a, const Eigen
   if (!bs.allFinite()) return out;
   const Eigen::LLT<Eigen::MatrixXd> llt(bs);
   if (llt.info() != Eigen::Success) return out;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(as, bs);
+  GeneralizedSymmetricEigenSolver solver = GeneralizedSymmetricEigen(as, bs);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return out;
   out.ok = true;
   out.value = solver.eigenvalues()(0);

@@ -28,6 +28,7 @@
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
 #include "observer/math/constants.h"
+#include "observer/math/dense_eigen.h"
 #include "observer/math/interval_matrix.h"
 #include "verify/branch_and_bound.h"
 #include "verify/interval_linalg.h"
@@ -89,7 +90,7 @@ std::string State(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
 }
 
 double Condition(const Eigen::MatrixXd& a) {
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
+  const SingularValueDecomposition svd = Svd(a);
   const Eigen::VectorXd s = svd.singularValues();
   if (s.size() == 0 || !(s(s.size() - 1) > 0.0)) return kInf;
   return s(0) / s(s.size() - 1);
@@ -325,7 +326,7 @@ XStage CheckX(const Context& ctx) {
   const double tol = kInverseToleranceEps * n * kEps * (std::isfinite(cond) ? std::max(1.0, cond) : 1.0);
   s.sigma_min = sigma;
   s.inverse_residual = res_hi;
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(ctx.cert.X);
+  const SingularValueDecomposition svd = Svd(ctx.cert.X);
   const double sigma_estimate = svd.singularValues()(n - 1);
   if (sigma > 0.0 && res_hi <= tol) {
     Prove(&h, sigma,
@@ -400,7 +401,7 @@ double LmiZetaEstimate(const Context& ctx) {
   const Eigen::LLT<Eigen::MatrixXd> llt(Gi);
   if (llt.info() != Eigen::Success) return kInf;
   const Eigen::MatrixXd s = Y + Y.transpose() - Y.transpose() * llt.solve(Y);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(0.5 * (s + s.transpose()));
+  SymmetricEigenSolver solver = SymmetricEigen(0.5 * (s + s.transpose()));
   if (solver.info() != Eigen::Success) return kInf;
   return solver.eigenvalues()(0);
 }
@@ -559,7 +560,7 @@ double Eq8EigenvalueAt(const Context& ctx, const verify::WorkspaceTree& tree, co
   for (int k = 0; k < n; ++k) mdot += dq(k) * mass.dM[k];
   const Eigen::MatrixXd X = ctx.Y.inverse();
   const Eigen::MatrixXd e8 = X + X.transpose() - X.transpose() * mdot * X - ctx.cert.Gamma;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(0.5 * (e8 + e8.transpose()));
+  SymmetricEigenSolver solver = SymmetricEigen(0.5 * (e8 + e8.transpose()));
   return solver.eigenvalues()(0);
 }
 

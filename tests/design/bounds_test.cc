@@ -12,6 +12,7 @@
 #include "design/workspace_bounds.h"
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/testing/test_models.h"
 
 namespace wg2 {
@@ -21,7 +22,7 @@ constexpr double kTol = 1e-4;  // the default tolerance of the command
 constexpr int kRandomStates = 100000;  // the 1e5 (about 1 s in the Asan build)
 
 double SpectralNorm(const Eigen::MatrixXd& a) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver eig = SymmetricEigen(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
   return eig.eigenvalues().cwiseAbs().maxCoeff();
 }
 
@@ -85,9 +86,9 @@ TEST(WorkspaceBounds, MassBoundsHoldAtRandomStatesAndAreTight) {
     double smallest = std::numeric_limits<double>::infinity();
     for (const testing::JointState& s : testing::RandomStates(model, kRandomStates / 10, 1.0, 7)) {
       ComputeMassMatrix(chain, s.q, &data);
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gap(b.M_star - data.M, Eigen::EigenvaluesOnly);
+      SymmetricEigenSolver gap = SymmetricEigen(b.M_star - data.M, Eigen::EigenvaluesOnly);
       worst_gap = std::min(worst_gap, gap.eigenvalues().minCoeff());
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(data.M, Eigen::EigenvaluesOnly);
+      SymmetricEigenSolver eig = SymmetricEigen(data.M, Eigen::EigenvaluesOnly);
       smallest = std::min(smallest, eig.eigenvalues().minCoeff());
     }
     EXPECT_GE(worst_gap, 0.0) << model.name;

@@ -15,6 +15,8 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "observer/math/dense_eigen.h"
+
 namespace wg2::testing {
 namespace {
 
@@ -218,7 +220,7 @@ static double CsdpPaperMarginUnscaled(double zeta, const Eigen::MatrixXd& M_star
 // and the margin t scales with s.
 namespace {
 double ScaleOf(const Eigen::MatrixXd& M_star, const Eigen::VectorXd& omega) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M_star, Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver eig = SymmetricEigen(M_star, Eigen::EigenvaluesOnly);
   return omega.maxCoeff() * eig.eigenvalues().maxCoeff();
 }
 std::vector<Eigen::MatrixXd> Divided(const std::vector<Eigen::MatrixXd>& m, double s) {

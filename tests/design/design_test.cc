@@ -11,8 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "design/gain_design.h"
-#include "observer/math/mass_matrix_eval.h"
 #include "observer/io/certificate_json.h"
+#include "observer/math/dense_eigen.h"
+#include "observer/math/mass_matrix_eval.h"
 #include "tests/design/csdp_oracle.h"
 #include "tests/testing/test_models.h"
 
@@ -24,7 +25,7 @@ constexpr int kDenseGrid = 201;
 constexpr int kRandomChecks = 10000;
 
 double MinEig(const Eigen::MatrixXd& a) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
+  SymmetricEigenSolver eig = SymmetricEigen(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
   return eig.eigenvalues().minCoeff();
 }
 
@@ -105,7 +106,8 @@ TEST(DesignGains, LEigenvaluesSpanNearlyTheWholeBandOnBothJoints) {
                       (model.joints[1].q_max - model.joints[1].q_min) * i / (kDenseGrid - 1);
     Eigen::MatrixXd M;
     mass.Evaluate(Eigen::Vector2d(0.0, q2), &M, nullptr);
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(r.certificate.Y, M, Eigen::EigenvaluesOnly);
+    GeneralizedSymmetricEigenSolver eig =
+        GeneralizedSymmetricEigen(r.certificate.Y, M, Eigen::EigenvaluesOnly);
     // Both eigenvalues (both joints' bandwidths) within [0.9, 1] omega_max at every q.
     EXPECT_GE(eig.eigenvalues().minCoeff(), 0.9 * kOmega) << "q2 " << q2;
     EXPECT_LE(eig.eigenvalues().maxCoeff(), kOmega * (1.0 + 1e-9)) << "q2 " << q2;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "design/interval_linalg.h"
+#include "observer/math/dense_eigen.h"
 #include "observer/math/mass_matrix_eval.h"
 #include "tests/testing/test_models.h"
 
@@ -51,7 +52,7 @@ TEST(LambdaMaxUpper, BoundsEveryMemberOfRandomIntervalMatrices) {
           const double u = (m % 2 == 0) ? (unit(rng) < 0.5 ? 0.0 : 1.0) : unit(rng);
           s(i, j) = s(j, i) = a(i, j).lower() + u * (a(i, j).upper() - a(i, j).lower());
         }
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(s, Eigen::EigenvaluesOnly);
+      SymmetricEigenSolver eig = SymmetricEigen(s, Eigen::EigenvaluesOnly);
       EXPECT_GE(upper, eig.eigenvalues().maxCoeff()) << "trial " << trial;
       EXPECT_LE(lower, eig.eigenvalues().minCoeff()) << "trial " << trial;
       EXPECT_GE(norm, eig.eigenvalues().cwiseAbs().maxCoeff()) << "trial " << trial;

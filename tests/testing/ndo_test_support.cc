@@ -9,6 +9,7 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/testing/test_certificates.h"
 
 namespace wg2::testing {
@@ -56,16 +57,13 @@ SampledFigures Sample(const RobotModel& model) {
       Eigen::VectorXd dq(n);
       for (int i = 0; i < n; ++i) dq(i) = ((vertex >> i) & 1 ? 1.0 : -1.0) * model.joints[i].dq_max;
       ComputeDynamics(chain, q, dq, &data);
-      const Eigen::VectorXd eig =
-          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(data.Mdot, Eigen::EigenvaluesOnly).eigenvalues();
+      const Eigen::VectorXd eig = SymmetricEigen(data.Mdot, Eigen::EigenvaluesOnly).eigenvalues();
       f.zeta = std::max(f.zeta, eig.cwiseAbs().maxCoeff());
     }
     f.M.push_back(data.M);
-    const Eigen::VectorXd eig_diff =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(data.M - f.M_c, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd eig_diff = SymmetricEigen(data.M - f.M_c, Eigen::EigenvaluesOnly).eigenvalues();
     rho = std::max(rho, eig_diff.maxCoeff());
-    const Eigen::VectorXd eig_m =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(data.M, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd eig_m = SymmetricEigen(data.M, Eigen::EigenvaluesOnly).eigenvalues();
     f.m_min = std::min(f.m_min, eig_m.minCoeff());
   }
   f.zeta *= 1.05;
@@ -89,30 +87,25 @@ Certificate Build(const RobotModel& model, const SampledFigures& f, const Eigen:
   c.X = Y.inverse();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd S = Y + Y.transpose() - f.zeta * I;
-  c.alpha = 0.999 * Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(S, 2.0 * f.M_star,
-                                                                               Eigen::EigenvaluesOnly)
-                        .eigenvalues()
-                        .minCoeff();
+  c.alpha =
+      0.999 * GeneralizedSymmetricEigen(S, 2.0 * f.M_star, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
   c.Gamma = 2.0 * c.alpha * c.X.transpose() * f.M_star * c.X;
   c.Gamma_inv = c.Gamma.inverse();
   Eigen::MatrixXd lmi(2 * n, 2 * n);
   lmi << S, Y.transpose(), Y, c.Gamma_inv;
-  c.lmi_min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(lmi, Eigen::EigenvaluesOnly)
-                             .eigenvalues()
-                             .minCoeff();
+  c.lmi_min_eigenvalue = SymmetricEigen(lmi, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
   c.L_eigenvalue_min = 1e300;
   c.L_eigenvalue_max = 0.0;
   for (const Eigen::MatrixXd& M : f.M) {
-    const Eigen::VectorXcd eig = (Y * M.inverse()).eigenvalues();
+    const Eigen::VectorXcd eig = Eigenvalues(Y * M.inverse());
     for (int i = 0; i < n; ++i) {
       c.L_eigenvalue_min = std::min(c.L_eigenvalue_min, eig(i).real());
       c.L_eigenvalue_max = std::max(c.L_eigenvalue_max, eig(i).real());
     }
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(c.X);
+  const SingularValueDecomposition svd = Svd(c.X);
   const double cond_x = svd.singularValues()(0) / svd.singularValues()(n - 1);
-  const double m_star_max =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(f.M_star, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  const double m_star_max = SymmetricEigen(f.M_star, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
   c.ultimate_bound_per_kappa = std::sqrt(m_star_max / f.m_min) * cond_x / c.alpha;
   c.solver = {"sampled test gains (tests/observer/ndo_test_support.cc), not certified", "n/a", 0, 0.0};
   return c;
@@ -124,10 +117,8 @@ Certificate SampledCertificate(const RobotModel& model, double omega_max, double
   const SampledFigures f = Sample(model);
   double worst = 0.0;  // max over the grid of lambda_max(M_c M(q)^-1)
   for (const Eigen::MatrixXd& M : f.M) {
-    worst = std::max(worst, Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(
-                                f.M_c, M, Eigen::EigenvaluesOnly)
-                                .eigenvalues()
-                                .maxCoeff());
+    worst =
+        std::max(worst, GeneralizedSymmetricEigen(f.M_c, M, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
   }
   return Build(model, f, (omega_max / worst) * f.M_c, omega_max, rate_hz);
 }

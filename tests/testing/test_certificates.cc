@@ -15,6 +15,7 @@
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/model_hash.h"
+#include "observer/math/dense_eigen.h"
 
 namespace wg2::testing {
 namespace {
@@ -74,11 +75,10 @@ std::vector<Eigen::VectorXd> Vertices(const std::vector<double>& dq_max) {
 }
 
 double LambdaMin(const Eigen::MatrixXd& a) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (a + a.transpose())).eigenvalues()(0);
+  return SymmetricEigen(0.5 * (a + a.transpose())).eigenvalues()(0);
 }
 double LambdaMax(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXd e =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (a + a.transpose())).eigenvalues();
+  const Eigen::VectorXd e = SymmetricEigen(0.5 * (a + a.transpose())).eigenvalues();
   return e(e.size() - 1);
 }
 
@@ -134,7 +134,7 @@ void RestateDerivedFields(const RobotModel& model, Certificate* c, int grid) {
   c->Gamma_inv = 0.5 * (c->Gamma_inv + c->Gamma_inv.transpose());
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   for (const GridPoint& p : Grid(model, c->q_min, c->q_max, grid)) {
-    const Eigen::VectorXcd e = (c->Y * p.M.inverse()).eigenvalues();
+    const Eigen::VectorXcd e = Eigenvalues(c->Y * p.M.inverse());
     for (int i = 0; i < n; ++i) {
       lmin = std::min(lmin, e(i).real());
       lmax = std::max(lmax, e(i).real());
@@ -142,7 +142,7 @@ void RestateDerivedFields(const RobotModel& model, Certificate* c, int grid) {
   }
   c->L_eigenvalue_min = lmin * (1.0 - kRangeWidening);
   c->L_eigenvalue_max = lmax * (1.0 + kRangeWidening);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(c->X);
+  const SingularValueDecomposition svd = Svd(c->X);
   const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
   c->ultimate_bound_per_kappa = std::sqrt(LambdaMax(c->M_star) / c->m_min) * cond / c->alpha;
   Eigen::MatrixXd lmi(2 * n, 2 * n);
@@ -187,8 +187,7 @@ Certificate BuildTestCertificate(const RobotModel& model, const TestCertificateO
   c.Y = o.omega_max * (1.0 - o.cap_backoff) * S;
   c.Y = 0.5 * (c.Y + c.Y.transpose());
   const Eigen::MatrixXd a = 2.0 * c.Y - c.zeta_upper * Eigen::MatrixXd::Identity(n, n);
-  const double alpha_max =
-      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(a, 2.0 * c.M_star).eigenvalues()(0);
+  const double alpha_max = GeneralizedSymmetricEigen(a, 2.0 * c.M_star).eigenvalues()(0);
   c.alpha = alpha_max * (1.0 - o.alpha_backoff);
   RestateDerivedFields(model, &c, o.grid);
   c.solver = {"tests/verify BuildTestCertificate (closed form, sampled bounds)", "n/a", 0, 0.0};

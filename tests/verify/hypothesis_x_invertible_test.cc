@@ -6,13 +6,14 @@
 #include <Eigen/SVD>
 
 #include "observer/io/builtin_models.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {
 namespace {
 
 double SigmaMin(const Eigen::MatrixXd& x) {
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x);
+  const SingularValueDecomposition svd = Svd(x);
   return svd.singularValues()(x.rows() - 1);
 }
 

@@ -8,6 +8,7 @@
 
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/testing/test_certificates.h"
 
 namespace wg2::testing {
@@ -91,17 +92,15 @@ std::vector<Eigen::VectorXd> VelocityVertices(const Certificate& c) {
 
 Eigen::MatrixXd Mat(const Eigen::MatrixXd& m) { return 0.5 * (m + m.transpose()); }
 
-double LambdaMin(const Eigen::MatrixXd& a) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Mat(a)).eigenvalues()(0);
-}
+double LambdaMin(const Eigen::MatrixXd& a) { return SymmetricEigen(Mat(a)).eigenvalues()(0); }
 
 double LambdaMax(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXd e = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Mat(a)).eigenvalues();
+  const Eigen::VectorXd e = SymmetricEigen(Mat(a)).eigenvalues();
   return e(e.size() - 1);
 }
 
 double GeneralizedLambdaMin(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(Mat(a), Mat(b)).eigenvalues()(0);
+  return GeneralizedSymmetricEigen(Mat(a), Mat(b)).eigenvalues()(0);
 }
 
 bool InBox(const Certificate& c, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
