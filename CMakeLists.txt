@@ -22,10 +22,11 @@ set(CMAKE_EXE_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 
 option(WG2_BUILD_TESTS "Build the tests and the benchmark binary" ON)
-# Unity builds of the libraries and commands (each target's sources compiled in batches as one
-# translation unit): Eigen, Ceres, CLI11 and nlohmann_json are parsed once per batch instead of once
-# per file, which about halves their build. The tests are compiled file by file.
-option(WG2_UNITY_BUILD "Unity builds of the libraries and commands" ON)
+# Unity builds (each target's sources compiled in batches of up to 8 as one translation unit):
+# Eigen, Ceres, GoogleTest, CLI11 and nlohmann_json are parsed, and the templates the sources share
+# instantiated, once per batch instead of once per file, which about halves the build. Names in
+# anonymous namespaces must therefore be unique within a target.
+option(WG2_UNITY_BUILD "Unity builds of the libraries, commands and tests" ON)
 
 # Dependencies: Debian 12 packages, found through their own configs or pkg-config (README).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -49,7 +50,6 @@ add_subdirectory(observer)
 add_subdirectory(design)
 add_subdirectory(verify)
 add_subdirectory(drivers)
-set(CMAKE_UNITY_BUILD OFF)
 include(cmake/Wg2Install.cmake)  # cmake --install and find_package(wg2_ndo)
 
 if(WG2_BUILD_TESTS)

@@ -24,7 +24,7 @@
 namespace wg2 {
 namespace {
 
-constexpr std::size_t kStateCount = 1024;  // a power of two: the index wraps with a mask
+constexpr std::size_t kObserverStateCount = 1024;  // a power of two: the index wraps with a mask
 
 struct Inputs {
   std::vector<Eigen::Vector2d> q, dq, tau;
@@ -34,7 +34,7 @@ const Inputs& Wg2Inputs() {
   static const Inputs inputs = [] {
     Inputs in;
     const std::vector<testing::JointState> states =
-        testing::RandomStates(testing::Wg2ModelFromSpec(), kStateCount, 1.0, 2015);
+        testing::RandomStates(testing::Wg2ModelFromSpec(), kObserverStateCount, 1.0, 2015);
     for (std::size_t k = 0; k < states.size(); ++k) {
       in.q.emplace_back(states[k].q);
       in.dq.emplace_back(states[k].dq);
@@ -58,7 +58,7 @@ void BM_ObserverStep_WG2(benchmark::State& state) {
     benchmark::DoNotOptimize(out.status);
     benchmark::ClobberMemory();
     t += h;
-    k = (k + 1) & (kStateCount - 1);
+    k = (k + 1) & (kObserverStateCount - 1);
   }
 }
 BENCHMARK(BM_ObserverStep_WG2);
@@ -111,7 +111,7 @@ void BM_ObserverStep_KDL(benchmark::State& state) {
     const Eigen::VectorXd& out = observer.Step(in.q[k], in.dq[k], in.tau[k]);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
-    k = (k + 1) & (kStateCount - 1);
+    k = (k + 1) & (kObserverStateCount - 1);
   }
 }
 BENCHMARK(BM_ObserverStep_KDL);

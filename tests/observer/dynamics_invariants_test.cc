@@ -11,6 +11,7 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/math/dense_eigen.h"
 #include "observer/math/jet.h"
 #include "observer/robot_model.h"
 #include "tests/observer/dynamics_test_support.h"
@@ -26,8 +27,7 @@ namespace {
 // term is of the size of the scale itself).
 constexpr double kIdentityTolerance = 1e-12;
 
-constexpr int kStates = 300;
-constexpr double kBeyondWorkspace = 3.0;  // box three times the workspace (RandomStates)
+constexpr int kInvariantStates = 300;
 
 using DynamicsDataX = DynamicsData<double, Eigen::Dynamic>;
 
@@ -41,7 +41,7 @@ TEST(DynamicsInvariants, MdotMinusTwoCIsSkewSymmetric) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
     const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 21)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 21)) {
       ComputeDynamics(chain, s.q, s.dq, &data);
       const Eigen::MatrixXd S = data.Mdot - 2.0 * data.C;
       const double v = s.dq.cwiseAbs().maxCoeff();
@@ -62,9 +62,9 @@ TEST(DynamicsInvariants, ChristoffelFormIsSymmetric) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
     const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-    const std::vector<JointState> xs = RandomStates(model, kStates, kBeyondWorkspace, 22);
-    const std::vector<JointState> ys = RandomStates(model, kStates, kBeyondWorkspace, 23);
-    for (int k = 0; k < kStates; ++k) {
+    const std::vector<JointState> xs = RandomStates(model, kInvariantStates, kBeyondWorkspace, 22);
+    const std::vector<JointState> ys = RandomStates(model, kInvariantStates, kBeyondWorkspace, 23);
+    for (int k = 0; k < kInvariantStates; ++k) {
       const Eigen::VectorXd& q = xs[k].q;
       const Eigen::VectorXd& x = xs[k].dq;
       const Eigen::VectorXd& y = ys[k].dq;
@@ -96,7 +96,7 @@ TEST(DynamicsInvariants, KineticEnergyMatchesKdlLinkTwists) {
     DynamicsDataX data(chain.dof());
     KdlOracle oracle(model);
     const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 24)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 24)) {
       ExpectKineticEnergy(model, chain, s, oracle.KineticEnergy(s.q, s.dq), scales.inertia, &data);
     }
   }
@@ -110,7 +110,7 @@ TEST(DynamicsInvariants, KineticEnergyMatchesTimeDerivativeOfPoses) {
     DoubleAndJetChains<JetT> chains(model);
     auto& [chain, jet_chain, data, jet_data] = chains;
     const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 25)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 25)) {
       ForwardKinematics(jet_chain, JetsAlongDq(s.q, s.dq), &jet_data);
       double energy = 0.0;
       for (int i = 0; i < chain.dof(); ++i) {
@@ -147,7 +147,7 @@ TEST(DynamicsInvariants, GravityIsTheGradientOfThePotentialEnergy) {
     const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
     const Eigen::Vector3d g(model.gravity[0], model.gravity[1], model.gravity[2]);
     ASSERT_LE(chain.dof(), kMaxDof);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 26)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 26)) {
       ForwardKinematics(jet_chain, JetsOfQ(s.q), &jet_data);
       JetQ potential(0.0);
       for (int i = 0; i < chain.dof(); ++i) {
@@ -166,8 +166,7 @@ TEST(DynamicsInvariants, GravityIsTheGradientOfThePotentialEnergy) {
 TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) {
   auto expect_spd = [](const RobotModel& model, const Eigen::MatrixXd& M, double inertia_scale) {
     EXPECT_LE(RelativeError(M, M.transpose(), inertia_scale), kIdentityTolerance) << model.name;
-    const Eigen::VectorXd eigenvalues =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd eigenvalues = SymmetricEigen(M, Eigen::EigenvaluesOnly).eigenvalues();
     EXPECT_GT(eigenvalues.minCoeff(), 0.0) << model.name << " M =\n" << M;
     EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M).info(), Eigen::Success) << model.name;
   };
@@ -191,7 +190,7 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
     const ChainXd chain_x = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data_x(chain_x.dof());
     const double inertia = ScalesOf(model, 1.0).inertia;
-    for (const JointState& s : RandomStates(model, kStates, 1.0, 27)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, 1.0, 27)) {
       ComputeMassMatrix(chain_x, s.q, &data_x);
       expect_spd(model, data_x.M, inertia);
     }
@@ -212,7 +211,7 @@ TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
     RobotModel moved = wg2;
     moved.joints[0].dh.d = d1;
     const Chain2d moved_chain = MakeChain<double, 2>(moved);
-    for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 28)) {
+    for (const JointState& s : RandomStates(wg2, kInvariantStates, kBeyondWorkspace, 28)) {
       const Eigen::Vector2d q = s.q, dq = s.dq;
       ComputeDynamics(chain, q, dq, &reference);
       ComputeDynamics(moved_chain, q, dq, &data);
@@ -232,7 +231,7 @@ TEST(DynamicsInvariants, Wg2MassMatrixDoesNotDependOnQ1) {
   const Chain2d chain = MakeChain<double, 2>(wg2);
   DynamicsData<double, 2> reference(2), data(2);
   const double inertia = ScalesOf(wg2, kBeyondWorkspace).inertia;
-  for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 29)) {
+  for (const JointState& s : RandomStates(wg2, kInvariantStates, kBeyondWorkspace, 29)) {
     ComputeMassMatrixDerivatives(chain, Eigen::Vector2d(0.0, s.q(1)), &reference);
     ComputeMassMatrixDerivatives(chain, Eigen::Vector2d(s.q), &data);
     EXPECT_LE(RelativeError(data.M, reference.M, inertia), kIdentityTolerance);
@@ -259,7 +258,7 @@ TEST(DynamicsInvariants, Wg2DynamicsSeeOnlyIyyAndTheOffAxisComOfLink1) {
   const Chain2d changed_chain = MakeChain<double, 2>(changed);
   DynamicsData<double, 2> reference(2), data(2);
   const ReferenceScales scales = ScalesOf(wg2, kBeyondWorkspace);
-  for (const JointState& s : RandomStates(wg2, kStates, kBeyondWorkspace, 32)) {
+  for (const JointState& s : RandomStates(wg2, kInvariantStates, kBeyondWorkspace, 32)) {
     const Eigen::Vector2d q = s.q, dq = s.dq;
     ComputeDynamics(chain, q, dq, &reference);
     ComputeDynamics(changed_chain, q, dq, &data);
@@ -285,7 +284,7 @@ TEST(DynamicsInvariants, PlanarTwoLinkArmMatchesTheTextbookClosedForm) {
   const Chain2d chain = MakeChain<double, 2>(model);
   DynamicsData<double, 2> data(2);
   const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 30)) {
+  for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 30)) {
     const double q1 = s.q(0), q2 = s.q(1), dq1 = s.dq(0), dq2 = s.dq(1);
     const double c2 = std::cos(q2), s2 = std::sin(q2);
     Eigen::Matrix2d M;
@@ -326,7 +325,7 @@ TEST(DynamicsInvariants, ForwardKinematicsMatchesKdlFrames) {
     const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
     DynamicsDataX data(chain.dof());
     KdlOracle oracle(model);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 31)) {
+    for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 31)) {
       ForwardKinematics(chain, s.q, &data);
       const std::vector<Eigen::Isometry3d> frames = oracle.LinkFrames(s.q);
       for (int i = 0; i < chain.dof(); ++i) {

@@ -31,8 +31,7 @@ constexpr double kCentralDifferenceTolerance = 1e-8;
 // vectorize fixed and dynamic sizes differently: allow a few eps of the scale.
 constexpr double kSizeVariantTolerance = 1e-14;
 
-constexpr int kStates = 200;
-constexpr double kBeyondWorkspace = 3.0;
+constexpr int kJetStates = 200;
 
 // Entry (r, c) of derivative k of a matrix of Jets.
 template <int K>
@@ -52,7 +51,7 @@ TEST(DynamicsJet, MassMatrixDerivativesMatchJetAutodiff) {
     const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
     const int n = chain.dof();
     ASSERT_LE(n, kMaxDof);
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 41)) {
+    for (const JointState& s : RandomStates(model, kJetStates, kBeyondWorkspace, 41)) {
       ComputeMassMatrixDerivatives(chain, s.q, &data);
       ComputeMassMatrix(jet_chain, JetsOfQ(s.q), &jet_data);
       for (int k = 0; k < n; ++k) {
@@ -70,7 +69,7 @@ TEST(DynamicsJet, MassMatrixDerivativesMatchCentralDifferences) {
     DynamicsData<double, Eigen::Dynamic> data(chain.dof()), plus(chain.dof()), minus(chain.dof());
     const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
     const int n = chain.dof();
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 42)) {
+    for (const JointState& s : RandomStates(model, kJetStates, kBeyondWorkspace, 42)) {
       ComputeMassMatrixDerivatives(chain, s.q, &data);
       for (int k = 0; k < n; ++k) {
         const Eigen::VectorXd step = kCentralDifferenceStep * Eigen::VectorXd::Unit(n, k);
@@ -90,7 +89,7 @@ TEST(DynamicsJet, MdotMatchesJetTimeDerivativeAlongDq) {
     DoubleAndJetChains<JetT> chains(model);
     auto& [chain, jet_chain, data, jet_data] = chains;
     const double inertia = ScalesOf(model, kBeyondWorkspace).inertia;
-    for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 43)) {
+    for (const JointState& s : RandomStates(model, kJetStates, kBeyondWorkspace, 43)) {
       ComputeDynamics(chain, s.q, s.dq, &data);
       ComputeMassMatrix(jet_chain, JetsAlongDq(s.q, s.dq), &jet_data);
       EXPECT_LE(RelativeError(data.Mdot, JetDerivative(jet_data.M, 0),
@@ -108,7 +107,7 @@ void ExpectFixedAndDynamicAgree(const RobotModel& model) {
   DynamicsData<double, 2> fixed(2);
   DynamicsData<double, Eigen::Dynamic> dynamic(2);
   const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 44)) {
+  for (const JointState& s : RandomStates(model, kJetStates, kBeyondWorkspace, 44)) {
     const Eigen::Vector2d q = s.q, dq = s.dq;
     ComputeDynamics(fixed_chain, q, dq, &fixed);
     ComputeDynamics(dynamic_chain, s.q, s.dq, &dynamic);
@@ -143,7 +142,7 @@ TEST(DynamicsJet, FixedAndDynamicSizeAgreeInJets) {
   DynamicsData<Jet2, Eigen::Dynamic> dynamic(2);
   DynamicsData<double, 2> reference(2);
   const ReferenceScales scales = ScalesOf(model, kBeyondWorkspace);
-  for (const JointState& s : RandomStates(model, kStates, kBeyondWorkspace, 45)) {
+  for (const JointState& s : RandomStates(model, kJetStates, kBeyondWorkspace, 45)) {
     VectorN<Jet2, 2> q, dq;
     for (int i = 0; i < 2; ++i) {
       q(i) = Jet2(s.q(i), i);

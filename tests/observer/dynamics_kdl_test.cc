@@ -24,6 +24,7 @@
 #include "observer/chain.h"
 #include "observer/dynamics.h"
 #include "observer/robot_model.h"
+#include "tests/observer/dynamics_test_support.h"
 #include "tests/testing/kdl_oracle.h"
 #include "tests/testing/test_models.h"
 
@@ -31,6 +32,7 @@ namespace wg2 {
 namespace {
 
 using testing::JointState;
+using testing::kBeyondWorkspace;
 using testing::KdlDynamics;
 using testing::KdlOracle;
 using testing::RelativeError;
@@ -53,9 +55,8 @@ constexpr double kConventionTolerance = 1e-14;
 // Random states per comparison: enough to visit every quadrant of the joint space of a 3-DOF chain
 // many times, few enough to keep the test fast.
 constexpr int kStatesPerRun = 400;
-// The certified workspace (1) and a box three times as wide, reaching far outside it.
+// The certified workspace (1) and a box three times as wide (kBeyondWorkspace), reaching far outside it.
 constexpr double kInWorkspace = 1.0;
-constexpr double kBeyondWorkspace = 3.0;
 
 // ----------------------------------------------------------------------------------------------
 // KDL conventions (dependencies notes, "KDL conventions"), each against a closed form.

@@ -20,6 +20,9 @@ constexpr int kMaxDof = 3;
 using JetQ = ceres::Jet<double, kMaxDof>;  // derivatives with respect to q
 using JetT = ceres::Jet<double, 1>;        // derivative with respect to time
 
+// Random states are drawn from a box this many times as wide as the workspace, far outside it.
+inline constexpr double kBeyondWorkspace = 3.0;
+
 // WG2 and every synthetic arm of test_models.h (prismatic joint, large dM/dt, textbook closed form).
 inline std::vector<RobotModel> AllModels() {
   return {Wg2ModelFromSpec(), ThreeDofPrismaticArm(), FastHeavyArm(), PlanarTwoLinkArm()};

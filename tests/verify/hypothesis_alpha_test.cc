@@ -12,13 +12,12 @@
 namespace wg2::testing {
 namespace {
 
-constexpr int kGrid = 2001;
 // Spec section 7: alpha* is about 17.6 1/s for omega_max = 20 rad/s (an independent solver).
 constexpr double kSpecAlpha = 17.6;
 
 // min over states of lambda_min(Y + Y^T - dM/dt, 2 M): the rate of V at each state.
 SampledState SampledRate(const Certificate& c) {
-  return MinOverStates(c, kGrid, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  return MinOverStates(c, kCoarseGrid, [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     return GeneralizedLambdaMin(c.Y + c.Y.transpose() - MassMatrixDot(BuiltinWg2Model(), q, v),
                                 2.0 * MassMatrix(BuiltinWg2Model(), q));
   });

@@ -8,13 +8,12 @@
 #include <Eigen/LU>
 
 #include "observer/io/builtin_models.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {
 namespace {
-
-constexpr int kGrid = 4001;
 
 struct Range {
   double lo = 1e300, hi = -1e300;
@@ -23,8 +22,8 @@ struct Range {
 
 Range SampledRange(const Certificate& c) {
   Range r;
-  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
-    const Eigen::VectorXcd e = (c.Y * MassMatrix(BuiltinWg2Model(), q).inverse()).eigenvalues();
+  for (const Eigen::VectorXd& q : QGrid(c, kFineGrid)) {
+    const Eigen::VectorXcd e = Eigenvalues(c.Y * MassMatrix(BuiltinWg2Model(), q).inverse());
     for (int i = 0; i < e.size(); ++i) {
       EXPECT_LE(std::fabs(e(i).imag()), 1e-9 * std::fabs(e(i).real()));
       r.lo = std::min(r.lo, e(i).real());
@@ -56,8 +55,7 @@ TEST(HypothesisBandwidth, RefutedWhenOmegaMaxIsBelowTheLargestEigenvalue) {
   const HypothesisResult& h = VerifyHypothesis(c, "bandwidth");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   ASSERT_TRUE(InBox(c, h.counterexample_q, {}));
-  const Eigen::VectorXcd e =
-      (c.Y * MassMatrix(BuiltinWg2Model(), h.counterexample_q).inverse()).eigenvalues();
+  const Eigen::VectorXcd e = Eigenvalues(c.Y * MassMatrix(BuiltinWg2Model(), h.counterexample_q).inverse());
   EXPECT_GT(std::max(e(0).real(), e(1).real()), c.omega_max[0]);
 }
 

@@ -15,8 +15,6 @@
 namespace wg2::testing {
 namespace {
 
-constexpr int kGrid = 2001;
-
 Eigen::MatrixXd Eq8(const Certificate& c, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
   const Eigen::MatrixXd X = c.Y.inverse();
   return X + X.transpose() - X.transpose() * MassMatrixDot(BuiltinWg2Model(), q, dq) * X - c.Gamma;
@@ -34,7 +32,7 @@ SampledState SampledMin(const Certificate& c) {
     return out;
   };
   return MinOverStates(
-      c, kGrid,
+      c, kCoarseGrid,
       [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) { return LambdaMin(Eq8(c, q, v)); },
       velocities);
 }

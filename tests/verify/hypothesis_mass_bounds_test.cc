@@ -11,8 +11,6 @@
 namespace wg2::testing {
 namespace {
 
-constexpr int kGrid = 4001;
-
 struct Sampled {
   double star_margin = 1e300;  // min lambda_min(M_star - M(q))
   double m_min = 1e300;        // min lambda_min(M(q))
@@ -21,7 +19,7 @@ struct Sampled {
 
 Sampled Sample(const Certificate& c) {
   Sampled s;
-  for (const Eigen::VectorXd& q : QGrid(c, kGrid)) {
+  for (const Eigen::VectorXd& q : QGrid(c, kFineGrid)) {
     const Eigen::MatrixXd M = MassMatrix(BuiltinWg2Model(), q);
     const double star = LambdaMin(c.M_star - M);
     if (star < s.star_margin) {

@@ -9,13 +9,12 @@
 #include <Eigen/SVD>
 
 #include "observer/io/builtin_models.h"
+#include "observer/math/dense_eigen.h"
 #include "tests/testing/test_certificates.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {
 namespace {
-
-constexpr int kGrid = 2001;
 
 TEST(HypothesisUltimateBound, HoldsAndIsVerifysOwnBound) {
   for (const NamedCertificate& c : Wg2Certificates()) {
@@ -25,7 +24,7 @@ TEST(HypothesisUltimateBound, HoldsAndIsVerifysOwnBound) {
     // The same quantity from sampled eigenvalues of X^T M(q) X.
     const Eigen::MatrixXd X = c.certificate.Y.inverse();
     double p_max = 0.0, p_min = 1e300;
-    for (const Eigen::VectorXd& q : QGrid(c.certificate, kGrid)) {
+    for (const Eigen::VectorXd& q : QGrid(c.certificate, kCoarseGrid)) {
       const Eigen::MatrixXd P = X.transpose() * MassMatrix(BuiltinWg2Model(), q) * X;
       p_max = std::max(p_max, LambdaMax(P));
       p_min = std::min(p_min, LambdaMin(P));
@@ -34,7 +33,7 @@ TEST(HypothesisUltimateBound, HoldsAndIsVerifysOwnBound) {
     EXPECT_GE(b, sampled);
     EXPECT_LE(b, sampled * (1.0 + 1e-3));
     // The spec's formula with the certificate's own numbers is no tighter.
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(X);
+    const SingularValueDecomposition svd = Svd(X);
     const double cond = svd.singularValues()(0) / svd.singularValues()(1);
     const double spec = std::sqrt(LambdaMax(c.certificate.M_star) / c.certificate.m_min) * cond /
                         c.certificate.alpha;

@@ -12,14 +12,13 @@
 namespace wg2::testing {
 namespace {
 
-constexpr int kGrid = 4001;
 // Spec section 7: "zeta is about 4.26e-4" for the WG2 defaults.
 constexpr double kSpecZeta = 4.26e-4;
 
 double Norm2(const Eigen::MatrixXd& a) { return std::max(LambdaMax(a), -LambdaMin(a)); }
 
 double SampledZeta(const Certificate& c) {
-  return MaxOverStates(c, kGrid, [](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  return MaxOverStates(c, kFineGrid, [](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
            return std::max(Norm2(MassMatrixDot(BuiltinWg2Model(), q, v)),
                            Norm2(MassMatrixDot(BuiltinWg2Model(), q, 0.5 * v)));
          }).value;

@@ -44,6 +44,10 @@ HypothesisResult VerifyHypothesis(const Certificate& c, const std::string& id);
 VerifyReport ExpectProven(const NamedCertificate& c, const std::string& id);
 
 // Double helpers over the certificate's workspace (grids for independent checks).
+// Points per joint of the sampled references: WG2's mass matrix depends on q_2 only, so a grid of
+// q_2 is dense; the fine one for figures compared to ~1e-6 (zeta, the mass bounds, bandwidth).
+inline constexpr int kCoarseGrid = 2001;
+inline constexpr int kFineGrid = 4001;
 Eigen::VectorXd QCentre(const Certificate& c);
 std::vector<Eigen::VectorXd> QGrid(const Certificate& c, int per_joint);
 std::vector<Eigen::VectorXd> VelocityVertices(const Certificate& c);

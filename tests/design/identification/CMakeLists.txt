@@ -4,15 +4,9 @@ add_library(wg2_identification_testing STATIC sim_logs.cc)
 target_link_libraries(wg2_identification_testing PUBLIC wg2_drivers wg2_io)
 wg2_target_defaults(wg2_identification_testing)
 
-# The fits' unit tests: Release only (tests/design/CMakeLists.txt says why).
-if(NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
-  wg2_add_gtest(identification_friction_test
-    SOURCES friction_identification_test.cc
-    LIBS wg2_identification wg2_identification_testing wg2_testing)
-  wg2_add_gtest(identification_inertia_test
-    SOURCES inertia_identification_test.cc
-    LIBS wg2_identification wg2_identification_testing wg2_testing)
-endif()
+wg2_add_gtest(identification_fit_test
+  SOURCES friction_identification_test.cc inertia_identification_test.cc
+  LIBS wg2_identification wg2_identification_testing wg2_testing)
 wg2_add_gtest(identification_model_update_test
   SOURCES model_update_test.cc
   LIBS wg2_identification wg2_io)

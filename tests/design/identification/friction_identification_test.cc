@@ -23,7 +23,6 @@ namespace wg2 {
 namespace {
 
 constexpr double kCoefficientTolerance = 0.05;  // the bound, relative
-constexpr double kTorqueNoise = 0.005;          // [N*m] recorded-torque noise, 1 sigma
 
 // Velocities of the runs, as in the paper's Figure 4: dense near zero, out to the 2 rad/s limit.
 const std::vector<double> kVelocities = {0.03, 0.06, 0.085, 0.15, 0.25, 0.35, 0.45, 0.6,
@@ -54,7 +53,7 @@ const std::vector<FrictionPoint>& Points(int joint, TrueFriction truth) {
   std::vector<FrictionPoint> all;
   const std::uint64_t seed = 100 * joint + static_cast<int>(truth);
   for (const RecordedLog& log : testing::ConstantVelocityLogs(plant, joint, kVelocities, truth,
-                                                              kTorqueNoise, seed, kCycles)) {
+                                                              testing::kTorqueNoise, seed, kCycles)) {
     // The identification's model is the CAD model: it knows nothing of the plant's friction.
     const std::vector<FrictionPoint> p = ExtractFrictionPoints(BuiltinWg2Model(), log, joint);
     all.insert(all.end(), p.begin(), p.end());

@@ -27,7 +27,6 @@ namespace wg2 {
 namespace {
 
 constexpr double kBaseTolerance = 0.02;     // the bound on identifiable combinations
-constexpr double kTorqueNoise = 0.005;      // [N*m]
 constexpr double kExcitingSeconds = 60.0;   // [s]
 
 // The truth's theta in the identification's layout: links of the plant, simplified friction plus
@@ -75,7 +74,7 @@ TEST(StandardParameters, RoundTripThroughTheModel) {
 struct Scenario {
   RobotModel plant = testing::PerturbedWg2();
   RecordedLog log = testing::ExcitingLog(plant, kExcitingSeconds, TrueFriction::kSimplifiedPlusViscous,
-                                         kTorqueNoise, 7);
+                                         testing::kTorqueNoise, 7);
   InertiaIdentification id = IdentifyInertia(BuiltinWg2Model(), log);
 };
 
@@ -150,7 +149,7 @@ TEST(InertiaIdentification, ReducesTheValidationRmsOnAFreshLog) {
   // predicts the motor torque better than the CAD model with its paper friction.
   const Scenario& s = TheScenario();
   const RecordedLog validation = testing::ExcitingLog(
-      s.plant, 20.0, TrueFriction::kSimplifiedPlusViscous, kTorqueNoise, 99);
+      s.plant, 20.0, TrueFriction::kSimplifiedPlusViscous, testing::kTorqueNoise, 99);
   const ModelTorquePrediction cad = PredictMotorTorque(BuiltinWg2Model(), validation);
   const ModelTorquePrediction identified = PredictMotorTorque(s.id.model, validation);
   ASSERT_EQ(cad.forms[1].form, FrictionForm::kSimplified);
@@ -185,7 +184,7 @@ TEST(InertiaIdentification, LowersTheObserversInteractionErrorInAFigureSixRun) {
     o.profile = TorqueProfile(t, v);
     o.trajectory.kind = TrajectoryKind::kSinusoid;
     o.viscous = testing::kTrueViscous;
-    o.torque_noise = kTorqueNoise;
+    o.torque_noise = testing::kTorqueNoise;
     SimulatedRobot robot(s.plant, cert.rate_hz, o);
     const ObserverRun r = RunObserver(&robot, &ndo);
     Eigen::MatrixXd truth(2, r.log.samples());

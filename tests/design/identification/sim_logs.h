@@ -12,6 +12,9 @@
 
 namespace wg2::testing {
 
+// The recorded-torque noise of the simulated logs of the fits' tests [N*m], 1 sigma.
+inline constexpr double kTorqueNoise = 0.005;
+
 // One back-and-forth constant-velocity run of joint `joint` (0-based) at +-velocity [rad/s], the
 // other joints held at the workspace centre: `cycles` times, a plateau of about `plateau` seconds
 // each way.
