@@ -14,10 +14,16 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Release or Asan" FORCE)
 endif()
-# -g1: line tables are all the sanitizers need for their stack traces, and compile much faster than -g.
 set(WG2_SANITIZE_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
+# Under AddressSanitizer Eigen switches to its own aligned allocator (a header before each block);
+# Debian's Ceres, built without it, frees Eigen storage with free(), and the linker keeps one copy of
+# Eigen's inline functions for both: the two must agree, or a matrix allocated by one is freed by the
+# other ("attempting free on address which was not malloc()-ed" in ceres::Covariance). ASan's malloc
+# returns 16-byte-aligned blocks on x86-64, which Eigen asserts (active in this build) on every allocation.
+set(WG2_SANITIZE_EIGEN "-DEIGEN_MALLOC_ALREADY_ALIGNED=1")
+# -g1: line tables are all the sanitizers need for their stack traces, and compile much faster than -g.
 set(CMAKE_C_FLAGS_ASAN "-O1 -g1 ${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
-set(CMAKE_CXX_FLAGS_ASAN "-O1 -g1 ${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
+set(CMAKE_CXX_FLAGS_ASAN "-O1 -g1 ${WG2_SANITIZE_FLAGS} ${WG2_SANITIZE_EIGEN}" CACHE STRING "" FORCE)
 set(CMAKE_EXE_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 

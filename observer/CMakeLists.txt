@@ -9,6 +9,8 @@ add_library(wg2_observer STATIC
   array_ndo.cc
   format.cc
   math/dense_eigen.cc)  # Eigen's dense solvers of MatrixXd, compiled once (observer/math/dense_eigen.h)
+# The solvers are the slowest file of the library to compile: on their own, in parallel with the rest.
+set_source_files_properties(math/dense_eigen.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(wg2_observer PUBLIC Eigen3::Eigen)
 wg2_target_defaults(wg2_observer)
 

@@ -6,6 +6,6 @@ add_test(NAME install_outside_project
           -DWG2_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/outside
           -DWG2_PROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
           -DWG2_BUILD_TYPE=${CMAKE_BUILD_TYPE}
-          "-DWG2_SANITIZE_FLAGS=${WG2_SANITIZE_FLAGS}"
+          "-DWG2_SANITIZE_FLAGS=${WG2_SANITIZE_FLAGS} ${WG2_SANITIZE_EIGEN}"  # as the project itself
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake)
 set_tests_properties(install_outside_project PROPERTIES LABELS install TIMEOUT 900)
