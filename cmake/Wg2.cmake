@@ -62,14 +62,33 @@ function(wg2_add_benchmark)
   set_property(GLOBAL APPEND PROPERTY WG2_BENCH_LIBS ${ARG_LIBS})
 endfunction()
 
-# A GoogleTest binary whose tests are registered with ctest one by one.
+# A GoogleTest binary. Its tests are registered with ctest one by one, except the suites named in
+# SUITES: each of those is one ctest (`<name>.<suite>`), run in one process, for suites whose tests
+# share a costly in-process cache (the fits' simulated runs); the binary's other tests stay one by
+# one (`<name>.others`, all that no SUITES entry matches, so nothing is left out).
 function(wg2_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;SUITES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   wg2_target_defaults(${name})
+  if(NOT ARG_SUITES)
+    gtest_discover_tests(${name}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      PROPERTIES LABELS "${ARG_LABELS}"
+      DISCOVERY_TIMEOUT 60)
+    return()
+  endif()
+  set(named "")
+  foreach(suite IN LISTS ARG_SUITES)
+    add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(${name}.${suite} PROPERTIES LABELS "${ARG_LABELS}")
+    string(APPEND named ":${suite}.*")
+  endforeach()
+  string(SUBSTRING "${named}" 1 -1 named)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    TEST_FILTER "-${named}"
     PROPERTIES LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -141,9 +141,10 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
     if (problems.Finite(field + ".gear_ratio", joint.gear_ratio) && !(joint.gear_ratio > 0.0)) {
       problems.Add(field + ".gear_ratio", "must be positive, got " + FormatNumber(joint.gear_ratio, 17));
     }
-    const bool limits_finite = problems.Finite(field + ".position_limits[0]", joint.q_min) &
-                               problems.Finite(field + ".position_limits[1]", joint.q_max);
-    if (limits_finite && !(joint.q_min < joint.q_max)) {
+    // Both ends checked (and reported) whatever the first gives.
+    const bool min_finite = problems.Finite(field + ".position_limits[0]", joint.q_min);
+    const bool max_finite = problems.Finite(field + ".position_limits[1]", joint.q_max);
+    if (min_finite && max_finite && !(joint.q_min < joint.q_max)) {
       problems.Add(field + ".position_limits", "must be an increasing range [min, max], got [" +
                                                    FormatNumber(joint.q_min, 17) + ", " + FormatNumber(joint.q_max, 17) + "]");
     }

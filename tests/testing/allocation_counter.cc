@@ -49,10 +49,19 @@ void* AllocateForNewOrThrow(std::size_t size, std::size_t alignment) {
 
 }  // namespace
 
+// AddressSanitizer, as g++ (__SANITIZE_ADDRESS__) and clang (__has_feature) announce it.
 #if defined(__SANITIZE_ADDRESS__)
+#define WG2_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WG2_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+#if defined(WG2_ADDRESS_SANITIZER)
 // The sanitizer runtime calls the hook for every block its allocator hands out (malloc, calloc,
 // realloc, the aligned forms, and hence our operator new). Declared here: g++ ships no
-// <sanitizer/allocator_interface.h>; libasan exports the function.
+// <sanitizer/allocator_interface.h>; both compilers' runtimes export the function.
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void* ptr, std::size_t size),
     void (*free_hook)(const volatile void* ptr));

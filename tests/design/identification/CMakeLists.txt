@@ -4,9 +4,12 @@ add_library(wg2_identification_testing STATIC sim_logs.cc)
 target_link_libraries(wg2_identification_testing PUBLIC wg2_drivers wg2_io)
 wg2_target_defaults(wg2_identification_testing)
 
+# The suites whose tests share one process's simulated runs (made once per process, about 20 s each
+# under the sanitizers) run as one ctest each.
 wg2_add_gtest(identification_fit_test
   SOURCES friction_identification_test.cc inertia_identification_test.cc
-  LIBS wg2_identification wg2_identification_testing wg2_testing)
+  LIBS wg2_identification wg2_identification_testing wg2_testing
+  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationBadLogs)
 wg2_add_gtest(identification_model_update_test
   SOURCES model_update_test.cc
   LIBS wg2_identification wg2_io)
