@@ -9,6 +9,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every command, test and benchmark binary lands in <build>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# Position-independent code everywhere: the static libraries go whole into the shared library
+# libwg2_ndo.so (drivers/CMakeLists.txt), and into any shared object a user links them into.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Build types: Release (default) and Asan (AddressSanitizer + UndefinedBehaviorSanitizer).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -46,6 +49,12 @@ find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+# The Python package (drivers/python) and its tests run on Debian's interpreter, where python3-numpy
+# is installed, unless Python3_EXECUTABLE names another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
 
 include(cmake/Wg2.cmake)
 

@@ -82,6 +82,95 @@ wg2_ndo_result wg2_ndo_reset(wg2_ndo* ndo);
 /* Frees the handle; NULL is allowed. */
 void wg2_ndo_destroy(wg2_ndo* ndo);
 
+/* How an observer compensates friction (paper eqs 10-13, docs/notation.md): NULL or "" for a field
+ * keeps the model's choice. */
+typedef struct wg2_ndo_options {
+  const char* friction_form;      /* "original", "simplified" or "smooth" */
+  const char* friction_placement; /* "inside" or "after" */
+} wg2_ndo_options;
+
+/* wg2_ndo_create with options (NULL: the defaults, as wg2_ndo_create). */
+wg2_ndo_result wg2_ndo_create_with_options(const char* model_path, const char* certificate_path,
+                                           const wg2_ndo_options* options, wg2_ndo** ndo,
+                                           char* error, size_t error_size);
+
+/* `count` consecutive samples through wg2_ndo_step, sample k's q at q[k * dof .. k * dof + dof - 1]
+ * (row-major count x dof), and likewise for dq, tau and the outputs; t and status hold `count`
+ * entries. Outputs may be NULL. Real-time safe (no allocation), as wg2_ndo_step. */
+wg2_ndo_result wg2_ndo_step_many(wg2_ndo* ndo, size_t count, const double* t, const double* q,
+                                 const double* dq, const double* tau, double* tau_d_hat,
+                                 double* tau_fri_hat, double* tau_int_hat, uint32_t* status);
+
+/* A recorded log (README.md, "File formats": t, q1..qn, dq1..dqn, tau1..taun and any further
+ * columns), read and checked as wg2-replay reads it: a refused log's message names the file, row and column. */
+typedef struct wg2_log wg2_log;
+
+/* Reads a log of `dof` joints. On failure *log is NULL and `error` says why. Not real-time. */
+wg2_ndo_result wg2_log_read(const char* path, int dof, wg2_log** log, char* error, size_t error_size);
+
+/* A log of `samples` rows made from arrays (t [samples]; q, dq, tau [samples x dof, row-major]),
+ * with the checks of wg2_log_read: times finite and strictly increasing ("row k" in messages, from
+ * 1). `source` names it in messages (NULL: "arrays"). */
+wg2_ndo_result wg2_log_create(const char* source, int dof, size_t samples, const double* t,
+                              const double* q, const double* dq, const double* tau, wg2_log** log,
+                              char* error, size_t error_size);
+
+/* WG2_NDO_OK when the log's time step is the regular 1 / rate_hz that an observer at that rate
+ * needs (as wg2-replay checks it); otherwise WG2_NDO_ERROR_INPUT and the offending row in `error`. */
+wg2_ndo_result wg2_log_check_rate(const wg2_log* log, double rate_hz, char* error, size_t error_size);
+
+/* Runs a whole log as wg2-replay does, to the bit: the log's rate checked against the certificate's,
+ * then a fresh observer of the same certified gains and options (the Eigen::Dynamic observer
+ * wg2-replay runs; wg2_ndo_step runs the fixed-size one of two joints, whose estimates agree with it
+ * to about 1e-16 relative, not to the bit) over every row. Outputs [samples x dof, row-major] and
+ * status [samples]; NULL skips one. The handle's own state is not touched. Not real-time. */
+wg2_ndo_result wg2_ndo_replay_log(const wg2_ndo* ndo, const wg2_log* log, double* tau_d_hat,
+                                  double* tau_fri_hat, double* tau_int_hat, uint32_t* status,
+                                  char* error, size_t error_size);
+
+/* Rows, joints and further columns; 0 for a NULL handle. */
+size_t wg2_log_samples(const wg2_log* log);
+int wg2_log_dof(const wg2_log* log);
+int wg2_log_extra_count(const wg2_log* log);
+/* The name of further column `column` (0-based), NULL when there is none. */
+const char* wg2_log_extra_name(const wg2_log* log, int column);
+
+/* Copies the columns out: t [samples], q, dq, tau [samples x dof, row-major]; NULL skips one. */
+wg2_ndo_result wg2_log_copy(const wg2_log* log, double* t, double* q, double* dq, double* tau);
+/* Further column `column` [samples]. */
+wg2_ndo_result wg2_log_copy_extra(const wg2_log* log, int column, double* values);
+
+void wg2_log_destroy(wg2_log* log);
+
+/* A robot model (README.md, "File formats"; examples/wg2/wg2.yaml) for analysis: names, limits
+ * and the rigid-body terms of M(q) ddq + C(q, dq) dq + G(q) (the one templated dynamics the observer runs, observer/dynamics.h).
+ * Not real-time (the evaluations may allocate for more than two joints); one thread at a time. */
+typedef struct wg2_model wg2_model;
+
+/* Loads and validates a model file (NULL or "": the built-in WG2). Non-physical models are refused. */
+wg2_ndo_result wg2_model_load(const char* path, wg2_model** model, char* error, size_t error_size);
+
+int wg2_model_dof(const wg2_model* model);
+const char* wg2_model_name(const wg2_model* model);
+double wg2_model_rate_hz(const wg2_model* model);
+/* Joint `joint`'s name, and its type ("revolute" or "prismatic"); NULL for a joint out of range. */
+const char* wg2_model_joint_name(const wg2_model* model, int joint);
+const char* wg2_model_joint_type(const wg2_model* model, int joint);
+
+/* The certified workspace and limits of joint `joint` (0-based): q in [q_min, q_max] [rad or m],
+ * |dq| <= dq_max [rad/s or m/s], |tau| <= torque_limit [N*m or N]. */
+typedef struct wg2_joint_limits {
+  double q_min, q_max, dq_max, torque_limit;
+} wg2_joint_limits;
+wg2_ndo_result wg2_model_joint_limits(const wg2_model* model, int joint, wg2_joint_limits* limits);
+
+/* M(q) [dof x dof, row-major], C(q, dq) dq [dof] and G(q) [dof] at q, dq [dof]. */
+wg2_ndo_result wg2_model_mass_matrix(wg2_model* model, const double* q, double* mass_matrix);
+wg2_ndo_result wg2_model_coriolis(wg2_model* model, const double* q, const double* dq, double* c_dq);
+wg2_ndo_result wg2_model_gravity(wg2_model* model, const double* q, double* gravity);
+
+void wg2_model_destroy(wg2_model* model);
+
 /* "ok", "argument", "input", "refused", "internal". */
 const char* wg2_ndo_result_string(wg2_ndo_result result);
 

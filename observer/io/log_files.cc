@@ -12,15 +12,14 @@ namespace {
 
 std::string Indexed(const char* name, int i) { return name + std::to_string(i + 1); }
 
-// Times must be finite and strictly increasing.
-void CheckTimes(const CsvTable& table, int t_col) {
-  for (int k = 0; k < table.rows(); ++k) {
-    const double t = table.at(k, t_col);
-    if (!std::isfinite(t)) throw InputError(table.source, table.lines[k], "t", "must be finite");
-    if (k > 0 && !(t > table.at(k - 1, t_col))) {
-      throw InputError(table.source, table.lines[k], "t",
-                       "times must increase strictly: " + FormatNumber(t, 9) + " after " +
-                           FormatNumber(table.at(k - 1, t_col), 9));
+// Times t[k] (from file line lines[k]) must be finite and strictly increasing.
+void CheckTimes(const std::string& source, const std::vector<double>& t, const std::vector<int>& lines) {
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (!std::isfinite(t[k])) throw InputError(source, lines[k], "t", "must be finite");
+    if (k > 0 && !(t[k] > t[k - 1])) {
+      throw InputError(source, lines[k], "t",
+                       "times must increase strictly: " + FormatNumber(t[k], 9) + " after " +
+                           FormatNumber(t[k - 1], 9));
     }
   }
 }
@@ -74,7 +73,6 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source, i
   const std::vector<int> dq_cols = JointColumns(table, "dq", dof);
   const std::vector<int> tau_cols = JointColumns(table, "tau", dof);
   if (table.rows() == 0) throw InputError(source, 0, "", "the log has no samples");
-  CheckTimes(table, t_col);
 
   RecordedLog log;
   log.source = source;
@@ -98,8 +96,11 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source, i
   log.tau = Columns(table, tau_cols);
   log.extra = Columns(table, extra_cols);
   log.lines = table.lines;
+  CheckLogTimes(log);
   return log;
 }
+
+void CheckLogTimes(const RecordedLog& log) { CheckTimes(log.source, log.t, log.lines); }
 
 RecordedLog ReadRecordedLog(const std::string& path, int dof) {
   return ParseRecordedLog(ReadTextFile(path), path, dof);
@@ -197,9 +198,9 @@ TorqueProfile ParseTorqueProfile(std::string_view text, const std::string& sourc
   const int t_col = table.RequireColumn("t");
   const std::vector<int> cols = JointColumns(table, "tau_int", dof);
   if (table.rows() == 0) throw InputError(source, 0, "", "the profile has no rows");
-  CheckTimes(table, t_col);
   std::vector<double> times(table.rows());
   for (int k = 0; k < table.rows(); ++k) times[k] = table.at(k, t_col);
+  CheckTimes(source, times, table.lines);
   return TorqueProfile(std::move(times), Columns(table, cols));
 }
 

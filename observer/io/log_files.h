@@ -45,6 +45,10 @@ std::vector<std::string> RecordedLogColumns(int dof, const std::vector<std::stri
 RecordedLog ParseRecordedLog(std::string_view text, const std::string& source, int dof);
 RecordedLog ReadRecordedLog(const std::string& path, int dof);
 
+// Refuses a log whose times are not finite and strictly increasing, naming the first offending line
+// (ParseRecordedLog applies it; a log made in memory gets the same check).
+void CheckLogTimes(const RecordedLog& log);
+
 // Relative tolerance of each time step against h = 1 / rate_hz, and of the drift of t_k from the
 // regular grid t_0 + k h, in steps: loose enough for times printed to microseconds, tight enough to
 // refuse a dropped or doubled sample and a log at another rate.

@@ -1,7 +1,8 @@
 /* The C interface (drivers/wg2_ndo.h), used from C as an S-function or a ctypes caller would:
  * creation from the certificate file and from the generated header (wg2-design-gains --emit-header,
  * made at build time), the closed form of a robot at rest, fault bits with held outputs, reset,
- * argument errors, and the refusal of unreadable and of tampered certificates, with messages.
+ * argument errors, and the refusal of unreadable and of tampered certificates, with messages; the
+ * batch step, logs from arrays with their checks, friction options, and the model's dynamics.
  * Plain C99 with its own CHECK macro; the exit code is the number of failed checks. */
 #include <math.h>
 #include <stdio.h>
@@ -192,8 +193,118 @@ static void TestRefusals(void) {
   CHECK(strcmp(wg2_ndo_result_string(WG2_NDO_ERROR_REFUSED), "refused") == 0);
 }
 
+/* wg2_ndo_step_many is a loop of wg2_ndo_step, to the bit. */
+static void TestStepManyIsTheLoopOfStep(void) {
+  enum { kSamples = 500 };
+  static double t[kSamples], q[2 * kSamples], dq[2 * kSamples], tau[2 * kSamples];
+  static double int_many[2 * kSamples], d_many[2 * kSamples];
+  static uint32_t status_many[kSamples];
+  char error[2048];
+  wg2_ndo *a = NULL, *b = NULL;
+  int k, differences = 0;
+  for (k = 0; k < kSamples; ++k) {
+    t[k] = k * kH;
+    q[2 * k] = 0.3 * sin(2.0 * t[k]);
+    q[2 * k + 1] = -0.2 + 0.1 * cos(3.0 * t[k]);
+    dq[2 * k] = 0.6 * cos(2.0 * t[k]);
+    dq[2 * k + 1] = -0.3 * sin(3.0 * t[k]);
+    tau[2 * k] = 0.05 * sin(t[k]);
+    tau[2 * k + 1] = 0.02;
+  }
+  CHECK(wg2_ndo_create(NULL, WG2_TEST_GAINS_JSON, &a, error, sizeof error) == WG2_NDO_OK);
+  CHECK(wg2_ndo_create(NULL, WG2_TEST_GAINS_JSON, &b, error, sizeof error) == WG2_NDO_OK);
+  if (a == NULL || b == NULL) return;
+  CHECK(wg2_ndo_step_many(a, kSamples, t, q, dq, tau, d_many, NULL, int_many, status_many) == WG2_NDO_OK);
+  for (k = 0; k < kSamples; ++k) {
+    double d[2], i[2];
+    uint32_t status;
+    wg2_ndo_step(b, t[k], q + 2 * k, dq + 2 * k, tau + 2 * k, d, NULL, i, &status);
+    if (memcmp(d, d_many + 2 * k, sizeof d) != 0 || memcmp(i, int_many + 2 * k, sizeof i) != 0 ||
+        status != status_many[k]) {
+      ++differences;
+    }
+  }
+  CHECK(differences == 0);
+  CHECK(status_many[kSamples - 1] == WG2_NDO_STATUS_OK);
+  CHECK(wg2_ndo_step_many(a, 0, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL) == WG2_NDO_OK);
+  CHECK(wg2_ndo_step_many(a, 1, t, NULL, dq, tau, NULL, NULL, NULL, NULL) == WG2_NDO_ERROR_ARGUMENT);
+  wg2_ndo_destroy(a);
+  wg2_ndo_destroy(b);
+}
+
+/* Logs from arrays get wg2-replay's checks: increasing times, and the certificate's regular rate. */
+static void TestLogsFromArrays(void) {
+  double t[4] = {0.0, 0.001, 0.002, 0.003}, q[8] = {0}, dq[8] = {0}, tau[8] = {0}, out[8];
+  char error[2048];
+  wg2_log* log = NULL;
+  CHECK(wg2_log_create("mine", 2, 4, t, q, dq, tau, &log, error, sizeof error) == WG2_NDO_OK);
+  CHECK(wg2_log_samples(log) == 4 && wg2_log_dof(log) == 2 && wg2_log_extra_count(log) == 0);
+  CHECK(wg2_log_check_rate(log, 1000.0, error, sizeof error) == WG2_NDO_OK);
+  CHECK(wg2_log_check_rate(log, 500.0, error, sizeof error) == WG2_NDO_ERROR_INPUT);
+  CHECK(strstr(error, "mine:2: t:") != NULL && strstr(error, "500 Hz") != NULL);
+  q[5] = 0.25; /* sample 2, joint 2 */
+  wg2_log_destroy(log);
+  CHECK(wg2_log_create(NULL, 2, 4, t, q, dq, tau, &log, error, sizeof error) == WG2_NDO_OK);
+  CHECK(wg2_log_copy(log, NULL, out, NULL, NULL) == WG2_NDO_OK);
+  CHECK(memcmp(out, q, sizeof q) == 0);
+  CHECK(wg2_log_extra_name(log, 0) == NULL);
+  wg2_log_destroy(log);
+  t[2] = 0.001;
+  log = (wg2_log*)&error;
+  CHECK(wg2_log_create(NULL, 2, 4, t, q, dq, tau, &log, error, sizeof error) == WG2_NDO_ERROR_INPUT);
+  CHECK(log == NULL);
+  CHECK(strstr(error, "arrays:3: t: times must increase strictly") != NULL);
+  CHECK(wg2_log_create(NULL, 2, 0, t, q, dq, tau, &log, error, sizeof error) == WG2_NDO_ERROR_ARGUMENT);
+  CHECK(wg2_log_read("/nonexistent/log.csv", 2, &log, error, sizeof error) == WG2_NDO_ERROR_INPUT);
+  CHECK(strstr(error, "/nonexistent/log.csv") != NULL);
+  wg2_log_destroy(NULL);
+}
+
+/* The model's M(q) is symmetric positive definite, C(q, dq) dq is quadratic in dq, and a bad friction
+ * option is refused with its name. */
+static void TestModelAndOptions(void) {
+  const double q[2] = {0.3, -0.4}, dq[2] = {0.7, -1.1}, dq2[2] = {1.4, -2.2};
+  double m[4], c[2], c2[2], g[2];
+  char error[2048];
+  wg2_model* model = NULL;
+  wg2_joint_limits limits;
+  wg2_ndo* ndo = NULL;
+  wg2_ndo_options options = {"original", NULL};
+  CHECK(wg2_model_load(NULL, &model, error, sizeof error) == WG2_NDO_OK);
+  if (model == NULL) return;
+  CHECK(wg2_model_dof(model) == 2 && wg2_model_rate_hz(model) == 1000.0);
+  CHECK(wg2_model_joint_name(model, 1) != NULL && wg2_model_joint_name(model, 2) == NULL);
+  CHECK(strcmp(wg2_model_joint_type(model, 0), "revolute") == 0);
+  CHECK(wg2_model_joint_limits(model, 0, &limits) == WG2_NDO_OK);
+  CHECK(limits.q_min < limits.q_max && limits.dq_max > 0.0 && limits.torque_limit > 0.0);
+  CHECK(wg2_model_joint_limits(model, -1, &limits) == WG2_NDO_ERROR_ARGUMENT);
+  CHECK(wg2_model_mass_matrix(model, q, m) == WG2_NDO_OK);
+  CHECK(fabs(m[1] - m[2]) <= 1e-15 * m[0] && m[0] > 0.0 && m[0] * m[3] - m[1] * m[2] > 0.0);
+  CHECK(wg2_model_coriolis(model, q, dq, c) == WG2_NDO_OK);
+  CHECK(wg2_model_coriolis(model, q, dq2, c2) == WG2_NDO_OK);
+  CHECK(fabs(c2[0] - 4.0 * c[0]) <= 1e-12 * (1.0 + fabs(c2[0])));
+  CHECK(fabs(c2[1] - 4.0 * c[1]) <= 1e-12 * (1.0 + fabs(c2[1])));
+  CHECK(wg2_model_gravity(model, q, g) == WG2_NDO_OK);
+  CHECK(isfinite(g[0]) && isfinite(g[1]));
+  CHECK(wg2_model_gravity(model, NULL, g) == WG2_NDO_ERROR_ARGUMENT);
+  wg2_model_destroy(model);
+  CHECK(wg2_model_load("/nonexistent/model.yaml", &model, error, sizeof error) == WG2_NDO_ERROR_INPUT);
+  CHECK(model == NULL && strstr(error, "/nonexistent/model.yaml") != NULL);
+
+  CHECK(wg2_ndo_create_with_options(NULL, WG2_TEST_GAINS_JSON, &options, &ndo, error, sizeof error) ==
+        WG2_NDO_OK);
+  wg2_ndo_destroy(ndo);
+  options.friction_form = "stribeck";
+  CHECK(wg2_ndo_create_with_options(NULL, WG2_TEST_GAINS_JSON, &options, &ndo, error, sizeof error) ==
+        WG2_NDO_ERROR_INPUT);
+  CHECK(strstr(error, "friction_form") != NULL && strstr(error, "stribeck") != NULL);
+}
+
 int main(void) {
   TestRestClosedForm();
+  TestStepManyIsTheLoopOfStep();
+  TestLogsFromArrays();
+  TestModelAndOptions();
   TestFaultsHoldTheEstimate();
   TestHeaderGivesTheSameObserverAsTheFile();
   TestRefusals();
