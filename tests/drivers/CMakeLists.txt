@@ -41,6 +41,37 @@ target_compile_definitions(drivers_c_api_test PRIVATE WG2_TEST_GAINS_JSON="${WG2
 wg2_target_defaults(drivers_c_api_test)
 add_dependencies(drivers_c_api_test wg2_test_gains)
 add_test(NAME drivers_c_api_test COMMAND drivers_c_api_test)
+
+# The shared library: only the C API exported (nm -D) under its SONAME, loaded with dlopen by a C
+# program, and the Python package over it (not in the Asan build: an unsanitized interpreter cannot
+# load sanitized code), with numpy and with lists.
+add_test(NAME drivers_shared_library_exports
+  COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:wg2_ndo_shared>
+          -DHEADER=${PROJECT_SOURCE_DIR}/drivers/wg2_ndo.h
+          -DSONAME=$<TARGET_SONAME_FILE_NAME:wg2_ndo_shared>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/shared_library_exports.cmake)
+add_executable(drivers_c_api_dlopen_test c_api_dlopen_test.c)
+set_target_properties(drivers_c_api_dlopen_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+  LINKER_LANGUAGE CXX)
+target_link_libraries(drivers_c_api_dlopen_test PRIVATE wg2_ndo_c ${CMAKE_DL_LIBS})
+wg2_target_defaults(drivers_c_api_dlopen_test)
+add_dependencies(drivers_c_api_dlopen_test wg2_ndo_shared wg2_test_gains)
+add_test(NAME drivers_c_api_dlopen_test
+  COMMAND drivers_c_api_dlopen_test $<TARGET_FILE:wg2_ndo_shared> ${WG2_TEST_GAINS_JSON})
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+  foreach(variant numpy lists)
+    set(no_numpy 0)
+    if(variant STREQUAL "lists")
+      set(no_numpy 1)
+    endif()
+    add_test(NAME drivers_python_package_${variant}
+      COMMAND ${Python3_EXECUTABLE} -m unittest -v test_wg2_ndo
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(drivers_python_package_${variant} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WG2_TEST_GAINS_JSON=${WG2_TEST_GAINS_JSON};WG2_NDO_NO_NUMPY=${no_numpy};PYTHONDONTWRITEBYTECODE=1"
+      TIMEOUT 300)
+  endforeach()
+endif()
 wg2_add_gtest(drivers_gain_header_test
   SOURCES gain_header_test.cc
   LIBS wg2_ndo_c wg2_drivers wg2_testing)
