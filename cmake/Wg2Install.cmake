@@ -9,9 +9,13 @@
 #   wg2_ndo::verify              the independent verification; wg2_ndo::interval its interval scalar,
 #                                wg2_ndo::interval_math the interval matrices and mass-matrix evaluators
 #   wg2_ndo::observer_certified  the certificate gate
-#   wg2_ndo::c_api               drivers/wg2_ndo.h (extern "C")
+#   wg2_ndo::c_api               drivers/wg2_ndo.h (extern "C"), static
+#   wg2_ndo::ndo_shared          the same as the shared library libwg2_ndo.so (only its C symbols)
 #   wg2_ndo::udp                 the UDP bridge's datagrams and protocol (drivers/udp_*.h)
-# Headers keep the repository's layout under include/wg2_ndo (#include "observer/ndo.h").
+#   wg2_ndo::drivers, ::plot     link-only parts of the C interface (log replay; gnuplot figures)
+# Headers keep the repository's layout under include/wg2_ndo (#include "observer/ndo.h"). The Python
+# package wg2_ndo goes to WG2_PYTHON_INSTALL_DIR under the prefix, where it finds the shared library
+# and the commands by paths relative to itself.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -31,7 +35,10 @@ set(wg2_export_names
   wg2_verify verify
   wg2_certificate_gate certificate_gate
   wg2_ndo_c c_api
+  wg2_ndo_shared ndo_shared
   wg2_udp udp
+  wg2_drivers drivers
+  wg2_plot plot
   wg2_ndo_observer observer)
 set(wg2_export_targets "")
 while(wg2_export_names)
@@ -57,8 +64,29 @@ install(FILES ${PROJECT_SOURCE_DIR}/drivers/udp_datagram.h ${PROJECT_SOURCE_DIR}
         DESTINATION ${WG2_INSTALL_INCLUDEDIR}/drivers)
 
 install(TARGETS wg2-model wg2-design-gains wg2-verify-gains wg2-simulate wg2-replay
-                wg2-validate-model wg2-observer-udp wg2-udp-soak
+                wg2-validate-model wg2-identify-friction wg2-identify-inertia wg2-observer-udp
+                wg2-udp-soak
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The Python site directory under the prefix: Debian's interpreter reads
+# <prefix>/lib/python3.X/dist-packages (for the prefix /usr/local), others site-packages.
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+    "import sys, sysconfig; d = 'dist-packages' if 'deb_system' in sysconfig.get_scheme_names() else 'site-packages'; print(f'lib/python{sys.version_info[0]}.{sys.version_info[1]}/{d}')"
+  OUTPUT_VARIABLE WG2_PYTHON_SITE_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+set(WG2_PYTHON_INSTALL_DIR ${WG2_PYTHON_SITE_DEFAULT} CACHE STRING
+    "Where cmake --install puts the Python package wg2_ndo, relative to the prefix")
+set(WG2_PYTHON_PACKAGE_DIR ${WG2_PYTHON_INSTALL_DIR}/wg2_ndo)
+# The installed package's _location.py: the library and the commands relative to the package.
+file(RELATIVE_PATH WG2_PY_LIBRARY /prefix/${WG2_PYTHON_PACKAGE_DIR}
+     /prefix/${CMAKE_INSTALL_LIBDIR}/libwg2_ndo.so.${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+file(RELATIVE_PATH WG2_PY_BIN_DIR /prefix/${WG2_PYTHON_PACKAGE_DIR} /prefix/${CMAKE_INSTALL_BINDIR})
+configure_file(${PROJECT_SOURCE_DIR}/drivers/python/_location.py.in
+               ${PROJECT_BINARY_DIR}/python_install/_location.py @ONLY)
+list(TRANSFORM WG2_PYTHON_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/drivers/python/wg2_ndo/
+     OUTPUT_VARIABLE wg2_python_files)
+install(FILES ${wg2_python_files} ${PROJECT_BINARY_DIR}/python_install/_location.py
+        DESTINATION ${WG2_PYTHON_PACKAGE_DIR})
 install(FILES ${PROJECT_SOURCE_DIR}/examples/wg2/wg2.yaml DESTINATION ${WG2_INSTALL_DATADIR})
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/wg2_ndoConfig.cmake.in

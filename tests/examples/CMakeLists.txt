@@ -13,3 +13,13 @@ add_test(NAME example_interaction
   COMMAND ${example_check} ${PROJECT_SOURCE_DIR}/examples/interaction ${example_bin}
           ${CMAKE_CURRENT_BINARY_DIR}/interaction interaction.png interaction 12 rise 0.05 0.2)
 set_tests_properties(example_fig5 example_fig6 example_interaction PROPERTIES LABELS example TIMEOUT 600)
+
+# The Python example (examples/python) without its plot: the package over this build's shared
+# library and commands, with a bound on the interaction estimate's error (not under the sanitizers).
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+  add_test(NAME example_python
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/design_simulate_replay.py
+            ${CMAKE_CURRENT_BINARY_DIR}/python --no-plot --check 15)
+  set_tests_properties(example_python PROPERTIES LABELS example TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()

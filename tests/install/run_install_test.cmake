@@ -1,8 +1,12 @@
 # The installed package from outside (tests/install/CMakeLists.txt runs this with cmake -P):
 # `cmake --install` of this build into a fresh prefix, the installed wg2-design-gains makes a
 # certificate for the installed WG2 model, and a separate project (project/) configured with only
-# CMAKE_PREFIX_PATH=<prefix> finds wg2_ndo, links wg2_ndo::observer, builds and runs.
-# Variables: WG2_BUILD_DIR, WG2_WORK_DIR, WG2_PROJECT_DIR, WG2_BUILD_TYPE, WG2_SANITIZE_FLAGS.
+# CMAKE_PREFIX_PATH=<prefix> finds wg2_ndo, links wg2_ndo::observer (static, C++) and
+# wg2_ndo::ndo_shared (the shared library, from C), builds and runs both; the installed Python
+# package imports from the prefix alone and runs the observer (not under the sanitizers: Python is
+# not sanitized).
+# Variables: WG2_BUILD_DIR, WG2_WORK_DIR, WG2_PROJECT_DIR, WG2_BUILD_TYPE, WG2_SANITIZE_FLAGS,
+# WG2_C_COMPILER, WG2_CXX_COMPILER (the project's), WG2_PYTHON, WG2_PYTHON_PACKAGE_DIR.
 cmake_minimum_required(VERSION 3.25)
 set(prefix ${WG2_WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WG2_WORK_DIR})
@@ -19,7 +23,11 @@ endfunction()
 run(${CMAKE_COMMAND} --install ${WG2_BUILD_DIR} --prefix ${prefix})
 foreach(f include/wg2_ndo/drivers/wg2_ndo.h include/wg2_ndo/observer/ndo.h
           include/wg2_ndo/drivers/udp_datagram.h share/wg2_ndo/wg2.yaml
-          lib/cmake/wg2_ndo/wg2_ndoConfig.cmake bin/wg2-observer-udp bin/wg2-design-gains)
+          lib/cmake/wg2_ndo/wg2_ndoConfig.cmake lib/libwg2_ndo.so lib/libwg2_ndo.so.0.1
+          ${WG2_PYTHON_PACKAGE_DIR}/__init__.py ${WG2_PYTHON_PACKAGE_DIR}/_location.py
+          bin/wg2-model bin/wg2-design-gains bin/wg2-verify-gains bin/wg2-simulate bin/wg2-replay
+          bin/wg2-validate-model bin/wg2-identify-friction bin/wg2-identify-inertia
+          bin/wg2-observer-udp bin/wg2-udp-soak)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "cmake --install did not install ${f}")
   endif()
@@ -32,7 +40,8 @@ if(WG2_BUILD_TYPE STREQUAL "Asan")
             "-DCMAKE_EXE_LINKER_FLAGS=${WG2_SANITIZE_FLAGS}")
 endif()
 run(${CMAKE_COMMAND} -S ${WG2_PROJECT_DIR} -B ${WG2_WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
-    -DCMAKE_PREFIX_PATH=${prefix} ${flags})
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_C_COMPILER=${WG2_C_COMPILER}
+    -DCMAKE_CXX_COMPILER=${WG2_CXX_COMPILER} ${flags})
 run(${CMAKE_COMMAND} --build ${WG2_WORK_DIR}/build -j2)
 run(${prefix}/bin/wg2-design-gains --model ${prefix}/share/wg2_ndo/wg2.yaml
     --out ${WG2_WORK_DIR}/wg2-gains.json)
@@ -40,4 +49,22 @@ run(${WG2_WORK_DIR}/build/outside ${WG2_WORK_DIR}/wg2-gains.json)
 message(STATUS "${run_output}")
 if(NOT run_output MATCHES "outside project: ok")
   message(FATAL_ERROR "the outside program did not report success: ${run_output}")
+endif()
+
+run(${WG2_WORK_DIR}/build/outside_shared ${prefix}/share/wg2_ndo/wg2.yaml ${WG2_WORK_DIR}/wg2-gains.json)
+message(STATUS "${run_output}")
+if(NOT run_output MATCHES "outside shared: ok")
+  message(FATAL_ERROR "the shared-library program did not report success: ${run_output}")
+endif()
+
+if(NOT WG2_BUILD_TYPE STREQUAL "Asan")
+  # From the prefix alone: the package must load the installed library, not the build tree's.
+  run(${CMAKE_COMMAND} -E env --unset=WG2_NDO_LIBRARY --unset=WG2_NDO_BIN_DIR
+      PYTHONPATH=${prefix}/${WG2_PYTHON_PACKAGE_DIR}/.. PYTHONDONTWRITEBYTECODE=1
+      ${WG2_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/check_python_package.py
+      ${prefix} ${prefix}/share/wg2_ndo/wg2.yaml ${WG2_WORK_DIR}/wg2-gains.json)
+  message(STATUS "${run_output}")
+  if(NOT run_output MATCHES "outside python: ok")
+    message(FATAL_ERROR "the installed Python package did not run: ${run_output}")
+  endif()
 endif()
