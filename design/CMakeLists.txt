@@ -19,6 +19,6 @@ wg2_target_defaults(wg2_design)
 # --emit-header writes the C gain header of observer/io/gain_header.h.
 wg2_add_command(wg2-design-gains
   SOURCES design_gains_main.cc
-  LIBS wg2_design wg2_io wg2_command)
+  LIBS wg2_design wg2_certificate_gate wg2_verify wg2_io wg2_command)
 add_subdirectory(identification)
 

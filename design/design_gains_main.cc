@@ -8,6 +8,11 @@
 // gains as a self-contained C header (observer/io/gain_header.h); prints a summary on stdout;
 // progress goes to stderr. Exit codes: 0 certified; 1 bad input or usage; 2 infeasible or not
 // certifiable (the message says which constraint blocks and the smallest omega_max that works).
+// "Certified" means the run-time will run the gains: before anything is written, the certificate
+// goes through the gate every driver uses (verify/certificate_gate.h: the model's SHA-256 and the
+// independent verification of every hypothesis, the discrete-time one at the model's rate_hz among
+// them); a refused design exits 2 with the gate's reasons, writes nothing and, when the rate limits
+// the bandwidth, names the largest caps that the gate accepts at this rate.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -25,6 +30,9 @@
 #include "observer/io/gain_header.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
+#include "observer/format.h"
+#include "verify/certificate_gate.h"
+#include "verify/verify_certificate.h"
 
 namespace {
 
@@ -57,6 +65,44 @@ std::vector<double> ParseOmega(const std::string& text, int dof) {
                               std::to_string(values.size()));
   }
   return values;
+}
+
+std::string Caps(const std::vector<double>& omega) {
+  std::string text;
+  for (std::size_t i = 0; i < omega.size(); ++i) text += (i ? "," : "") + wg2::FormatNumber(omega[i], 4);
+  return text;
+}
+
+bool RefusedForTheRate(const wg2::GateResult& gate) {
+  if (!gate.report) return false;
+  const wg2::HypothesisResult* discrete = gate.report->Find("discrete");
+  return discrete != nullptr && discrete->status != wg2::HypothesisStatus::kProven;
+}
+
+// When the rate limits the bandwidth: the caps scaled so that the certificate's fastest mode
+// L_eigenvalue_max sits at 98% of what the discrete criterion allows at rate_hz (eig(L) scales with
+// the caps), designed and gated again; the message says whether the gate accepts them.
+std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& options,
+                       const wg2::DesignResult& refused, const wg2::VerifyOptions& verify) {
+  const double limit = wg2::MaxStepBandwidth() * model.rate_hz;
+  const double lambda_max = refused.certificate.L_eigenvalue_max;
+  std::string text = "at rate_hz " + wg2::FormatNumber(model.rate_hz, 6) +
+                     " the observer's fastest mode may be at most " + wg2::FormatNumber(limit, 4) +
+                     " rad/s (backward Euler; verify/README.md, \"The discrete criterion\"); these caps give " +
+                     wg2::FormatNumber(lambda_max, 4) + " rad/s";
+  if (!(lambda_max > 0.0) || !std::isfinite(lambda_max)) return text;
+  wg2::DesignOptions scaled = options;
+  const double s = 0.98 * limit / lambda_max;
+  for (double& w : scaled.omega_max) w *= s;
+  scaled.progress = false;
+  const wg2::DesignResult retry = wg2::DesignGains(model, scaled);
+  const bool accepted = retry.status == wg2::DesignStatus::kCertified &&
+                        wg2::GateCertificate(model, retry.certificate, verify).accepted();
+  return text + (accepted ? "; largest per-joint omega_max that works at this rate: --omega-max " +
+                                Caps(scaled.omega_max) + " (certified and accepted by the gate)"
+                          : "; --omega-max " + Caps(scaled.omega_max) +
+                                " would put it there, but was not certified either: lower the caps "
+                                "or raise rate_hz");
 }
 
 }  // namespace
@@ -97,6 +143,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "wg2-design-gains: %s\n", result.message.c_str());
       return wg2::kExitInfeasibleDesign;
     }
+    // The gate the drivers use, before anything is written: a certificate it refuses is no design.
+    wg2::VerifyOptions verify;
+    verify.time_budget_seconds = time_budget;
+    const wg2::GateResult gate = wg2::GateCertificate(model, result.certificate, verify);
+    if (!gate.accepted()) {
+      std::string message = "not certified: the certificate gate (the verification every driver "
+                            "runs) refuses these gains, so the observer would not run them:";
+      for (const std::string& reason : gate.reasons) message += "\n  " + reason;
+      if (RefusedForTheRate(gate)) message += "\n" + RateAdvice(model, options, result, verify);
+      std::fprintf(stderr, "wg2-design-gains: %s\n", message.c_str());
+      return wg2::kExitInfeasibleDesign;
+    }
+    std::cout << "  gate: accepted (model SHA-256 and every hypothesis proven by verify)\n";
     wg2::WriteCertificateFile(out, result.certificate);
     std::cout << "  certificate: " << out << "\n";
     if (!header.empty()) {

@@ -1051,6 +1051,17 @@ std::string VerifyReport::Summary() const {
   return s.str();
 }
 
+double MaxStepBandwidth() {
+  // g(x) = ln(1 + x) / x falls from 1 at x = 0; bisection on [0, 1], where g(1) = ln 2 < 0.95.
+  const double target = 1.0 - kDiscretizationTolerance;
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::log1p(mid) / mid >= target ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
                                const VerifyOptions& options) {
   ValidateInputs(model, certificate);

@@ -62,6 +62,11 @@ namespace wg2 {
 
 // The discretization tolerance delta of hypothesis "discrete" (file comment).
 inline constexpr double kDiscretizationTolerance = 0.05;
+// The largest step bandwidth h lambda_max that criterion (3) of hypothesis "discrete" accepts: the
+// root x of ln(1 + x) / x = 1 - kDiscretizationTolerance (about 0.107), so that an observer at
+// rate_hz can have a bandwidth lambda_max of at most MaxStepBandwidth() * rate_hz [rad/s].
+double MaxStepBandwidth();
+
 // Relative tolerance of the stated L_eigenvalues range (a figure for the reader).
 inline constexpr double kLRangeTolerance = 1e-6;
 

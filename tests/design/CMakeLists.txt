@@ -9,7 +9,7 @@ wg2_add_gtest(design_numerics_test
   LIBS wg2_design_testing)
 wg2_add_gtest(design_command_test
   SOURCES command_test.cc
-  LIBS wg2_testing)
+  LIBS wg2_testing wg2_certificate_gate)
 target_compile_definitions(design_command_test PRIVATE
   WG2_DESIGN_GAINS_EXE="$<TARGET_FILE:wg2-design-gains>")
 add_dependencies(design_command_test wg2-design-gains)
