@@ -13,6 +13,7 @@
 // independent verification of every hypothesis, the discrete-time one at the model's rate_hz among
 // them); a refused design exits 2 with the gate's reasons, writes nothing and, when the rate limits
 // the bandwidth, names the largest caps that the gate accepts at this rate.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -79,30 +80,39 @@ bool RefusedForTheRate(const wg2::GateResult& gate) {
   return discrete != nullptr && discrete->status != wg2::HypothesisStatus::kProven;
 }
 
-// When the rate limits the bandwidth: the caps scaled so that the certificate's fastest mode
-// L_eigenvalue_max sits at 98% of what the discrete criterion allows at rate_hz (eig(L) scales with
-// the caps), designed and gated again; the message says whether the gate accepts them.
+// When the rate limits the bandwidth: the caps that work at rate_hz. Tried in turn, each designed
+// and gated again: every cap clipped at 98% of what the discrete criterion allows (caps already
+// below stay), then all caps scaled so that the fastest mode L_eigenvalue_max sits there (eig(L)
+// scales with the caps). The message names the first the gate accepts, or says none was.
 std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& options,
                        const wg2::DesignResult& refused, const wg2::VerifyOptions& verify) {
   const double limit = wg2::MaxStepBandwidth() * model.rate_hz;
   const double lambda_max = refused.certificate.L_eigenvalue_max;
   std::string text = "at rate_hz " + wg2::FormatNumber(model.rate_hz, 6) +
                      " the observer's fastest mode may be at most " + wg2::FormatNumber(limit, 4) +
-                     " rad/s (backward Euler; verify/README.md, \"The discrete criterion\"); these caps give " +
-                     wg2::FormatNumber(lambda_max, 4) + " rad/s";
-  if (!(lambda_max > 0.0) || !std::isfinite(lambda_max)) return text;
-  wg2::DesignOptions scaled = options;
-  const double s = 0.98 * limit / lambda_max;
-  for (double& w : scaled.omega_max) w *= s;
-  scaled.progress = false;
-  const wg2::DesignResult retry = wg2::DesignGains(model, scaled);
-  const bool accepted = retry.status == wg2::DesignStatus::kCertified &&
-                        wg2::GateCertificate(model, retry.certificate, verify).accepted();
-  return text + (accepted ? "; largest per-joint omega_max that works at this rate: --omega-max " +
-                                Caps(scaled.omega_max) + " (certified and accepted by the gate)"
-                          : "; --omega-max " + Caps(scaled.omega_max) +
-                                " would put it there, but was not certified either: lower the caps "
-                                "or raise rate_hz");
+                     " rad/s (backward Euler; verify/README.md, \"The discrete criterion\"); these "
+                     "caps give " + wg2::FormatNumber(lambda_max, 4) + " rad/s";
+  std::vector<std::vector<double>> candidates(2, options.omega_max);
+  for (double& w : candidates[0]) w = std::min(w, 0.98 * limit);
+  if (lambda_max > 0.0 && std::isfinite(lambda_max)) {
+    for (double& w : candidates[1]) w *= 0.98 * limit / lambda_max;
+  } else {
+    candidates.pop_back();
+  }
+  for (const std::vector<double>& caps : candidates) {
+    wg2::DesignOptions retry_options = options;
+    retry_options.omega_max = caps;
+    retry_options.progress = false;
+    const wg2::DesignResult retry = wg2::DesignGains(model, retry_options);
+    if (retry.status == wg2::DesignStatus::kCertified &&
+        wg2::GateCertificate(model, retry.certificate, verify).accepted()) {
+      return text + "; caps that work at this rate: --omega-max " + Caps(caps) +
+             " (certified and accepted by the gate)";
+    }
+  }
+  return text + "; neither --omega-max " + Caps(candidates[0]) +
+         (candidates.size() > 1 ? " nor " + Caps(candidates[1]) : std::string()) +
+         " was certified at this rate: lower the caps or raise rate_hz";
 }
 
 }  // namespace

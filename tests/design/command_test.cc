@@ -99,7 +99,7 @@ TEST(DesignGainsCommand, EveryCertificateWrittenIsOneTheGateAccepts) {
       }
       ASSERT_EQ(run.exit_code, 2) << what << "\n" << run.out << run.err;
       EXPECT_FALSE(Exists(out)) << what;
-      const std::string key = "largest per-joint omega_max that works at this rate: --omega-max ";
+      const std::string key = "caps that work at this rate: --omega-max ";
       const std::size_t at = run.err.find(key);
       if (at == std::string::npos) continue;
       ++refused_for_rate;
