@@ -150,5 +150,7 @@ static void mdlTerminate(SimStruct* S) {
 #ifdef MATLAB_MEX_FILE
 #include "simulink.c" /* the MEX-file interface */
 #else
-#include "cg_sfun.h" /* code generation */
+/* The file paths are read with the mx API, which generated code does not have; for a target, build
+ * the observer from the header of `wg2-design-gains --emit-header` (wg2_ndo_create_from_gain_data). */
+#error "wg2_ndo_sfun is a MEX S-function for simulation: build it with mex (README.md)"
 #endif
