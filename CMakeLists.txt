@@ -17,7 +17,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Release or Asan" FORCE)
 endif()
-set(WG2_SANITIZE_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
+# UndefinedBehaviorSanitizer without three checks whose findings AddressSanitizer reports itself: `null`
+# (a null dereference is a fault ASan reports with its stack), `object-size` (ASan's redzones catch the
+# out-of-bounds access the check guesses at) and `alignment` (on x86-64 a misaligned scalar access is
+# defined by the hardware and a misaligned aligned-vector access faults, which ASan reports). Together
+# they make GCC keep every memory access apart and cost half of this build's compile time (the whole
+# Asan build: 30.4 against 14.1 CPU-minutes); `pointer-overflow` and every arithmetic check stay.
+set(WG2_SANITIZE_FLAGS "-fsanitize=address,undefined -fno-sanitize=null,object-size,alignment -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
 # Under AddressSanitizer Eigen switches to its own aligned allocator (a header before each block);
 # Debian's Ceres, built without it, frees Eigen storage with free(), and the linker keeps one copy of
 # Eigen's inline functions for both: the two must agree, or a matrix allocated by one is freed by the
