@@ -1,6 +1,6 @@
 // The functions the branch-and-bound of design/ bounds: a finite family of symmetric matrices
 // A_l(q), l = 1..count, each a function of the joint positions built from M(q) and its derivatives,
-// and the quantity sup_{q in box} max_l lambda_max(A_l(q)). Spec section 7:
+// and the quantity sup_{q in box} max_l lambda_max(A_l(q)). docs/design.md:
 //
 //   zeta  >= sup |dM/dt(q, dq)|_2 over q-box x velocity box. dM/dt = sum_j dM/dq_j(q) dq_j is linear
 //            in dq and the spectral norm is convex, so its maximum over the velocity box is reached

@@ -1,4 +1,4 @@
-// Certified bounds over the workspace (spec section 7), each from one branch-and-bound
+// Certified bounds over the workspace (docs/design.md), each from one branch-and-bound
 // (branch_and_bound.h) on the templated dynamics evaluated in interval arithmetic:
 //   zeta   >= sup |dM/dt(q, dq)|_2 over q-box x velocity box (velocity-vertex reduction);
 //   M_*    =  M_c + rho I >= M(q) on the q-box, M_c = M at the box centre,
@@ -65,7 +65,7 @@ CertifiedBound CertifyMassMinimum(const RobotModel& model, const std::vector<int
                                   const WorkspaceBoundsOptions& options);
 
 // Certified lower bound (`lower`) of inf_q lambda_min(W M(q) W), W = diag(sqrt(w)), and the value
-// attained (`upper`): what the per-joint bandwidth cap leaves for Y (feasibility, spec section 7).
+// attained (`upper`): what the per-joint bandwidth cap leaves for Y (feasibility, docs/design.md).
 CertifiedBound CertifyWeightedMassMinimum(const RobotModel& model, const Eigen::VectorXd& w,
                                           const WorkspaceBounds& bounds,
                                           const WorkspaceBoundsOptions& options);

@@ -35,6 +35,28 @@ std::vector<JointError> CompareToReference(const Eigen::MatrixXd& estimate,
   return errors;
 }
 
+std::vector<EstimateStatistics> EstimateStatisticsOf(const Eigen::MatrixXd& estimate,
+                                                     const std::vector<std::uint32_t>* status,
+                                                     std::uint32_t skip_mask) {
+  // The comparison with a zero reference gives the rms and the peak of the estimate itself.
+  const std::vector<JointError> size =
+      CompareToReference(estimate, Eigen::MatrixXd::Zero(estimate.rows(), estimate.cols()), status, skip_mask);
+  std::vector<EstimateStatistics> stats(size.size());
+  for (Eigen::Index i = 0; i < estimate.rows(); ++i) {
+    EstimateStatistics& s = stats[static_cast<size_t>(i)];
+    s.joint = static_cast<int>(i);
+    s.rms = size[static_cast<size_t>(i)].rms_error;
+    s.peak = size[static_cast<size_t>(i)].max_abs_error;
+    s.samples = size[static_cast<size_t>(i)].samples;
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < estimate.cols(); ++k) {
+      if (status == nullptr || !((*status)[static_cast<size_t>(k)] & skip_mask)) sum += estimate(i, k);
+    }
+    if (s.samples > 0) s.mean = sum / s.samples;
+  }
+  return stats;
+}
+
 std::vector<StepResponse> StepResponses(const std::vector<double>& t, const Eigen::MatrixXd& reference,
                                         const Eigen::MatrixXd& estimate, double min_jump_fraction) {
   std::vector<StepResponse> steps;

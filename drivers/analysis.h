@@ -22,6 +22,19 @@ struct JointError {
   double percent_of_peak() const;
 };
 
+// The size of an estimate alone (a recording has no truth to compare with), per joint (row).
+struct EstimateStatistics {
+  int joint = 0;       // 0-based
+  double rms = 0.0;    // [N*m]
+  double peak = 0.0;   // max |estimate| [N*m]
+  double mean = 0.0;   // [N*m]
+  int samples = 0;
+};
+// Over the samples (columns) whose status has no bit of `skip_mask` (all when `status` is null).
+std::vector<EstimateStatistics> EstimateStatisticsOf(const Eigen::MatrixXd& estimate,
+                                                     const std::vector<std::uint32_t>* status = nullptr,
+                                                     std::uint32_t skip_mask = 0);
+
 // Per joint (row), over the samples (columns) whose status has no bit of `skip_mask` (all samples
 // when `status` is null).
 std::vector<JointError> CompareToReference(const Eigen::MatrixXd& estimate,

@@ -84,6 +84,22 @@ void Summarize(const RecordedLog& log, const EstimatesTable& est, std::ostream& 
       << " outside the certified workspace\n";
   std::string summary;
   const Eigen::MatrixXd tau_int = ExtraGroup(log, "tau_int");
+  const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
+  if (tau_int.size() == 0 && tau_fri.size() == 0) {
+    // A recording: nothing to score against, and what the observer sees beyond its friction model
+    // is the user's torque, not an error.
+    out << "tau_int_hat, the estimated interaction torque (the log has no true tau_int or tau_fri "
+           "columns to compare with):\n";
+    for (const EstimateStatistics& s : EstimateStatisticsOf(est.tau_int_hat, &est.status, skip)) {
+      out << "  joint " << s.joint + 1 << ": rms " << FormatFixed(s.rms, 5) << " N*m, peak |.| "
+          << FormatFixed(s.peak, 4) << " N*m, mean " << FormatFixed(s.mean, 5) << " N*m (" << s.samples
+          << " samples)\n";
+      summary += "summary estimate joint" + std::to_string(s.joint + 1) + " rms=" + FormatFixed(s.rms, 6) +
+                 " peak=" + FormatFixed(s.peak, 6) + " mean=" + FormatFixed(s.mean, 6) + "\n";
+    }
+    out << summary;
+    return;
+  }
   const bool user_torque = tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0;
   if (user_torque) {
     PrintErrors("interaction", "tau_int_hat against the log's true tau_int",
@@ -105,7 +121,6 @@ void Summarize(const RecordedLog& log, const EstimatesTable& est, std::ostream& 
   const Eigen::MatrixXd friction_seen = -est.tau_d_hat;
   PrintErrors("friction", "-tau_d_hat (friction the observer sees) against the friction model",
               CompareToReference(friction_seen, est.tau_fri_hat, &est.status, skip), &summary, out);
-  const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
   if (tau_fri.size() > 0) {
     PrintErrors("friction_truth", "-tau_d_hat against the log's true friction",
                 CompareToReference(friction_seen, tau_fri, &est.status, skip), &summary, out);
@@ -123,9 +138,12 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
                    const std::string& title, const std::string& png) {
   const Eigen::MatrixXd tau_int = ExtraGroup(log, "tau_int");
   const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
+  const bool truth = tau_int.size() > 0 || tau_fri.size() > 0;
   if (quantity == PlotQuantity::kAuto) {
-    quantity = (tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0) ? PlotQuantity::kInteraction
-                                                                           : PlotQuantity::kFriction;
+    // A recording (no truth columns): the estimate the user is after. A simulation with no user
+    // torque: friction, the whole disturbance then (paper Fig. 6).
+    quantity = !truth || (tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0) ? PlotQuantity::kInteraction
+                                                                                    : PlotQuantity::kFriction;
   }
   PlotSpec spec;
   spec.t = est.t;
@@ -144,8 +162,10 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
     }
     spec.panels.push_back(std::move(panel));
   }
-  spec.title = title + (quantity == PlotQuantity::kInteraction ? ": interaction torque"
-                                                                : ": friction seen by the observer");
+  spec.title = title + (quantity == PlotQuantity::kInteraction
+                            ? (tau_int.size() > 0 ? ": interaction torque, estimate and truth"
+                                                  : ": estimated interaction torque (the log has no truth)")
+                            : ": friction seen by the observer");
   DrawPlot(spec, png);
 }
 
@@ -248,11 +268,12 @@ int RunReplay(const ReplayArgs& args, std::ostream& out) {
   // The log is checked before the (slow) verification, so that a bad log is reported at once.
   RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
   const Certificate certificate = LoadCertificateFile(args.observer.cert_path);
-  CheckLogRate(log, certificate.rate_hz);
+  CheckLogTiming(log, certificate.rate_hz);
   std::unique_ptr<NdoXd> ndo = MakeObserver(model, args.observer, out);
   LogReplay replay(std::move(log), ndo->gains().rate_hz());
   out << "replay: " << args.log_path << ", " << replay.log().samples() << " samples at "
-      << replay.rate_hz() << " Hz\n";
+      << replay.rate_hz() << " Hz\n"
+      << "timing: " << replay.timing().Describe() << "\n";
   const ObserverRun run = RunObserver(&replay, ndo.get());
   ReportEstimates(run, args.out_path, args.plot_path, args.plot_quantity, "wg2-replay", out);
   return 0;
@@ -262,6 +283,8 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
   const RobotModel model = LoadModel(args.model_path);
   const RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
+  // As the identification commands: the differentiation and the filter run on a fixed grid.
+  RequireRegularSteps(log, kRegularStepTolerance, "model validation (ddq by central difference, zero-phase low-pass)");
   ModelTorqueOptions options;
   options.acceleration_filter_hz = args.acceleration_filter_hz;
   const ModelTorquePrediction prediction = PredictMotorTorque(model, log, options);

@@ -1,6 +1,6 @@
 // The library calls behind the commands wg2-simulate, wg2-replay and wg2-validate-model (their mains
 // only parse options into these structs). Each returns the exit code (0 ok) and throws InputError
-// for bad input (the mains print it and exit 1, spec section 8); std::invalid_argument from an
+// for bad input (the mains print it and exit 1, docs/conventions.md section 8); std::invalid_argument from an
 // option value is turned into InputError naming the option.
 //
 // Besides the files, each prints a summary to `out`, ending with stable machine-readable lines

@@ -4,9 +4,8 @@
 
 namespace wg2 {
 
-LogReplay::LogReplay(RecordedLog log, double rate_hz) : log_(std::move(log)), rate_hz_(rate_hz) {
-  CheckLogRate(log_, rate_hz_);
-}
+LogReplay::LogReplay(RecordedLog log, double rate_hz)
+    : log_(std::move(log)), rate_hz_(rate_hz), timing_(CheckLogTiming(log_, rate_hz_)) {}
 
 bool LogReplay::Read(RobotSample* sample) {
   if (next_ >= log_.samples()) return false;

@@ -1,7 +1,8 @@
-// Replay of a recorded log (spec section 8) as a RobotDriver: the rows in order, at the rate the log
-// was checked against. A log whose time step is irregular or not 1 / rate_hz is refused at
-// construction with the first offending row (CheckLogRate, log_files.h), so an observer is never
-// fed a log it was not certified for.
+// Replay of a recorded log (docs/file-formats.md) as a RobotDriver: the rows in order, with their
+// own timestamps. A log recorded at another rate than rate_hz is refused at construction
+// (CheckLogTiming, log_files.h); within a log at the right rate, steps within the jitter tolerance are
+// run, and the samples after a gap (dropped rows) or an irregular step are held by the observer,
+// flagged and counted in timing().
 #ifndef WG2_DRIVERS_LOG_REPLAY_H_
 #define WG2_DRIVERS_LOG_REPLAY_H_
 
@@ -15,7 +16,7 @@ namespace wg2 {
 
 class LogReplay : public RobotDriver {
  public:
-  // Throws InputError (file:line: t: reason) when the log's rate is not rate_hz.
+  // Throws InputError (file: t: reason) when the log's rate is not rate_hz.
   LogReplay(RecordedLog log, double rate_hz);
 
   int dof() const override { return log_.dof; }
@@ -25,10 +26,12 @@ class LogReplay : public RobotDriver {
   bool Read(RobotSample* sample) override;
 
   const RecordedLog& log() const { return log_; }
+  const LogTiming& timing() const { return timing_; }
 
  private:
   RecordedLog log_;
   double rate_hz_;
+  LogTiming timing_;
   int next_ = 0;
 };
 

@@ -1,6 +1,6 @@
 // Validation of the dynamic and friction models against a recorded log (paper Figure 5): the motor
 // torque the model predicts from the log's positions and velocities,
-//   tau_model = M(q) ddq + C(q, dq) dq + G(q) + tau_fri_hat(dq)                (paper eq 1, spec 6)
+//   tau_model = M(q) ddq + C(q, dq) dq + G(q) + tau_fri_hat(dq)                (paper eq 1, docs/conventions.md section 6)
 // for each friction form of the model (original eqs 10-11, simplified eqs 12-13, smooth when the
 // model has it), against the recorded motor torque, with the RMS difference per joint. The user
 // must apply nothing during the log (tau_int = 0), as in the paper's experiment.

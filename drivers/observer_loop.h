@@ -19,7 +19,7 @@ struct ObserverRun {
 // the output back to the driver, and records both. Not real-time (it records in memory).
 ObserverRun RunObserver(RobotDriver* driver, NdoXd* ndo);
 
-// The files of spec section 8 from a run (atomic writes).
+// The files of docs/conventions.md section 8 from a run (atomic writes).
 void WriteRecordedLog(const std::string& path, const RecordedLog& log);
 void WriteEstimates(const std::string& path, const EstimatesTable& estimates);
 

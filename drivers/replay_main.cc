@@ -1,8 +1,9 @@
-// wg2-replay: run the certified observer over a recorded log (spec section 8), row by row at the
+// wg2-replay: run the certified observer over a recorded log (docs/conventions.md section 8), row by row at the
 // certificate's rate, and write its estimates (and a plot).
 //
 //   wg2-replay --cert CERT [--model FILE] --log LOG --out EST [--plot PNG]
-// Exit codes: 0 ok, 1 bad input (a log at another rate or with irregular steps, a refused certificate).
+// Exit codes: 0 ok, 1 bad input (a log recorded at another rate, a refused certificate). Jitter within
+// kTimeStepTolerance (observer/ndo.h) is run; a dropped row or an irregular step is held and counted.
 #include <iostream>
 
 #include <CLI/CLI.hpp>

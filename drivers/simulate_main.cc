@@ -1,5 +1,5 @@
 // wg2-simulate: run the simulated WG2 (drivers/simulated_robot.h) and, with --cert, the certified
-// observer online on its samples; write the recorded log (spec section 8), the estimates and a plot.
+// observer online on its samples; write the recorded log (docs/conventions.md section 8), the estimates and a plot.
 //
 //   wg2-simulate [--model FILE] [--cert CERT] [--profile CSV] [--duration S] --out LOG
 //                [--estimates EST] [--plot PNG] [simulation options]

@@ -2,7 +2,7 @@
 // from the rigid-body plant of observer/dynamics.h under the robot's own PD controller, with the
 // sensors of the real robot.
 //
-// Plant (spec section 6), integrated with classical RK4 at `substeps` internal steps per sample:
+// Plant (docs/conventions.md section 6), integrated with classical RK4 at `substeps` internal steps per sample:
 //   M(q) ddq = tau + tau_int(t) - tau_fri_true(dq) - C(q, dq) dq - G(q)
 // with tau the motor torque held over the sample period (zero-order hold), tau_int(t) the user's
 // torque from a TorqueProfile (evaluated at every RK4 stage) and the true friction (TrueFriction;

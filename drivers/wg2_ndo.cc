@@ -275,7 +275,7 @@ wg2_ndo_result wg2_log_check_rate(const wg2_log* log, double rate_hz, char* erro
     return WG2_NDO_ERROR_ARGUMENT;
   }
   return Checked(error, error_size, [&]() -> wg2_ndo_result {
-    wg2::CheckLogRate(log->log, rate_hz);
+    wg2::CheckLogTiming(log->log, rate_hz);
     SetError(error, error_size, "");
     return WG2_NDO_OK;
   });
@@ -295,7 +295,6 @@ wg2_ndo_result wg2_ndo_replay_log(const wg2_ndo* ndo, const wg2_log* log, double
       return WG2_NDO_ERROR_ARGUMENT;
     }
     // What wg2-replay runs (drivers/commands.cc, RunReplay): LogReplay, RunObserver, NdoXd.
-    wg2::CheckLogRate(log->log, ndo->gains->rate_hz());
     wg2::NdoXd observer(*ndo->gains, ndo->options);
     wg2::LogReplay replay(log->log, ndo->gains->rate_hz());
     const wg2::ObserverRun run = wg2::RunObserver(&replay, &observer);

@@ -41,12 +41,12 @@ typedef enum wg2_ndo_result {
   WG2_NDO_ERROR_INTERNAL = 4  /* out of memory or an unexpected failure */
 } wg2_ndo_result;
 
-/* Status bits of a step (observer/ndo.h, NdoStatus; spec section 9). Fault bits: the sample was not
+/* Status bits of a step (observer/ndo.h, NdoStatus; docs/conventions.md section 9). Fault bits: the sample was not
  * used, the outputs hold the last good estimate, the observer resumes by itself. */
 #define WG2_NDO_STATUS_OK 0u
 #define WG2_NDO_STATUS_NON_FINITE_INPUT (1u << 0)   /* fault: NaN or Inf in an input */
 #define WG2_NDO_STATUS_INPUT_OUT_OF_RANGE (1u << 1) /* fault: beyond the sanity limits */
-#define WG2_NDO_STATUS_TIME_STEP_MISMATCH (1u << 2) /* fault: t - t_prev is not 1 / rate_hz */
+#define WG2_NDO_STATUS_TIME_STEP_MISMATCH (1u << 2) /* fault: t - t_prev more than 5% off 1 / rate_hz */
 #define WG2_NDO_STATUS_OUTSIDE_WORKSPACE (1u << 3)  /* not a fault: outside the certified box */
 #define WG2_NDO_STATUS_NOT_INITIALISED (1u << 4)    /* no valid sample yet */
 #define WG2_NDO_STATUS_NUMERICAL_FAULT (1u << 5)    /* fault: non-finite state (held) */
@@ -115,8 +115,10 @@ wg2_ndo_result wg2_log_create(const char* source, int dof, size_t samples, const
                               const double* q, const double* dq, const double* tau, wg2_log** log,
                               char* error, size_t error_size);
 
-/* WG2_NDO_OK when the log's time step is the regular 1 / rate_hz that an observer at that rate
- * needs (as wg2-replay checks it); otherwise WG2_NDO_ERROR_INPUT and the offending row in `error`. */
+/* WG2_NDO_OK when an observer at rate_hz can run the log (as wg2-replay checks it): its median time
+ * step is 1 / rate_hz within the step jitter the observer integrates (5%); steps beyond it (jitter,
+ * dropped rows) are then held by the observer, each flagged with the time-step-mismatch status bit.
+ * Otherwise WG2_NDO_ERROR_INPUT and the log's rate in `error`. */
 wg2_ndo_result wg2_log_check_rate(const wg2_log* log, double rate_hz, char* error, size_t error_size);
 
 /* Runs a whole log as wg2-replay does, to the bit: the log's rate checked against the certificate's,

@@ -1,5 +1,5 @@
 // A gain certificate: the observer gains X = Y^-1 and every number the stability argument for them
-// rests on (spec sections 7-8). `wg2-design-gains` writes it, `wg2-verify-gains` re-proves it from the
+// rests on (docs/design.md). `wg2-design-gains` writes it, `wg2-verify-gains` re-proves it from the
 // model without trusting its numbers, and the observer runs only gains that pass that check.
 // JSON form: observer/io/certificate_json.h ("format": "wg2-ndo-certificate/1").
 #ifndef WG2_OBSERVER_CERTIFICATE_H_
@@ -35,7 +35,7 @@ struct Certificate {
   Eigen::MatrixXd M_star;  // constant matrix with M_star >= M(q) on the q-box [kg*m^2]
   double m_min = 0.0;      // <= inf_q lambda_min(M(q)) [kg*m^2]
 
-  std::string objective = "rate";  // "rate" (spec section 7) or "paper" (feasp-like)
+  std::string objective = "rate";  // "rate" (docs/design.md) or "paper" (feasp-like)
   std::vector<double> omega_max;   // bandwidth cap per joint [rad/s]
   double alpha = 0.0;              // certified decay rate of V = e^T X^T M X e [1/s]
 

@@ -1,6 +1,6 @@
 // Rigid-body dynamics of a serial DH chain, templated on the scalar type: the one implementation the
 // whole project uses, for double (run time), ceres::Jet (derivatives, identification) and intervals
-// (certified bounds). Spec section 6:
+// (certified bounds). docs/conventions.md section 6:
 //
 //   M(q) ddq + C(q, dq) dq + G(q) = tau + tau_d                       (paper eq 1, with tau_d)
 //

@@ -1,6 +1,6 @@
-// Joint friction models (paper eqs 10-13, spec section 5), templated on the scalar so that the same
+// Joint friction models (paper eqs 10-13, docs/conventions.md section 5), templated on the scalar so that the same
 // code serves the run-time observer (double) and identification (ceres::Jet). tau_fri(dq) [N*m] is
-// positive for positive velocity; the robot sees tau_d = tau_int - tau_fri(dq) (spec section 6).
+// positive for positive velocity; the robot sees tau_d = tau_int - tau_fri(dq) (docs/conventions.md section 6).
 //
 // The piece of a piecewise-linear model is chosen from the value of dq (ScalarValue), so a Jet
 // carries the derivative of the piece it falls in; breakpoints are data, not differentiated.
@@ -37,7 +37,7 @@ inline bool HasBreakpointAtZero(const PiecewiseLinearFriction& friction) {
 }
 
 // Paper eqs 10-13: slopes[k] dq + intercepts[k] on the piece dq falls in; 0 at dq == 0 when the
-// model jumps there ("at dq = 0 exactly the original models give 0", spec section 5).
+// model jumps there ("at dq = 0 exactly the original models give 0", docs/conventions.md section 5).
 template <typename T>
 T PiecewiseFrictionTorque(const PiecewiseLinearFriction& friction, const T& dq) {
   const double v = ScalarValue(dq);

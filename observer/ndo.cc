@@ -90,8 +90,9 @@ bool NdoOptions::IsValid(std::string* why) const {
     return bad("position_sanity_margin must be non-negative, got " + FormatNumber(position_sanity_margin, 17));
   }
   if (!(std::isfinite(time_step_tolerance) && time_step_tolerance > 0.0 &&
-        time_step_tolerance < 1.0)) {
-    return bad("time_step_tolerance must lie in (0, 1), got " + FormatNumber(time_step_tolerance, 17));
+        time_step_tolerance <= kTimeStepTolerance)) {
+    return bad("time_step_tolerance must lie in (0, " + FormatNumber(kTimeStepTolerance, 17) +
+               "] (the step jitter the discrete proof covers), got " + FormatNumber(time_step_tolerance, 17));
   }
   return true;
 }

@@ -1,11 +1,11 @@
 // The run-time nonlinear disturbance observer (NDO) of Mohammadi et al. (2013), paper eqs 3-7 and
-// spec sections 6 and 9: configured once from certified gains, then one Step() per control period.
+// docs/conventions.md sections 6 and 9: configured once from certified gains, then one Step() per control period.
 //
-// Continuous observer (paper eqs 3-7, spec section 6), Y = X^-1 constant:
+// Continuous observer (paper eqs 3-7, docs/conventions.md section 6), Y = X^-1 constant:
 //   dz/dt = -L(q) z + L(q) r,   r = C(q, dq) dq + G(q) [+ tau_fri_hat(dq)] - tau - p      (eq 3)
 //   estimate = z + p                                                                      (eq 4)
 //   L(q) = Y M(q)^-1 (eq 6),   p(dq) = Y dq (eq 7)
-// The bracketed friction term is present when the friction placement is "inside" (spec default):
+// The bracketed friction term is present when the friction placement is "inside" (the default, docs/conventions.md section 6):
 // the estimate is then tau_int_hat, and tau_d_hat = tau_int_hat - tau_fri_hat(dq). With "after" (the
 // paper's), the estimate is tau_d_hat and tau_int_hat = tau_d_hat + tau_fri_hat(dq).
 //
@@ -59,7 +59,7 @@
 
 namespace wg2 {
 
-// Status bits of an observer output (spec section 9). Fault bits (kFaultMask): the sample was not
+// Status bits of an observer output (docs/conventions.md section 9). Fault bits (kFaultMask): the sample was not
 // used, the output holds the last good estimate, and the observer resumes by itself with the next
 // valid sample. kOutsideWorkspace is not a fault: the estimate is computed (it is still the best
 // available) but the stability proof does not cover the sample.
@@ -117,20 +117,28 @@ class CertifiedGains {
   Certificate certificate_;
 };
 
+// The largest relative deviation of a sample's time step from h = 1 / rate_hz that the observer
+// integrates (with the nominal h): the jitter of a real logger or controller. Verify's discrete
+// hypothesis is proven for it (verify/verify_certificate.h: q moves by up to (1 + kTimeStepTolerance)
+// h dq_max between samples), so a larger NdoOptions::time_step_tolerance is refused. A step beyond it
+// (a late sample, a dropped one, a repeated time) is held: NdoStatus::kTimeStepMismatch.
+inline constexpr double kTimeStepTolerance = 0.05;
+
 // Configuration of an observer beyond its gains (not real-time).
 struct NdoOptions {
-  // Friction compensation (spec sections 5-6); unset: the model's friction.form / friction.placement.
+  // Friction compensation (docs/conventions.md sections 5-6); unset: the model's friction.form / friction.placement.
   std::optional<FrictionForm> friction_form;
   std::optional<FrictionPlacement> friction_placement;
-  // Sanity limits (spec section 9), beyond which an input is a sensor or link fault, not a state:
+  // Sanity limits (docs/conventions.md section 9), beyond which an input is a sensor or link fault, not a state:
   // |dq_i| > velocity_sanity_factor * dq_max_i (certificate), |tau_i| > torque_sanity_factor *
   // torque_limit_i (model), q_i more than position_sanity_margin workspace widths outside
   // [q_min_i, q_max_i].
   double velocity_sanity_factor = 10.0;
   double torque_sanity_factor = 10.0;
   double position_sanity_margin = 1.0;
-  // Step(t, ...) accepts t - t_prev within time_step_tolerance * h of h.
-  double time_step_tolerance = 0.05;
+  // Step(t, ...) accepts t - t_prev within time_step_tolerance * h of h; at most kTimeStepTolerance,
+  // what the discrete proof covers.
+  double time_step_tolerance = kTimeStepTolerance;
 
   // True when usable; otherwise *why (when given) says which field is wrong and why.
   bool IsValid(std::string* why = nullptr) const;

@@ -6,7 +6,7 @@
 // loader (observer/io/model_yaml.h) or built in code, checked by ValidateRobotModel(), and turned
 // into the compact, scalar-templated form the dynamics use by MakeChain() (observer/chain.h).
 //
-// Kinematics, spec section 1: link i's frame {i} follows from frame {i-1} by
+// Kinematics, docs/conventions.md section 1: link i's frame {i} follows from frame {i-1} by
 //   A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
 // where for a revolute joint theta_i = dh.theta + direction * q_i (d_i = dh.d fixed) and for a
 // prismatic joint d_i = dh.d + direction * q_i (theta_i = dh.theta fixed). WG2's joint 2 has
@@ -24,10 +24,10 @@ namespace wg2 {
 
 enum class JointType { kRevolute, kPrismatic };
 
-// Which friction model the observer compensates (spec section 5, paper eqs 10-13).
+// Which friction model the observer compensates (docs/conventions.md section 5, paper eqs 10-13).
 enum class FrictionForm { kOriginal, kSimplified, kSmooth };
 
-// Where the friction model enters the observer (spec section 6): "inside" puts tau_fri_hat(dq) into
+// Where the friction model enters the observer (docs/conventions.md section 6): "inside" puts tau_fri_hat(dq) into
 // the observer's model term so the observer estimates tau_int directly; "after" adds it to the
 // observer's lumped-disturbance estimate, as the paper does.
 enum class FrictionPlacement { kInside, kAfter };
@@ -41,7 +41,7 @@ struct DhRow {
   double theta = 0.0;  // [rad]
 };
 
-// Mass properties of one link, in DH frame {i} (spec section 2).
+// Mass properties of one link, in DH frame {i} (docs/conventions.md section 2).
 struct LinkInertia {
   double mass = 0.0;                      // [kg]
   std::array<double, 3> com{};            // [m], COM position in frame {i}
@@ -53,7 +53,7 @@ struct LinkInertia {
 // Piecewise-linear friction torque tau_fri(dq) [N*m] (paper eqs 10-13). Pieces are ordered by
 // increasing velocity: piece k covers (breakpoints[k-1], breakpoints[k]), with -inf and +inf at the
 // ends, and has the value slopes[k] * dq + intercepts[k]. At a breakpoint b != 0 the value is that
-// of the piece on the side of zero velocity; at dq = 0 exactly it is 0 (spec section 5).
+// of the piece on the side of zero velocity; at dq = 0 exactly it is 0 (docs/conventions.md section 5).
 struct PiecewiseLinearFriction {
   std::vector<double> breakpoints;  // [rad/s], strictly increasing
   std::vector<double> slopes;       // [N*m*s/rad], breakpoints.size() + 1 entries

@@ -7,7 +7,7 @@
 
 namespace wg2 {
 
-// One sample of what the robot measures (spec section 8's log columns).
+// One sample of what the robot measures (docs/conventions.md section 8's log columns).
 struct RobotSample {
   double t = 0.0;         // [s]
   Eigen::VectorXd q;      // joint positions [rad or m]

@@ -3,7 +3,7 @@
 //   wg2-model check [--model FILE]
 //   wg2-model eval  [--model FILE] --q a,b --dq c,d
 //
-// `eval` prints the JSON of spec section 8: {"M", "C", "C_dq", "G", "Mdot", "tau_fri"}, with
+// `eval` prints the JSON of docs/conventions.md section 8: {"M", "C", "C_dq", "G", "Mdot", "tau_fri"}, with
 // tau_fri the model's friction torque at dq in its selected form. Exit codes: 0 ok, 1 bad input.
 #include <cstdio>
 #include <iostream>

@@ -44,7 +44,7 @@ GateResult GateCertificate(const RobotModel& model, const Certificate& certifica
                         const VerifyOptions& options = {});
 
 // For commands: the certified gains, or InputError(source, 0, "certificate", reasons) naming the
-// certificate file (exit code 1, spec section 8).
+// certificate file (exit code 1, docs/conventions.md section 8).
 CertifiedGains RequireCertifiedGains(const RobotModel& model, const Certificate& certificate,
                                      const std::string& source, const VerifyOptions& options = {});
 

@@ -30,6 +30,7 @@
 #include "observer/math/constants.h"
 #include "observer/math/dense_eigen.h"
 #include "observer/math/interval_matrix.h"
+#include "observer/ndo.h"
 #include "verify/branch_and_bound.h"
 #include "verify/interval_linalg.h"
 #include "verify/workspace_tree.h"
@@ -250,15 +251,17 @@ struct Context {
 // The branch and bound of verify/branch_and_bound.h to the context's deadline. `tree` is the one
 // workspace tree all searches share (workspace_tree.h: cells evaluated for one hypothesis are reused
 // by the next), built once the constant hypotheses are done.
+// `velocity_box` (default: the workspace's dq_max) bounds the velocities the objective is minimised over.
 SearchResult Search(const Context& ctx, verify::WorkspaceTree* tree, const verify::Objective& objective,
-                    std::vector<double> thresholds, double rel_gap, bool refine_refuted = false) {
+                    std::vector<double> thresholds, double rel_gap, bool refine_refuted = false,
+                    const Eigen::VectorXd* velocity_box = nullptr) {
   SearchOptions o;
   o.thresholds = std::move(thresholds);
   o.rel_gap = rel_gap;
   o.refine_refuted = refine_refuted;
   o.deadline = ctx.deadline;
   const double start = ctx.Seconds();
-  SearchResult r = verify::Minimize(tree, objective, ctx.dq_max, o);
+  SearchResult r = verify::Minimize(tree, objective, velocity_box ? *velocity_box : ctx.dq_max, o);
   if (ctx.options.progress) {
     std::cerr << "[wg2-verify]   search: min in [" << r.lower << ", " << r.upper << "], " << r.cells
               << " cells, " << std::setprecision(3) << ctx.Seconds() - start << std::defaultfloat
@@ -859,10 +862,15 @@ DiscreteBounds BoundDiscrete(const Context& ctx, verify::WorkspaceTree* tree, co
   };
   const double f_hi = WidenUp(f_for(d.alpha_ref_hi, h_up), kTranscendentalUlps);
   const double f_lo = WidenDown(f_for(d.alpha_ref_lo, h_lo), kTranscendentalUlps);
-  const verify::DiscreteObjective objective(ctx.Y, d.step, ctx.dq_max,
+  // The observer integrates with the nominal h, but a sample may arrive up to kTimeStepTolerance h
+  // early or late (observer/ndo.h): q then moves by up to (1 + tolerance) h dq_max between samples,
+  // which is a step h at velocities up to (1 + tolerance) dq_max. The contraction is proven for that
+  // velocity box, so that every step the observer accepts is covered.
+  const Eigen::VectorXd motion = ctx.dq_max * (1.0 + kTimeStepTolerance);
+  const verify::DiscreteObjective objective(ctx.Y, d.step, motion,
                                             tree->cell(verify::WorkspaceTree::kRoot),
                                             tree->branch_joints());
-  d.r = Search(ctx, tree, objective, {0.0, f_hi, f_lo}, kFigureGap);
+  d.r = Search(ctx, tree, objective, {0.0, f_hi, f_lo}, kFigureGap, false, &motion);
   const SearchResult& r = d.r;
   // ln(1 + 2 h f) / (2 h) falls with h: the lower bound uses h_up, the attained value h_lo.
   auto rate = [](double f, double h) { return std::log1p(2.0 * h * f) / (2.0 * h); };

@@ -1,4 +1,4 @@
-// Independent verification of a gain certificate (spec sections 6-8): every hypothesis of the NDO
+// Independent verification of a gain certificate (docs/conventions.md sections 6 and 8, docs/design.md): every hypothesis of the NDO
 // stability theorem is proven again from the model, or refuted, using none of the certificate's
 // numbers except the gains (Y, X) and the workspace it states, and none of design/'s code.
 //
@@ -38,8 +38,10 @@
 // bandwidth up to omega_max; the run-time observer must deliver them. A mode of rate lambda decays
 // under backward Euler at ln(1 + h lambda) / h per second instead of lambda, so the hypothesis asks
 //   (1) contraction: V_k <= rho^2 V_{k-1} with rho < 1 proven over the workspace for moving q (each
-//       step moves q by at most h dq_max, the change of M is h times a mean of dM/dt); the
-//       stability margin is 1 - rho and the discrete decay rate alpha_d = -ln(rho) / h;
+//       step moves q by at most (1 + kTimeStepTolerance) h dq_max: the observer integrates with the
+//       nominal h and accepts samples up to 5% early or late, observer/ndo.h; the change of M is h
+//       times a mean of dM/dt); the stability margin is 1 - rho and the discrete decay rate
+//       alpha_d = -ln(rho) / h;
 //   (2) rate:      alpha_d >= (1 - delta) min(alpha, alpha_direct), the claimed rate (capped by what
 //                  verify proves, so that a false alpha claim fails only hypothesis alpha);
 //   (3) bandwidth: ln(1 + h lambda_max) / (h lambda_max) >= 1 - delta for the largest eigenvalue

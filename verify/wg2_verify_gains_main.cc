@@ -1,6 +1,6 @@
 // wg2-verify-gains CERT [--model FILE] [--json] [--time-budget S] [--progress]
 // Re-proves every hypothesis of a gain certificate (verify/verify_certificate.h) for the model (the
-// built-in WG2 unless --model is given). Spec section 8 exit codes: 0 every hypothesis proven,
+// built-in WG2 unless --model is given). docs/conventions.md section 8 exit codes: 0 every hypothesis proven,
 // 3 one is refuted or undecided (each failure printed with its reason and counterexample state),
 // 1 bad input or usage (file, field and reason printed).
 #include <cmath>
@@ -18,7 +18,7 @@
 #include "verify/verify_certificate.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Independently re-prove every hypothesis of an NDO gain certificate (spec sections 6-8)."};
+  CLI::App app{"Independently re-prove every hypothesis of an NDO gain certificate (docs/conventions.md sections 6 and 8, docs/design.md)."};
   std::string certificate_path, model_path;
   bool json = false, progress = false;
   double budget = wg2::VerifyOptions{}.time_budget_seconds;

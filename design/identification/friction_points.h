@@ -2,7 +2,7 @@
 // joint is driven back and forth at constant velocities; in each run at constant velocity the motor
 // torque minus the torque the rigid-body model predicts is the friction torque at that velocity:
 //
-//   tau_fri(dq) = tau - (M(q) ddq + C(q, dq) dq + G(q))                         (paper eq 1, spec 6)
+//   tau_fri(dq) = tau - (M(q) ddq + C(q, dq) dq + G(q))                         (paper eq 1, docs/conventions.md section 6)
 //
 // (the user applies nothing). The paper subtracts the Coriolis term and removes gravity by the
 // robot's orientation; here the whole rigid-body term is subtracted through the one templated

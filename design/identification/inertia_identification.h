@@ -1,6 +1,6 @@
 // Identification of the links' inertial parameters together with the joints' friction from a log of
 // an exciting trajectory (issue: "better identification of the robot's model parameters"), with
-// the rigid-body dynamics of observer/dynamics.h (paper eq 1, spec section 6):
+// the rigid-body dynamics of observer/dynamics.h (paper eq 1, docs/conventions.md section 6):
 //
 //   tau = M(q) ddq + C(q, dq) dq + G(q) + tau_fri(dq) = W(q, dq, ddq) pi + W_fri(dq) phi
 //

@@ -56,20 +56,9 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
                          std::to_string(req.min_samples) + " samples and " +
                          FormatNumber(req.min_duration, 9) + " s");
   }
-  std::vector<double> steps(count - 1);
-  for (int k = 1; k < count; ++k) steps[k - 1] = log.t[k] - log.t[k - 1];
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double h = sorted[sorted.size() / 2];
-  for (int k = 1; k < count; ++k) {
-    if (!(std::abs(steps[k - 1] - h) <= req.step_tolerance * h)) {
-      throw InputError(log.source, LineOf(log, k), "t",
-                       "irregular time step " + FormatNumber(steps[k - 1], 9) + " s (the log's step is " +
-                           FormatNumber(h, 9) + " s)" + For(req.purpose) +
-                           ": the zero-phase differentiation needs a regular grid");
-    }
-  }
-  return 1.0 / h;
+  return RequireRegularSteps(log, req.step_tolerance,
+                             (req.purpose.empty() ? std::string("identification") : req.purpose) +
+                                 " (the zero-phase differentiation)");
 }
 
 void RequireJointMotion(const RecordedLog& log, int joint, double min_range, double min_speed,

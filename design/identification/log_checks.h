@@ -19,7 +19,7 @@ namespace wg2 {
 struct LogRequirements {
   int min_samples = 200;
   double min_duration = 1.0;          // [s]
-  double step_tolerance = 0.01;       // relative deviation of each step from the median step
+  double step_tolerance = kRegularStepTolerance;  // relative deviation of a step from the median step
   std::string purpose;                // for messages, e.g. "friction identification"
 };
 

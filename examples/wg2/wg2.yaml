@@ -2,7 +2,7 @@
 # This file is the project's default model; the binaries carry a copy built in (wg2-model check
 # with no --model prints its summary). Units are SI: m, kg, kg*m^2, rad, rad/s, N*m, s.
 # Angles may be written as multiples of pi: pi, -pi/2, 2*pi/3.
-# Conventions (DH form, COM and inertia frames, friction signs): the project spec, sections 1-5;
+# Conventions (DH form, COM and inertia frames, friction signs): docs/conventions.md, sections 1-5;
 # every value the paper does not give is marked "assumed".
 format: wg2-robot-model/1
 name: wg2
@@ -10,25 +10,25 @@ name: wg2
 # Paper section 2: "All Matlab/Simulink control algorithms were executed at a 1 kHz loop rate."
 rate_hz: 1000
 
-# Spec section 3: z0 is the (horizontal) PS axis; at q = 0, z1 = x0 is the horizontal FE axis, so
+# docs/conventions.md section 3: z0 is the (horizontal) PS axis; at q = 0, z1 = x0 is the horizontal FE axis, so
 # gravity lies along -y0. Standard gravity, 9.81 as in the spec.
 gravity: [0, -9.81, 0]
 
 friction:
   form: simplified     # paper eqs 12-13: no jump at zero velocity, less noise in the estimate
-  placement: inside    # spec section 6: friction model inside the observer's model term
+  placement: inside    # docs/conventions.md section 6: friction model inside the observer's model term
 
 joints:
   - name: ps           # joint 1, forearm pronation/supination
     type: revolute
     # Paper Table 1, row 1: a1 = 0, alpha1 = -pi/2, d1, theta1 = q1 - pi/2.
-    # d1 is not given in the paper; 0.085 m is assumed (spec section 1). It cannot change the
+    # d1 is not given in the paper; 0.085 m is assumed (docs/conventions.md section 1). It cannot change the
     # dynamics: it shifts the chain along the PS axis, which is also the first joint's axis.
     dh: {a: 0, alpha: -pi/2, d: 0.085, theta: -pi/2}
     direction: 1
     gear_ratio: 15                  # paper section 2: PS cable drive 15:1
-    position_limits: [-pi/2, pi/2]  # spec section 4 (assumed range of motion)
-    velocity_limit: 2.0             # spec section 4: range of the paper's friction experiments
+    position_limits: [-pi/2, pi/2]  # docs/conventions.md section 4 (assumed range of motion)
+    velocity_limit: 2.0             # docs/conventions.md section 4: range of the paper's friction experiments
     torque_limit: 2.0               # assumed joint-side saturation; the paper gives no motor data
     link:
       # Paper Table 2, first link (SolidWorks estimate).
@@ -55,12 +55,12 @@ joints:
   - name: fe           # joint 2, wrist flexion/extension
     type: revolute
     # Paper Table 1, row 2: a2, alpha2 = 0, d2 = 0, theta2 = -q2 - pi/2: joint 2 turns about -z1.
-    # a2 is not given in the paper; 0.05 m is assumed (spec section 1).
+    # a2 is not given in the paper; 0.05 m is assumed (docs/conventions.md section 1).
     dh: {a: 0.05, alpha: 0, d: 0, theta: -pi/2}
     direction: -1
     gear_ratio: 16                  # paper section 2: FE cable drive 16:1
-    position_limits: [-pi/3, pi/3]  # spec section 4 (assumed range of motion)
-    velocity_limit: 2.0             # spec section 4
+    position_limits: [-pi/3, pi/3]  # docs/conventions.md section 4 (assumed range of motion)
+    velocity_limit: 2.0             # docs/conventions.md section 4
     torque_limit: 1.0               # assumed joint-side saturation
     link:
       # Paper Table 2, second link.

@@ -1,4 +1,4 @@
-// The certificate file (JSON, "format": "wg2-ndo-certificate/1"; spec section 8). Matrices are
+// The certificate file (JSON, "format": "wg2-ndo-certificate/1"; docs/conventions.md section 8). Matrices are
 // arrays of rows. The reader checks the format tag, every field's presence and type, matrix sizes
 // against the joint count, and finiteness, and refuses anything else with InputError
 // "file: field: reason" (JSON has no line numbers once parsed; a syntax error names the byte).

@@ -1,4 +1,4 @@
-// CSV tables of numbers at the boundary (logs, estimates, torque profiles; spec section 8): a header
+// CSV tables of numbers at the boundary (logs, estimates, torque profiles; docs/conventions.md section 8): a header
 // line of column names, then one row of numbers per line. The reader refuses anything else with
 // InputError "file:line: column: reason". Numbers are written in the shortest form that reads back
 // to the same double (std::to_chars), so a file written here and read back gives bit-identical values.

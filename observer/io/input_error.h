@@ -1,6 +1,6 @@
 // The one error type for bad input at the project's boundary (model files, certificates, logs,
 // command options). It carries where the problem is (file, line when known, field) and why; the
-// commands print what() and exit with code 1 (spec section 8).
+// commands print what() and exit with code 1 (docs/conventions.md section 8).
 #ifndef WG2_OBSERVER_IO_INPUT_ERROR_H_
 #define WG2_OBSERVER_IO_INPUT_ERROR_H_
 

@@ -1,5 +1,6 @@
 #include "observer/io/log_files.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -106,23 +107,83 @@ RecordedLog ReadRecordedLog(const std::string& path, int dof) {
   return ParseRecordedLog(ReadTextFile(path), path, dof);
 }
 
-void CheckLogRate(const RecordedLog& log, double rate_hz) {
-  const double h = 1.0 / rate_hz;
+namespace {
+
+double MedianStep(const RecordedLog& log) {
+  std::vector<double> steps;
+  for (int k = 1; k < log.samples(); ++k) steps.push_back(log.t[k] - log.t[k - 1]);
+  if (steps.empty()) return 0.0;
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  return steps[steps.size() / 2];
+}
+
+std::string Percent(double fraction) { return FormatNumber(100.0 * fraction, 3) + "%"; }
+
+}  // namespace
+
+std::string LogTiming::Describe() const {
+  std::ostringstream s;
+  s << regular_steps << " steps within +-" << Percent(kTimeStepTolerance) << " of h = " << FormatNumber(h, 9)
+    << " s (largest jitter " << Percent(max_jitter) << ")";
+  if (gaps > 0) {
+    s << "; " << gaps << (gaps == 1 ? " gap" : " gaps") << " (" << missing_rows
+      << (missing_rows == 1 ? " row" : " rows") << " missing, first at line " << first_gap_line << ")";
+  }
+  if (irregular_steps > 0) {
+    s << "; " << irregular_steps << " irregular " << (irregular_steps == 1 ? "step" : "steps")
+      << " (first at line " << first_irregular_line << ")";
+  }
+  if (gaps + irregular_steps > 0) s << ": the observer holds its estimate at each (time-step-mismatch)";
+  return s.str();
+}
+
+LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz) {
+  LogTiming timing;
+  const double h = timing.h = 1.0 / rate_hz;
+  timing.median_step = MedianStep(log);
+  if (log.samples() > 1 && !(std::abs(timing.median_step - h) <= kTimeStepTolerance * h)) {
+    throw InputError(log.source, 0, "t",
+                     "the log's median time step is " + FormatNumber(timing.median_step, 9) + " s (" +
+                         FormatNumber(1.0 / timing.median_step, 9) + " Hz); the certificate's rate " +
+                         FormatNumber(rate_hz, 9) + " Hz needs " + FormatNumber(h, 9) + " s within +-" +
+                         Percent(kTimeStepTolerance));
+  }
   for (int k = 1; k < log.samples(); ++k) {
     const double step = log.t[k] - log.t[k - 1];
-    if (!(std::abs(step - h) <= kLogStepTolerance * h)) {
-      throw InputError(log.source, log.lines[k], "t",
-                       "time step " + FormatNumber(step, 9) + " s from the previous row; the certificate's rate " +
-                           FormatNumber(rate_hz, 9) + " Hz needs a regular step of " + FormatNumber(h, 9) + " s");
-    }
-    const double drift = log.t[k] - (log.t[0] + k * h);
-    if (!(std::abs(drift) <= kLogDriftTolerance * h)) {
-      throw InputError(log.source, log.lines[k], "t",
-                       "time " + FormatNumber(log.t[k], 9) + " s is " + FormatNumber(drift, 9) +
-                           " s off the regular grid t0 + k / " + FormatNumber(rate_hz, 9) +
-                           " Hz: the log's rate is not the certificate's");
+    const double jitter = std::abs(step - h) / h;
+    const double multiple = std::round(step / h);
+    const int line = k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0;
+    if (jitter <= kTimeStepTolerance) {
+      ++timing.regular_steps;
+      timing.max_jitter = std::max(timing.max_jitter, jitter);
+    } else if (multiple >= 2.0 && std::abs(step - multiple * h) <= kTimeStepTolerance * h) {
+      if (timing.gaps++ == 0) timing.first_gap_line = line;
+      timing.missing_rows += static_cast<int>(multiple) - 1;
+    } else if (timing.irregular_steps++ == 0) {
+      timing.first_irregular_line = line;
     }
   }
+  return timing;
+}
+
+double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::string& purpose) {
+  const double h = MedianStep(log);
+  if (!(h > 0.0)) throw InputError(log.source, 0, "t", "needs at least two samples for " + purpose);
+  for (int k = 1; k < log.samples(); ++k) {
+    const double step = log.t[k] - log.t[k - 1];
+    if (!(std::abs(step - h) <= tolerance * h)) {
+      const double multiple = std::round(step / h);
+      const std::string what =
+          multiple >= 2.0 && std::abs(step - multiple * h) <= tolerance * h
+              ? std::to_string(static_cast<int>(multiple) - 1) + (multiple == 2.0 ? " row" : " rows") + " missing"
+              : "an irregular step";
+      throw InputError(log.source, k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0, "t",
+                       "time step " + FormatNumber(step, 9) + " s from the previous row (" + what +
+                           "; the log's step is " + FormatNumber(h, 9) + " s): " + purpose +
+                           " needs a regular grid (cut the log at the gap)");
+    }
+  }
+  return 1.0 / h;
 }
 
 RecordedLogWriter::RecordedLogWriter(int dof, const std::vector<std::string>& extra_columns)

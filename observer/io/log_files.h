@@ -1,4 +1,4 @@
-// The CSV files of spec section 8 (generic CSV handling: observer/io/csv.h):
+// The CSV files of docs/conventions.md section 8 (generic CSV handling: observer/io/csv.h):
 //   recorded log   t,q1..qn,dq1..dqn,tau1..taun[,further columns, kept and ignored by the observer]
 //   estimates      t,tau_d1..n,tau_fri1..n,tau_int1..n,fault   (fault: the NdoStatus bits, 0 = ok)
 //   profile        t,tau_int1..n                               (linear interpolation between rows)
@@ -49,14 +49,38 @@ RecordedLog ReadRecordedLog(const std::string& path, int dof);
 // (ParseRecordedLog applies it; a log made in memory gets the same check).
 void CheckLogTimes(const RecordedLog& log);
 
-// Relative tolerance of each time step against h = 1 / rate_hz, and of the drift of t_k from the
-// regular grid t_0 + k h, in steps: loose enough for times printed to microseconds, tight enough to
-// refuse a dropped or doubled sample and a log at another rate.
-inline constexpr double kLogStepTolerance = 0.01;
-inline constexpr double kLogDriftTolerance = 0.5;
+// The timing of a log against the rate an observer runs at (h = 1 / rate_hz), as the observer will
+// treat it (observer/ndo.h): a step within kTimeStepTolerance h of h is regular (integrated, and
+// covered by the discrete proof); a step within that tolerance of k h, k >= 2, is a gap of k - 1
+// missing rows; any other step is irregular. The observer holds its estimate at the first sample
+// after a gap or an irregular step (NdoStatus::kTimeStepMismatch) and resumes with the next regular
+// step, as the UDP bridge does with a gap in its sequence numbers.
+struct LogTiming {
+  double h = 0.0;              // 1 / rate_hz [s]
+  double median_step = 0.0;    // [s]
+  int regular_steps = 0;
+  double max_jitter = 0.0;     // largest |step - h| / h over the regular steps
+  int gaps = 0;                // steps of k h, k >= 2
+  int missing_rows = 0;        // sum of k - 1 over the gaps
+  int irregular_steps = 0;     // every other step
+  int first_gap_line = 0, first_irregular_line = 0;  // file lines of the first such sample, or 0
+  // One line for people: "steps within +-0.8% of 1 ms; 2 gaps (3 rows missing, first at line 812)".
+  std::string Describe() const;
+};
 
-// Refuses a log whose time step is irregular or not 1 / rate_hz, with the first offending row.
-void CheckLogRate(const RecordedLog& log, double rate_hz);
+// The log's timing against rate_hz. Throws InputError (naming the log and the rate) only when the
+// log cannot be run at this rate: when its median step is not within kTimeStepTolerance of h (the
+// log was recorded at another rate).
+LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz);
+
+// The relative deviation from the median step that computations on a fixed grid accept: loose
+// enough for times printed to microseconds at 1 kHz, tight enough to refuse a dropped row.
+inline constexpr double kRegularStepTolerance = 0.01;
+
+// For computations on a fixed grid (differentiation, filters): the log's rate [Hz], 1 / its median
+// step. Throws InputError naming the first row whose step differs from the median step by more than
+// `tolerance` (relative), e.g. a dropped row, with `purpose` (e.g. "model validation") in the reason.
+double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::string& purpose);
 
 // Accumulates a log, then writes it atomically.
 class RecordedLogWriter {

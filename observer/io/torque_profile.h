@@ -1,5 +1,5 @@
 // The torque a simulated user applies at the joints, tau_int(t) [N*m]: the rows of a profile CSV
-// (`t,tau_int1,tau_int2`, spec section 8) with linear interpolation between rows. Before the first
+// (`t,tau_int1,tau_int2`, docs/conventions.md section 8) with linear interpolation between rows. Before the first
 // row the first row's values hold, after the last row the last row's. An empty profile is zero.
 #ifndef WG2_OBSERVER_IO_TORQUE_PROFILE_H_
 #define WG2_OBSERVER_IO_TORQUE_PROFILE_H_

@@ -4,7 +4,7 @@
  *
  * One record holds the robot model the certificate was made for (every parameter the observer and the
  * model's SHA-256 depend on) and the certificate itself: workspace, rate, X = Y^-1, Y and the figures
- * of the stability argument (spec sections 7-8). SI units, as in the model file and the certificate.
+ * of the stability argument (docs/design.md). SI units, as in the model file and the certificate.
  * Matrices are row-major [row][column]; only the first `dof` rows/columns/entries are meaningful.
  *
  * The generator copies this file verbatim into each generated header (which therefore includes

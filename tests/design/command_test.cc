@@ -1,4 +1,4 @@
-// wg2-design-gains as a command (spec section 8): exit codes, the infeasibility message and its
+// wg2-design-gains as a command (docs/conventions.md section 8): exit codes, the infeasibility message and its
 // "smallest omega_max that would work" (checked by running just above and below it), the
 // certificate file and the summary; over caps and rates, only certificates the gate accepts.
 #include <unistd.h>

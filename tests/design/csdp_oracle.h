@@ -1,4 +1,4 @@
-// The gain-design SDPs of spec section 7 written directly as SDPA sparse files and solved by csdp
+// The gain-design SDPs of docs/design.md written directly as SDPA sparse files and solved by csdp
 // (Debian coinor-csdp, an independent primal-dual interior-point SDP solver): the oracle the Ipopt
 // formulation of design/sdp.cc is tested against. Nothing here uses design/'s SDP code.
 //

@@ -69,7 +69,7 @@ TEST(DesignGains, AlphaNeverAboveTheDenseGridOptimumAndWithinThreePercent) {
   ASSERT_TRUE(std::isfinite(alpha_grid));
   EXPECT_LE(r.certificate.alpha, alpha_grid);
   EXPECT_GE(r.certificate.alpha, 0.97 * alpha_grid);
-  // The spec's reference (independent solver, 61-point grid): about 17.6 1/s.
+  // The reference of docs/design.md (independent solver, 61-point grid): about 17.6 1/s.
   EXPECT_NEAR(r.certificate.alpha, 17.6, 0.03 * 17.6);
 }
 

@@ -58,7 +58,7 @@ static char* ReadFile(const char* path) {
 }
 
 static void TestRestClosedForm(void) {
-  /* At rest the robot obeys G(q) = tau + tau_d (spec section 6: M ddq + C dq + G = tau + tau_d), and
+  /* At rest the robot obeys G(q) = tau + tau_d (docs/conventions.md section 6: M ddq + C dq + G = tau + tau_d), and
    * friction is zero at dq = 0, so the estimate converges to tau_int = G(q) - tau: two constant motor
    * torques at the same posture give estimates that differ by exactly minus their difference,
    * whatever G is. */
@@ -101,7 +101,7 @@ static void TestFaultsHoldTheEstimate(void) {
   CHECK(wg2_ndo_step(ndo, 0.0, q, dq, tau, NULL, NULL, held, &status) == WG2_NDO_OK);
   CHECK(status == 0);
   for (k = 1; k < 100; ++k) wg2_ndo_step(ndo, k * kH, q, dq, tau, tau_d, fri, held, &status);
-  /* tau_int_hat = tau_d_hat + tau_fri_hat (spec section 6). */
+  /* tau_int_hat = tau_d_hat + tau_fri_hat (docs/conventions.md section 6). */
   CHECK(held[0] == tau_d[0] + fri[0] || fabs(held[0] - (tau_d[0] + fri[0])) < 1e-15);
   CHECK(wg2_ndo_step(ndo, 100 * kH, bad_q, dq, tau, NULL, NULL, out, &status) == WG2_NDO_OK);
   CHECK((status & WG2_NDO_STATUS_NON_FINITE_INPUT) != 0);
@@ -232,7 +232,7 @@ static void TestStepManyIsTheLoopOfStep(void) {
   wg2_ndo_destroy(b);
 }
 
-/* Logs from arrays get wg2-replay's checks: increasing times, and the certificate's regular rate. */
+/* Logs from arrays get wg2-replay's checks: increasing times, and the certificate's rate. */
 static void TestLogsFromArrays(void) {
   double t[4] = {0.0, 0.001, 0.002, 0.003}, q[8] = {0}, dq[8] = {0}, tau[8] = {0}, out[8];
   char error[2048];
@@ -241,7 +241,7 @@ static void TestLogsFromArrays(void) {
   CHECK(wg2_log_samples(log) == 4 && wg2_log_dof(log) == 2 && wg2_log_extra_count(log) == 0);
   CHECK(wg2_log_check_rate(log, 1000.0, error, sizeof error) == WG2_NDO_OK);
   CHECK(wg2_log_check_rate(log, 500.0, error, sizeof error) == WG2_NDO_ERROR_INPUT);
-  CHECK(strstr(error, "mine:2: t:") != NULL && strstr(error, "500 Hz") != NULL);
+  CHECK(strstr(error, "mine: t:") != NULL && strstr(error, "(1000 Hz)") != NULL && strstr(error, "500 Hz") != NULL);
   q[5] = 0.25; /* sample 2, joint 2 */
   wg2_log_destroy(log);
   CHECK(wg2_log_create(NULL, 2, 4, t, q, dq, tau, &log, error, sizeof error) == WG2_NDO_OK);

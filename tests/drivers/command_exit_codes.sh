@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The commands as a user runs them (ctest, tests/drivers): exit codes of spec section 8, and a log
+# The commands as a user runs them (ctest, tests/drivers): exit codes of docs/conventions.md section 8, and a log
 # written by wg2-simulate replayed by wg2-replay to a byte-identical estimates file.
 #   command_exit_codes.sh BIN_DIR WORK_DIR
 set -uo pipefail
@@ -15,7 +15,8 @@ expect 1 "$bin/wg2-replay" --cert gains.json --log log.csv
 grep -q -- "--out" err.txt || fail "missing --out not named"
 sed 's/"rate_hz": 1000/"rate_hz": 500/' gains.json > gains500.json
 expect 1 "$bin/wg2-replay" --cert gains500.json --log log.csv --out never.csv
-grep -q "log.csv:3: t:" err.txt || { cat err.txt >&2; fail "a 1 kHz log against a 500 Hz certificate: row not named"; }
+grep -q "log.csv: t: the log's median time step is 0.001 s (1000 Hz)" err.txt ||
+  { cat err.txt >&2; fail "a 1 kHz log against a 500 Hz certificate: the log's rate not named"; }
 [ ! -e never.csv ] || fail "estimates written for a refused log"
 # Gains designed for omega_max 60 in a certificate that claims 20: verification refutes the bandwidth
 # hypothesis, and no observer runs.

@@ -5,7 +5,7 @@
 // omega_max = 20 rad/s.
 //
 // A limit of any observer capped at omega_max: its error dynamics are first order with the
-// eigenvalues lambda of L = Y M^-1 in (0, omega_max] (spec section 7), so a zero-mean sinusoid of
+// eigenvalues lambda of L = Y M^-1 in (0, omega_max] (docs/design.md), so a zero-mean sinusoid of
 // frequency w and amplitude A leaves at least the lag error A w / sqrt(w^2 + lambda^2), an RMS of
 // at least A w / sqrt(2 (w^2 + omega_max^2)) = 11.0% of the peak A at 0.5 Hz and 20 rad/s: the
 // 10% target is out of reach of every observer at that cap for a zero-mean sinusoid. The tests

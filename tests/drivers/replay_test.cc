@@ -5,14 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "observer/io/log_files.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/input_error.h"
+#include "observer/ndo.h"
 #include "tests/testing/test_certificates.h"
 
 namespace wg2 {
@@ -115,7 +119,7 @@ TEST_F(CommandFiles, RefusedCertificateConfiguresNoObserverAndWritesNothing) {
   EXPECT_FALSE(fs::exists(Path("est2.csv")));
 }
 
-TEST_F(CommandFiles, ReplayRefusesALogAtAnotherRateWithTheRow) {
+TEST_F(CommandFiles, ReplayRefusesALogAtAnotherRate) {
   std::string text = "t,q1,q2,dq1,dq2,tau1,tau2\n";
   for (int k = 0; k < 10; ++k) text += std::to_string(k * 0.002) + ",0,0,0,0,0,0\n";
   WriteFileAtomically(Path("log.csv"), text);
@@ -125,10 +129,122 @@ TEST_F(CommandFiles, ReplayRefusesALogAtAnotherRateWithTheRow) {
     ADD_FAILURE() << "accepted a 500 Hz log for a 1 kHz certificate";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), Path("log.csv"));
-    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "t");
+    EXPECT_NE(e.reason().find("(500 Hz)"), std::string::npos) << e.what();
     EXPECT_NE(e.reason().find("1000 Hz"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(Path("replayed.csv")));
+}
+
+// A simulated log as a real logger would have written it: +-20 us of timestamp jitter on every row,
+// and row `dropped` missing; `truth` false also drops the simulation's truth columns.
+void RewriteAsRecorded(const std::string& in, const std::string& out, int dropped, bool truth) {
+  const RecordedLog log = ReadRecordedLog(in, 2);
+  RecordedLogWriter writer(2, truth ? log.extra_columns : std::vector<std::string>{});
+  RobotSample s;
+  for (int k = 0; k < log.samples(); ++k) {
+    if (k == dropped) continue;
+    log.GetSample(k, &s);
+    s.t += 2e-5 * ((k * 7) % 3 - 1);
+    if (!truth) s.extra.resize(0);
+    writer.Add(s);
+  }
+  writer.Write(out);
+}
+
+TEST_F(CommandFiles, ReplayRunsAJitteredLogAndHoldsAtADroppedRow) {
+  std::ostringstream out;
+  ASSERT_EQ(RunSimulate(Simulate(), out), 0) << out.str();
+  constexpr int kDropped = 2500;  // 2.5 s, while the user holds a torque
+  RewriteAsRecorded(Path("log.csv"), Path("recorded.csv"), kDropped, true);
+  ReplayArgs args = Replay();
+  args.log_path = Path("recorded.csv");
+  std::ostringstream replay_out;
+  ASSERT_EQ(RunReplay(args, replay_out), 0) << replay_out.str();
+  // The gap is named by the file line of the row after it (header line 1, row k on line k + 2).
+  EXPECT_NE(replay_out.str().find("1 gap (1 row missing, first at line " + std::to_string(kDropped + 2) + ")"),
+            std::string::npos)
+      << replay_out.str();
+  const EstimatesTable online = ReadEstimates(Path("online.csv"), 2);
+  const EstimatesTable replayed = ReadEstimates(Path("replayed.csv"), 2);
+  ASSERT_EQ(replayed.samples(), online.samples() - 1);
+  // The observer integrates with the nominal step, so jitter alone changes nothing: up to the gap
+  // the estimates are the online ones, bit for bit.
+  for (int k = 0; k < kDropped; ++k) {
+    ASSERT_TRUE(replayed.tau_int_hat.col(k) == online.tau_int_hat.col(k)) << "sample " << k;
+    ASSERT_EQ(replayed.status[k], online.status[k]) << "sample " << k;
+  }
+  // The sample after the gap is held (flagged), and the observer resumes with the next one.
+  EXPECT_TRUE(replayed.status[kDropped] & NdoStatus::kTimeStepMismatch);
+  EXPECT_TRUE(replayed.tau_int_hat.col(kDropped) == replayed.tau_int_hat.col(kDropped - 1));
+  double after = 0.0;
+  for (int k = kDropped + 1; k < replayed.samples(); ++k) {
+    EXPECT_EQ(replayed.status[k] & NdoStatus::kFaultMask, 0u) << "sample " << k;
+    after = std::max(after, (replayed.tau_int_hat.col(k) - online.tau_int_hat.col(k + 1)).cwiseAbs().maxCoeff());
+  }
+  // One millisecond of integration missed: the estimate differs by what the user's constant torque
+  // and the friction change in 1 ms, and the difference decays.
+  std::printf("[ gap ] max |tau_int_hat - online| after the gap: %.3e N*m\n", after);
+  EXPECT_GT(after, 0.0);
+  EXPECT_LT(after, 5e-3);
+  EXPECT_NE(replay_out.str().find("summary interaction joint1"), std::string::npos);
+}
+
+TEST_F(CommandFiles, ARecordingWithoutTruthReportsTheEstimateAndNoError) {
+  std::ostringstream out;
+  ASSERT_EQ(RunSimulate(Simulate(), out), 0) << out.str();
+  RewriteAsRecorded(Path("log.csv"), Path("recorded.csv"), -1, false);
+  ReplayArgs args = Replay();
+  args.log_path = Path("recorded.csv");
+  std::ostringstream replay_out;
+  ASSERT_EQ(RunReplay(args, replay_out), 0) << replay_out.str();
+  const std::string text = replay_out.str();
+  EXPECT_EQ(text.find("error"), std::string::npos) << text;
+  EXPECT_EQ(text.find("friction model"), std::string::npos) << text;
+  EXPECT_NE(text.find("no true tau_int"), std::string::npos) << text;
+  // The user's 0.2 N*m on joint 1 from 1 to 3 s shows as the estimate's peak.
+  const std::size_t at = text.find("summary estimate joint1 rms=");
+  ASSERT_NE(at, std::string::npos) << text;
+  const double peak = std::stod(text.substr(text.find("peak=", at) + 5));
+  EXPECT_NEAR(peak, 0.2, 0.03) << text;
+}
+
+TEST_F(CommandFiles, ValidateModelRefusesAGappedOrJitteredLogWithTheRow) {
+  std::ostringstream out;
+  SimulateArgs sim = Simulate();
+  sim.observer.cert_path.clear();
+  sim.estimates_path.clear();
+  ASSERT_EQ(RunSimulate(sim, out), 0) << out.str();
+  ValidateModelArgs args;
+  args.log_path = Path("log.csv");
+  ASSERT_EQ(RunValidateModel(args, out), 0) << out.str();  // the regular log is validated
+  const auto refusal = [&](int dropped, bool jitter) {
+    const RecordedLog log = ReadRecordedLog(Path("log.csv"), 2);
+    RecordedLogWriter writer(2, log.extra_columns);
+    RobotSample s;
+    for (int k = 0; k < log.samples(); ++k) {
+      if (k == dropped) continue;
+      log.GetSample(k, &s);
+      if (jitter) s.t += 2e-5 * ((k * 7) % 3 - 1);
+      writer.Add(s);
+    }
+    writer.Write(Path("bad.csv"));
+    args.log_path = Path("bad.csv");
+    try {
+      RunValidateModel(args, out);
+    } catch (const InputError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "validated an irregular log";
+    return InputError("", 0, "", "");
+  };
+  InputError e = refusal(1000, false);
+  EXPECT_EQ(e.file(), Path("bad.csv"));
+  EXPECT_EQ(e.line(), 1002);
+  EXPECT_EQ(e.field(), "t");
+  EXPECT_NE(e.reason().find("1 row missing"), std::string::npos) << e.what();
+  e = refusal(-1, true);
+  EXPECT_NE(e.reason().find("irregular"), std::string::npos) << e.what();
 }
 
 TEST_F(CommandFiles, SimulateNeedsACertificateForEstimates) {

@@ -34,7 +34,7 @@ using DynamicsDataX = DynamicsData<double, Eigen::Dynamic>;
 // ----------------------------------------------------------------------------------------------
 // Structure of the Euler-Lagrange equations.
 
-// Mdot - 2C is skew-symmetric, hence dq^T (Mdot - 2C) dq = 0 (spec section 6; the passivity
+// Mdot - 2C is skew-symmetric, hence dq^T (Mdot - 2C) dq = 0 (docs/conventions.md section 6; the passivity
 // property the observer's stability proof uses).
 TEST(DynamicsInvariants, MdotMinusTwoCIsSkewSymmetric) {
   for (const RobotModel& model : AllModels()) {
@@ -200,7 +200,7 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
 // ----------------------------------------------------------------------------------------------
 // WG2's symmetries.
 
-// d1 shifts the whole chain along z0, which is joint 1's axis and perpendicular to gravity (spec
+// d1 shifts the whole chain along z0, which is joint 1's axis and perpendicular to gravity (docs/conventions.md
 // sections 1 and 3): neither the kinetic nor the potential energy changes, nor do M, C, G, Mdot.
 TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
   const RobotModel wg2 = Wg2ModelFromSpec();

@@ -1,4 +1,4 @@
-// The friction models of observer/friction.h against the paper's eqs 10-13 as printed in the spec
+// The friction models of observer/friction.h against the paper's eqs 10-13 as printed in docs/conventions.md
 // (section 5): the expected values are computed in the test body from the printed equations, at
 // velocities inside every piece, exactly at dq = 0 and exactly at every breakpoint (where the
 // value is that of the piece on the side of zero velocity, robot_model.h). Then the derivatives
@@ -38,7 +38,7 @@ using Jet1 = ceres::Jet<double, 1>;
 // The printed equations, templated so that a Jet through them carries the printed slope. The
 // branches compare the value of dq (ceres::Jet compares its value part).
 
-// Paper eq 10 (original, joint 1), as printed in spec section 5, with the breakpoint rule.
+// Paper eq 10 (original, joint 1), as printed in docs/conventions.md section 5, with the breakpoint rule.
 template <typename T>
 T Eq10(const T& dq) {
   if (dq == 0.0) return T(0.0);  // "at dq = 0 exactly the original models give 0"

@@ -1,12 +1,14 @@
-// The CSV files of spec section 8 (observer/io/csv.h, observer/io/log_files.h): exact round trips, and
+// The CSV files of docs/conventions.md section 8 (observer/io/csv.h, observer/io/log_files.h): exact round trips, and
 // a refusal naming file, line, column and reason for each kind of bad input.
 #include "observer/io/log_files.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "drivers/log_replay.h"
 #include "observer/io/csv.h"
@@ -122,42 +124,81 @@ TEST(RecordedLog, AcceptsASensorNanForTheObserverToFlag) {
   EXPECT_EQ(e.field(), "t");
 }
 
-TEST(RecordedLog, RateCheckNamesTheRowOfAnIrregularStep) {
-  // Row 4 (file line 5) comes 2 ms after row 3: a dropped sample.
-  const RecordedLog log = ParseRecordedLog(
-      Log("0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0\n0.002,0,0,0,0,0,0\n0.004,0,0,0,0,0,0\n"), "log.csv", 2);
-  const InputError e = ErrorOf([&] { CheckLogRate(log, 1000.0); });
-  EXPECT_EQ(e.file(), "log.csv");
-  EXPECT_EQ(e.line(), 5);
-  EXPECT_EQ(e.field(), "t");
-  EXPECT_NE(e.reason().find("0.002"), std::string::npos) << e.what();
-  // The replay driver refuses it the same way.
-  EXPECT_EQ(ErrorOf([&] { LogReplay replay(log, 1000.0); }).line(), 5);
-}
-
-TEST(RecordedLog, RateCheckRefusesAnotherRate) {
+// Rows at the given times [s], all other columns 0.
+RecordedLog LogAt(const std::vector<double>& times, const std::string& source = "log.csv") {
   std::string rows;
-  for (int k = 0; k < 5; ++k) rows += std::to_string(k * 0.002) + ",0,0,0,0,0,0\n";
-  const RecordedLog log = ParseRecordedLog(Log(rows), "log500.csv", 2);
-  const InputError e = ErrorOf([&] { CheckLogRate(log, 1000.0); });
-  EXPECT_EQ(e.line(), 3);
-  EXPECT_NO_THROW(CheckLogRate(log, 500.0));
+  char buffer[64];
+  for (double t : times) {
+    std::snprintf(buffer, sizeof(buffer), "%.9f,0,0,0,0,0,0\n", t);
+    rows += buffer;
+  }
+  return ParseRecordedLog(Log(rows), source, 2);
 }
 
-TEST(RecordedLog, RateCheckRefusesASlowDriftAndAcceptsPrintedJitter) {
-  // 1005 Hz: each step is within 1% of 1 ms, but the times drift off the 1 kHz grid.
-  std::string drifting, rounded;
-  char buffer[64];
+TEST(LogTiming, ADroppedRowIsAGapNamedByItsLine) {
+  // Row 4 (file line 5) comes 2 ms after row 3: one sample dropped. The log still runs.
+  const RecordedLog log = LogAt({0.0, 0.001, 0.002, 0.004, 0.005});
+  const LogTiming timing = CheckLogTiming(log, 1000.0);
+  EXPECT_EQ(timing.regular_steps, 3);
+  EXPECT_EQ(timing.gaps, 1);
+  EXPECT_EQ(timing.missing_rows, 1);
+  EXPECT_EQ(timing.first_gap_line, 5);
+  EXPECT_EQ(timing.irregular_steps, 0);
+  EXPECT_NE(timing.Describe().find("1 gap (1 row missing, first at line 5)"), std::string::npos)
+      << timing.Describe();
+  // The replay driver runs it and reports the same timing.
+  LogReplay replay(log, 1000.0);
+  EXPECT_EQ(replay.timing().gaps, 1);
+  // Three rows dropped at once, and a step of 1.5 h, which is no multiple of h.
+  const LogTiming more = CheckLogTiming(LogAt({0.0, 0.001, 0.002, 0.003, 0.007, 0.0085, 0.0095}), 1000.0);
+  EXPECT_EQ(more.gaps, 1);
+  EXPECT_EQ(more.missing_rows, 3);
+  EXPECT_EQ(more.first_gap_line, 6);
+  EXPECT_EQ(more.irregular_steps, 1);
+  EXPECT_EQ(more.first_irregular_line, 7);
+}
+
+TEST(LogTiming, JitterWithinTheToleranceIsRegular) {
+  // +-20 us on a 1 ms step (2%), as a real logger's clock gives; then one step 8% late.
+  std::vector<double> times;
+  for (int k = 0; k < 200; ++k) times.push_back(k * 1e-3 + 2e-5 * ((k * 7) % 3 - 1));
+  LogTiming timing = CheckLogTiming(LogAt(times), 1000.0);
+  EXPECT_EQ(timing.regular_steps, 199);
+  EXPECT_GT(timing.max_jitter, 0.03);  // consecutive offsets of -20 and +20 us: 4%
+  EXPECT_LE(timing.max_jitter, kTimeStepTolerance);
+  times[100] += 8e-5;
+  timing = CheckLogTiming(LogAt(times), 1000.0);
+  EXPECT_EQ(timing.irregular_steps, 2);  // late, and the step after it short
+  EXPECT_EQ(timing.first_irregular_line, 102);
+}
+
+TEST(LogTiming, RefusesALogAtAnotherRate) {
+  std::vector<double> times;
+  for (int k = 0; k < 5; ++k) times.push_back(k * 0.002);
+  const RecordedLog log = LogAt(times, "log500.csv");
+  const InputError e = ErrorOf([&] { CheckLogTiming(log, 1000.0); });
+  EXPECT_EQ(e.file(), "log500.csv");
+  EXPECT_EQ(e.field(), "t");
+  EXPECT_NE(e.reason().find("500 Hz"), std::string::npos) << e.what();
+  EXPECT_NO_THROW(CheckLogTiming(log, 500.0));
+  EXPECT_EQ(ErrorOf([&] { LogReplay replay(log, 1000.0); }).file(), "log500.csv");
+}
+
+TEST(RegularSteps, RefusesAGapOrJitterNamingTheRow) {
+  InputError e = ErrorOf([] {
+    RequireRegularSteps(LogAt({0.0, 0.001, 0.002, 0.004, 0.005}), kRegularStepTolerance, "a fit");
+  });
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_NE(e.reason().find("1 row missing"), std::string::npos) << e.what();
+  EXPECT_NE(e.reason().find("a fit"), std::string::npos) << e.what();
+  std::vector<double> jittered, rounded;
   for (int k = 0; k < 200; ++k) {
-    std::snprintf(buffer, sizeof(buffer), "%.9f,0,0,0,0,0,0\n", k / 1005.0);
-    drifting += buffer;
-    std::snprintf(buffer, sizeof(buffer), "%.6f,0,0,0,0,0,0\n", k / 1000.0 + 3e-7 * ((k * 7) % 3 - 1));
-    rounded += buffer;
+    jittered.push_back(k * 1e-3 + 2e-5 * ((k * 7) % 3 - 1));
+    rounded.push_back(k * 1e-3 + 3e-7 * ((k * 7) % 3 - 1));  // times printed to the microsecond
   }
-  const InputError e = ErrorOf([&] { CheckLogRate(ParseRecordedLog(Log(drifting), "d.csv", 2), 1000.0); });
-  EXPECT_NE(e.reason().find("grid"), std::string::npos) << e.what();
-  EXPECT_GT(e.line(), 50);
-  EXPECT_NO_THROW(CheckLogRate(ParseRecordedLog(Log(rounded), "r.csv", 2), 1000.0));
+  e = ErrorOf([&] { RequireRegularSteps(LogAt(jittered), kRegularStepTolerance, "a fit"); });
+  EXPECT_NE(e.reason().find("irregular"), std::string::npos) << e.what();
+  EXPECT_NEAR(RequireRegularSteps(LogAt(rounded), kRegularStepTolerance, "a fit"), 1000.0, 1.0);
 }
 
 TEST(RecordedLog, WriterAndReaderRoundTripBitForBit) {

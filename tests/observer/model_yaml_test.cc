@@ -1,4 +1,4 @@
-// The robot model file: the WG2 example loads, equals the spec typed in code, round-trips, and every
+// The robot model file: the WG2 example loads, equals docs/conventions.md typed in code, round-trips, and every
 // refusal rule of the loader fires on a bad file with "file:line: field: reason".
 #include "observer/io/model_yaml.h"
 
@@ -166,8 +166,8 @@ TEST(ModelYamlRefuses, InertiaViolatingTheTriangleInequality) {
 TEST(ModelYamlRefuses, NanAndInfinity) {
   ExpectRefusedAt("mass: 0.216", "mass: .nan", "joints[1].link.mass", "finite");
   ExpectRefusedAt("a: 0.05", "a: .inf", "joints[1].dh.a", "finite");
-  ExpectRefusedAt("velocity_limit: 2.0             # spec section 4:",
-                  "velocity_limit: nan             # spec section 4:", "joints[0].velocity_limit",
+  ExpectRefusedAt("velocity_limit: 2.0             # docs/conventions.md section 4:",
+                  "velocity_limit: nan             # docs/conventions.md section 4:", "joints[0].velocity_limit",
                   "finite");
   ExpectRefusedAt("gravity: [0, -9.81, 0]", "gravity: [0, -inf, 0]", "gravity[1]", "finite");
 }
@@ -177,7 +177,7 @@ TEST(ModelYamlRefuses, EmptyOrInvertedRanges) {
                   "joints[1].position_limits", "increasing range");
   ExpectRefusedAt("position_limits: [-pi/3, pi/3]", "position_limits: [0.5, 0.5]",
                   "joints[1].position_limits", "increasing range");
-  ExpectRefusedAt("velocity_limit: 2.0             # spec section 4\n",
+  ExpectRefusedAt("velocity_limit: 2.0             # docs/conventions.md section 4\n",
                   "velocity_limit: 0\n", "joints[1].velocity_limit", "must be positive");
   ExpectRefusedAt("rate_hz: 1000", "rate_hz: -1000", "rate_hz", "must be positive");
 }

@@ -3,7 +3,7 @@
 // the friction placements, and the gating of its construction.
 //
 // Exact signals: a closed-form joint trajectory q(t) = c + A sin(w t) and a chosen disturbance; the
-// motor torque is what the robot needs for them, tau = M ddq + C dq + G - tau_d (spec section 6),
+// motor torque is what the robot needs for them, tau = M ddq + C dq + G - tau_d (docs/conventions.md section 6),
 // with tau_d = tau_int - tau_fri(dq) and the model's own friction as the truth. The observer's model is
 // then exact, so its error obeys e_k = (I + h L_k)^-1 e_{k-1} up to the O(h) of the difference
 // quotient hidden in eq 7.
@@ -33,7 +33,7 @@
 namespace wg2 {
 namespace {
 
-constexpr double kOmegaMax = 20.0;  // [rad/s], the spec's default bandwidth cap
+constexpr double kOmegaMax = 20.0;  // [rad/s], the default bandwidth cap (docs/design.md)
 // Rounding of the recursion's few flops on numbers of order 1.
 constexpr double kRoundingTolerance = 1e-12;
 
@@ -57,7 +57,7 @@ RobotModel Wg2WithoutFriction() {
   return model;
 }
 
-// The suites run for each friction placement (spec section 6), named as in the model file.
+// The suites run for each friction placement (docs/conventions.md section 6), named as in the model file.
 const auto kBothPlacements =
     ::testing::Values(FrictionPlacement::kInside, FrictionPlacement::kAfter);
 std::string PlacementName(const ::testing::TestParamInfo<FrictionPlacement>& info) {
@@ -106,7 +106,7 @@ std::vector<Sample> ExactSignals(const RobotModel& model, double rate_hz, double
   return samples;
 }
 
-// V = e^T X^T M(q) X e, the Lyapunov function of spec section 7.
+// V = e^T X^T M(q) X e, the Lyapunov function of docs/design.md.
 double Lyapunov(const Chain2d& chain, const Eigen::Matrix2d& X, const Eigen::Vector2d& q,
                 const Eigen::Vector2d& e) {
   DynamicsData<double, 2> data(2);
@@ -171,7 +171,7 @@ TEST(NdoBackwardEuler, ReportsANonFiniteResultAndKeepsItsState) {
 
 class NdoConvergence : public ::testing::TestWithParam<FrictionPlacement> {};
 
-// Spec section 7: V decays at 2 alpha for a constant disturbance; the figure: the error at
+// docs/design.md: V decays at 2 alpha for a constant disturbance; the figure: the error at
 // t = 5 / alpha is below 1% of the error at the start.
 TEST_P(NdoConvergence, ConstantDisturbanceAtTheCertifiedRate) {
   const FrictionPlacement placement = GetParam();
@@ -224,7 +224,7 @@ TEST_P(NdoConvergence, ConstantDisturbanceAtTheCertifiedRate) {
 
 INSTANTIATE_TEST_SUITE_P(Placements, NdoConvergence, kBothPlacements, PlacementName);
 
-// Spec section 7: for |d tau_d/dt| <= kappa the error stays within ultimate_bound_per_kappa * kappa
+// docs/design.md: for |d tau_d/dt| <= kappa the error stays within ultimate_bound_per_kappa * kappa
 // (from a zero start error). The bound is loose (cond(X) ~ 28 for WG2); the observer is also held to
 // the first-order figure kappa / lambda_min(L), the lag of a filter of its slowest bandwidth.
 TEST(NdoUltimateBound, SlowlyVaryingDisturbanceStaysInsideTheCertifiedBound) {
@@ -469,7 +469,7 @@ TEST_P(NdoPlacement, ResetStartsTauDHatAtTheGivenValue) {
 }
 
 TEST_P(NdoPlacement, OutputsRelateThroughTheFrictionModel) {
-  // Spec section 6: tau_d_hat = tau_int_hat - tau_fri_hat(dq) in both placements, with tau_fri_hat
+  // docs/conventions.md section 6: tau_d_hat = tau_int_hat - tau_fri_hat(dq) in both placements, with tau_fri_hat
   // the model's friction at the measured dq.
   const RobotModel model = Wg2();
   NdoOptions options = WithPlacement(GetParam());
@@ -530,6 +530,12 @@ TEST(NdoConfiguration, RefusesBadOptionsAndMismatchedSizes) {
   NdoOptions tolerance;
   tolerance.time_step_tolerance = 1.5;
   EXPECT_THROW(Ndo2(gains, tolerance), std::invalid_argument);
+  // Beyond the jitter the discrete proof covers, though below one step.
+  tolerance.time_step_tolerance = 2.0 * kTimeStepTolerance;
+  EXPECT_FALSE(tolerance.IsValid(&why));
+  EXPECT_NE(why.find("discrete proof"), std::string::npos) << why;
+  tolerance.time_step_tolerance = kTimeStepTolerance;
+  EXPECT_TRUE(tolerance.IsValid());
   // Smooth friction asked for, absent from the model.
   NdoOptions smooth;
   smooth.friction_form = FrictionForm::kSmooth;

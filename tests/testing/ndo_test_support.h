@@ -26,7 +26,7 @@ struct NdoTestAccess {
 //   zeta = 1.05 max |dM/dt|_2 over the grid x the velocity vertices; M_* = M_c + rho I with
 //   rho = 1.01 max lambda_max(M(q) - M_c); m_min = 0.99 min lambda_min(M(q));
 //   alpha the largest value with Y + Y^T - zeta I - 2 alpha M_* >= 0; Gamma = 2 alpha X^T M_* X;
-//   the ultimate bound per kappa sqrt(lambda_max(M_*) / m_min) cond(X) / alpha (spec section 7).
+//   the ultimate bound per kappa sqrt(lambda_max(M_*) / m_min) cond(X) / alpha (docs/design.md).
 // rate_hz <= 0: the model's rate.
 Certificate SampledCertificate(const RobotModel& model, double omega_max, double rate_hz = 0.0);
 

@@ -3,7 +3,7 @@
 // the q-box with explicit safety factors, never by interval arithmetic, so a test that verify proves
 // these certificates is not circular.
 //
-// The gains follow the spec's design problem (section 7) in closed form instead of by an SDP:
+// The gains follow the design problem of docs/design.md in closed form instead of by an SDP:
 //   M_c = M(centre of the q-box), rho_lo >= max_q lambda_max(M_c - M(q)), rho_up >= max_q
 //   lambda_max(M(q) - M_c) (sampled, times 1 + kRhoSafety),
 //   Y = omega (M_c - rho_lo I) (1 - cap_backoff)   => omega M(q) - Y >= 0: eig(Y M^-1) <= omega,

@@ -36,7 +36,7 @@ JointFriction CoulombViscous(double coulomb, double viscous, double band) {
   return f;
 }
 
-// Tensor entries about the COM in frame {i} [kg*m^2], in the spec's order (xx yy zz xy yz xz).
+// Tensor entries about the COM in frame {i} [kg*m^2], in the order of docs/conventions.md section 2 (xx yy zz xy yz xz).
 void SetInertia(double ixx, double iyy, double izz, double ixy, double iyz, double ixz,
                 LinkInertia* link) {
   link->ixx = ixx;
@@ -77,17 +77,17 @@ RobotModel Wg2ModelFromSpec() {
   // nearest the printed number, as a decimal in a model file parses to.
   RobotModel model;
   model.name = "wg2";
-  model.rate_hz = 1000.0;             // spec section 4: 1 kHz loop
-  model.gravity = {0.0, -9.81, 0.0};  // spec section 3: g0 along -y0
+  model.rate_hz = 1000.0;             // docs/conventions.md section 4: 1 kHz loop
+  model.gravity = {0.0, -9.81, 0.0};  // docs/conventions.md section 3: g0 along -y0
   // The form is not fixed by sections 1-5: the RobotModel default (and the example file's choice).
   model.friction_form = FrictionForm::kSimplified;
-  model.friction_placement = FrictionPlacement::kInside;  // spec section 6: default "inside"
+  model.friction_placement = FrictionPlacement::kInside;  // docs/conventions.md section 6: default "inside"
 
   // Joint 1, PS. Table 1 row 1: a1 = 0, alpha1 = -pi/2, d1, theta1 = q1 - pi/2.
   JointSpec ps = Revolute("ps", DhRow{0.0, -kPi / 2, 0.085, -kPi / 2}, 1.0);  // d1 = 0.085 m (spec)
 
-  ps.gear_ratio = 15.0;  // spec section 1: 15:1
-  // Spec section 4; the torque limit is not in the spec or paper: the example file's assumption.
+  ps.gear_ratio = 15.0;  // docs/conventions.md section 1: 15:1
+  // docs/conventions.md section 4; the torque limit is not in docs/conventions.md or the paper: the example file's assumption.
   SetLimits(-kPi / 2, kPi / 2, 2.0, 2.0, &ps);
   ps.link.mass = 2.176;  // Table 2
   ps.link.com = {-1.6e-3, 17.8e-3, -5.9e-3};
@@ -104,8 +104,8 @@ RobotModel Wg2ModelFromSpec() {
   // Joint 2, FE. Table 1 row 2: a2, alpha2 = 0, d2 = 0, theta2 = -q2 - pi/2 (turns about -z1).
   JointSpec fe = Revolute("fe", DhRow{0.05, 0.0, 0.0, -kPi / 2}, -1.0);  // a2 = 0.05 m (spec)
 
-  fe.gear_ratio = 16.0;  // spec section 1: 16:1
-  // Spec section 4; the torque limit is not in the spec or paper: the example file's assumption.
+  fe.gear_ratio = 16.0;  // docs/conventions.md section 1: 16:1
+  // docs/conventions.md section 4; the torque limit is not in docs/conventions.md or the paper: the example file's assumption.
   SetLimits(-kPi / 3, kPi / 3, 2.0, 1.0, &fe);
   fe.link.mass = 0.216;  // Table 2
   fe.link.com = {-48.7e-3, -4.3e-3, 53.3e-3};

@@ -11,7 +11,7 @@
 
 namespace wg2::testing {
 
-// The WG2 of the spec (sections 1-5), typed in from the spec and the paper's Tables 1-2 and
+// The WG2 of docs/conventions.md (sections 1-5), typed in from it and the paper's Tables 1-2 and
 // eqs 10-13: an independent copy of examples/wg2/wg2.yaml (a test checks that they are equal).
 RobotModel Wg2ModelFromSpec();
 

@@ -1,4 +1,4 @@
-// wg2-verify-gains, run as a program (spec section 8): exit 0 when every hypothesis is proven, 3
+// wg2-verify-gains, run as a program (docs/conventions.md section 8): exit 0 when every hypothesis is proven, 3
 // when one is refuted or undecided (named, with its counterexample state), 1 for bad input with the
 // file and field named; --json, --progress and --time-budget.
 #include <gtest/gtest.h>

@@ -32,7 +32,7 @@ TEST(HypothesisUltimateBound, HoldsAndIsVerifysOwnBound) {
     const double sampled = std::sqrt(p_max / p_min) / report.alpha_proven;
     EXPECT_GE(b, sampled);
     EXPECT_LE(b, sampled * (1.0 + 1e-3));
-    // The spec's formula with the certificate's own numbers is no tighter.
+    // The design's formula (docs/design.md) with the certificate's own numbers is no tighter.
     const SingularValueDecomposition svd = Svd(X);
     const double cond = svd.singularValues()(0) / svd.singularValues()(1);
     const double spec = std::sqrt(LambdaMax(c.certificate.M_star) / c.certificate.m_min) * cond /

@@ -12,7 +12,7 @@
 namespace wg2::testing {
 namespace {
 
-// Spec section 7: "zeta is about 4.26e-4" for the WG2 defaults.
+// docs/design.md: "zeta is about 4.26e-4" for the WG2 defaults.
 constexpr double kSpecZeta = 4.26e-4;
 
 double Norm2(const Eigen::MatrixXd& a) { return std::max(LambdaMax(a), -LambdaMin(a)); }

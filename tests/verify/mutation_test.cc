@@ -99,7 +99,7 @@ std::vector<Mutation> Mutations() {
        }},
       {"model file changed after design", "model", false,
        [&](const Certificate& good, const VerifyReport&) {
-         // d1 shifts the chain along the PS axis (spec section 1): the dynamics, and so every other
+         // d1 shifts the chain along the PS axis (docs/conventions.md section 1): the dynamics, and so every other
          // hypothesis, are unchanged; only the model's identity differs.
          Mutated m{wg2, good};
          m.model.joints[0].dh.d += 0.02;

@@ -1,5 +1,5 @@
 // Simulation falsification of what verify proves (issue 4): the continuous observer error dynamics
-//   de/dt = d(tau_d)/dt - Y M(q)^-1 e                                   (spec section 6)
+//   de/dt = d(tau_d)/dt - Y M(q)^-1 e                                   (docs/conventions.md section 6)
 // integrated accurately (RK4, step 2e-4 s, h lambda_max ~ 0.004) along random trajectories inside
 // the workspace must satisfy
 //   - constant disturbances: V(t) <= V(0) exp(-2 alpha t) (1 + 1e-6), V = e^T X^T M(q) X e;

@@ -16,7 +16,7 @@ class Status(enum.IntFlag):
     OK = 0
     NON_FINITE_INPUT = 1 << 0    # fault: NaN or Inf in an input
     INPUT_OUT_OF_RANGE = 1 << 1  # fault: beyond the sanity limits
-    TIME_STEP_MISMATCH = 1 << 2  # fault: t - t_prev is not 1 / rate_hz
+    TIME_STEP_MISMATCH = 1 << 2  # fault: t - t_prev more than 5% off 1 / rate_hz (late or dropped sample)
     OUTSIDE_WORKSPACE = 1 << 3   # not a fault: outside the certified box
     NOT_INITIALISED = 1 << 4     # no valid sample yet
     NUMERICAL_FAULT = 1 << 5     # fault: non-finite state (held)

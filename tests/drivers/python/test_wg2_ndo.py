@@ -92,15 +92,19 @@ class Wg2Commands(unittest.TestCase):
         self.assertIsInstance(est.status, wg2_ndo.Status)
         self.assertFalse(est.fault)
 
-    def test_a_log_off_the_certificates_rate_is_refused_naming_the_row(self):
+    def test_a_dropped_row_is_held_and_flagged_and_another_rate_refused(self):
         obs = wg2_ndo.Observer.from_files(None, GAINS)
         log = wg2_ndo.read_log(self.log, obs.dof)
         t = as_list(log.t)
-        del t[100]  # a dropped row
+        del t[100]  # a dropped row: the sample after it is held, as wg2-replay does
         q, dq, tau = (list(x[:100]) + list(x[101:]) for x in (log.q, log.dq, log.tau))
+        est = obs.estimate_log({"t": t, "q": q, "dq": dq, "tau": tau})
+        flagged = [k for k in range(len(t)) if int(est.status[k]) & int(wg2_ndo.Status.TIME_STEP_MISMATCH)]
+        self.assertEqual(flagged, [100])
         with self.assertRaises(wg2_ndo.InputError) as caught:
-            obs.estimate_log({"t": t, "q": q, "dq": dq, "tau": tau})
-        self.assertIn("arrays:101: t:", str(caught.exception))
+            obs.estimate_log({"t": [2.0 * x for x in t], "q": q, "dq": dq, "tau": tau})
+        self.assertIn("arrays: t:", str(caught.exception))
+        self.assertIn("(500 Hz)", str(caught.exception))
 
 
 class Refusals(unittest.TestCase):
