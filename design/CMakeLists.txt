@@ -16,9 +16,14 @@ target_link_libraries(wg2_design
   PRIVATE Ceres::ceres PkgConfig::IPOPT)
 wg2_target_defaults(wg2_design)
 
+# The design through the drivers' gate, with the figures verify proves (design/gated_design.h).
+add_library(wg2_gated_design STATIC gated_design.cc)
+target_link_libraries(wg2_gated_design PUBLIC wg2_design wg2_certificate_gate wg2_verify)
+wg2_target_defaults(wg2_gated_design)
+
 # --emit-header writes the C gain header of observer/io/gain_header.h.
 wg2_add_command(wg2-design-gains
   SOURCES design_gains_main.cc
-  LIBS wg2_design wg2_certificate_gate wg2_verify wg2_io wg2_command)
+  LIBS wg2_gated_design wg2_io wg2_command)
 add_subdirectory(identification)
 

@@ -181,6 +181,12 @@ double Tolerance(const BranchAndBoundOptions& options, const BranchAndBoundResul
 void PrintProgress(const char* what, const Search& search, const BranchAndBoundResult& result,
                    const BranchAndBoundOptions& options, Clock::time_point start) {
   const double u = search.GlobalUpper();
+  if (options.report_negated) {
+    std::fprintf(stderr, "[%s] %s: boxes %ld, lower %.9g, attained %.9g, gap %.3g, %.2f s\n",
+                 options.label.c_str(), what, result.boxes, -u, -result.lower, u - result.lower,
+                 SecondsSince(start));
+    return;
+  }
   std::fprintf(stderr, "[%s] %s: boxes %ld, upper %.9g, lower %.9g, gap %.3g, %.2f s\n",
                options.label.c_str(), what, result.boxes, u, result.lower, u - result.lower,
                SecondsSince(start));

@@ -46,6 +46,9 @@ struct BranchAndBoundOptions {
   int local_starts = 3;    // Ceres refinements from the best grid points
   bool progress = false;   // lines on stderr
   std::string label = "bound";
+  // The search maximises F = -Q to find inf Q (e.g. m_min = inf lambda_min M = -sup lambda_max(-M)):
+  // progress lines print Q's own bounds, lower = -upper(F) and attained = -lower(F).
+  bool report_negated = false;
 };
 
 enum class BoundStop { kConverged, kProved, kRefuted, kBudget, kResolution };

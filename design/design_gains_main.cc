@@ -1,4 +1,4 @@
-// wg2-design-gains: certified observer gain design (spec sections 7-8), a thin main over
+// wg2-design-gains: certified observer gain design (docs/design.md), a thin main over
 // wg2::DesignGains (design/gain_design.h).
 //
 //   wg2-design-gains [--model FILE] [--omega-max W | w1,w2,...] [--objective rate|paper]
@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "design/gain_design.h"
+#include "design/gated_design.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
@@ -103,9 +104,7 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
     wg2::DesignOptions retry_options = options;
     retry_options.omega_max = caps;
     retry_options.progress = false;
-    const wg2::DesignResult retry = wg2::DesignGains(model, retry_options);
-    if (retry.status == wg2::DesignStatus::kCertified &&
-        wg2::GateCertificate(model, retry.certificate, verify).accepted()) {
+    if (wg2::DesignAndGate(model, retry_options, verify).accepted()) {
       return text + "; caps that work at this rate: --omega-max " + Caps(caps) +
              " (certified and accepted by the gate)";
     }
@@ -118,14 +117,14 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Certified design of the NDO gains (spec section 7): bounds of dM/dt, M_* and m_min "
+  CLI::App app{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
                "over the workspace, the LMI through Ipopt, and its certification."};
   std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json", header;
   double tol = 1e-4, time_budget = 60.0;
   app.add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
   app.add_option("--omega-max", omega_text,
                  "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20");
-  app.add_option("--objective", objective, "rate (spec section 7) or paper (feasp-like)")
+  app.add_option("--objective", objective, "rate (docs/design.md) or paper (feasp-like)")
       ->check(CLI::IsMember({"rate", "paper"}));
   app.add_option("--out", out, "certificate file (default wg2-gains.json)");
   app.add_option("--emit-header", header,
@@ -147,16 +146,17 @@ int main(int argc, char** argv) {
     options.tol = tol;
     options.time_budget_seconds = time_budget;
     options.progress = true;
-    const wg2::DesignResult result = wg2::DesignGains(model, options);
+    // The gate the drivers use, before anything is written: a certificate it refuses is no design.
+    wg2::VerifyOptions verify;
+    verify.time_budget_seconds = time_budget;
+    const wg2::GatedDesign design = wg2::DesignAndGate(model, options, verify);
+    const wg2::DesignResult& result = design.result;
     std::cout << wg2::DesignSummary(result);
     if (result.status != wg2::DesignStatus::kCertified) {
       std::fprintf(stderr, "wg2-design-gains: %s\n", result.message.c_str());
       return wg2::kExitInfeasibleDesign;
     }
-    // The gate the drivers use, before anything is written: a certificate it refuses is no design.
-    wg2::VerifyOptions verify;
-    verify.time_budget_seconds = time_budget;
-    const wg2::GateResult gate = wg2::GateCertificate(model, result.certificate, verify);
+    const wg2::GateResult& gate = design.gate;
     if (!gate.accepted()) {
       std::string message = "not certified: the certificate gate (the verification every driver "
                             "runs) refuses these gains, so the observer would not run them:";

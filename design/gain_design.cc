@@ -626,7 +626,7 @@ std::string InfeasibleMessage(const DesignResult& result, bool uniform, double c
   const WorkspaceBounds& b = result.bounds;
   std::ostringstream m;
   m.precision(6);
-  m << "infeasible: no gain satisfies the design constraints of spec section 7.\n"
+  m << "infeasible: no gain satisfies the design constraints of docs/design.md.\n"
     << "  blocking constraint: the bandwidth cap " << (uniform ? "omega_max M(q) - Y >= 0" : "W M(q) W - Y >= 0")
     << " (omega_max = " << Joined(result.omega, 1.0) << " rad/s) against the card's LMI, "
     << "which needs Y + Y^T - zeta I > 0, i.e. Y > zeta/2 I.\n"
@@ -748,7 +748,7 @@ std::string DesignSummary(const DesignResult& r) {
     << b.lambda_min_M.upper << "; M_* = M_c + " << b.rho.upper << " I\n";
   s << "  omega_max: " << Joined(r.omega, 1.0) << " rad/s\n";
   if (r.status != DesignStatus::kCertified) {
-    s << "  " << r.message << "\n";
+    // The reason (r.message) is the command's error message, on stderr.
     s << "  times: bounds " << r.seconds_bounds << " s, total " << r.seconds_total << " s\n";
     return s.str();
   }
@@ -756,6 +756,11 @@ std::string DesignSummary(const DesignResult& r) {
   const GainCertification& g = r.certification;
   s << "  objective: " << c.objective << "\n";
   s << "  alpha: " << c.alpha << " 1/s (time constant " << 1e3 / c.alpha << " ms)";
+  if (r.figures_from_verify) {
+    s << ", proven by verify from eq 8 (Y + Y^T - dM/dt - 2 alpha M(q) >= 0 on the workspace); the "
+         "design's relaxation with zeta I and M_* gives "
+      << g.alpha << " 1/s";
+  }
   if (c.objective == "rate") {
     s << "; stage-1 optimum " << r.sdp.rate.alpha_star << " 1/s on " << r.sdp.samples.size()
       << " samples";
@@ -764,9 +769,17 @@ std::string DesignSummary(const DesignResult& r) {
   s << "  eig(L(q)) = eig(Y M(q)^-1) over the workspace: [" << c.L_eigenvalue_min << ", "
     << c.L_eigenvalue_max << "] rad/s\n";
   s << "  ultimate bound per unit kappa: " << c.ultimate_bound_per_kappa
-    << " s (|e| <= this * kappa)\n";
-  s << "  lmi_min_eigenvalue (certified): " << c.lmi_min_eigenvalue << " (estimate "
-    << g.lmi.min_eigenvalue << "); cap margin " << g.cap_margin << " after back-off " << g.backoff
+    << " s (|e| <= this * kappa, kappa a bound of |d tau_d/dt|; sqrt(P_max / P_min) / alpha with P the "
+       "eigenvalues of X^T M(q) X over the workspace";
+  if (r.figures_from_verify) {
+    s << ", proven by verify; the design's enclosure of P through cond(X) gives "
+      << g.ultimate_bound_per_kappa << " s";
+  }
+  s << ")\n";
+  const Eigen::MatrixXd Y_sum = c.Y + c.Y.transpose();
+  s << "  lmi_min_eigenvalue (certified): " << c.lmi_min_eigenvalue << " kg*m^2/s (estimate "
+    << g.lmi.min_eigenvalue << "), " << c.lmi_min_eigenvalue / LambdaMax(Y_sum)
+    << " of lambda_max(Y + Y^T); cap margin " << g.cap_margin << " after back-off " << g.backoff
     << "\n";
   s << "  solver: " << c.solver.name << ", " << c.solver.status << ", " << c.solver.iterations
     << " iterations, " << r.sdp.cut_rounds << " cutting-plane rounds\n";

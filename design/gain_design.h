@@ -1,4 +1,4 @@
-// The observer gain design of spec section 7 (`wg2-design-gains`): certified workspace bounds,
+// The observer gain design of docs/design.md (`wg2-design-gains`): certified workspace bounds,
 // the two-stage SDP through Ipopt with cutting planes on the bandwidth cap, back-off, and the
 // certification of the result.
 //
@@ -49,7 +49,7 @@ namespace wg2 {
 enum class DesignObjective { kRate, kPaper };
 const char* ToString(DesignObjective objective);
 
-inline constexpr double kStage2AlphaFraction = 1.0 - 1e-3;  // spec section 7
+inline constexpr double kStage2AlphaFraction = 1.0 - 1e-3;  // docs/design.md
 
 struct DesignOptions {
   std::vector<double> omega_max{20.0};  // bandwidth cap [rad/s]: one value, or one per joint
@@ -154,6 +154,10 @@ struct DesignResult {
   GainSdpResult sdp;
   GainCertification certification;
   double seconds_bounds = 0.0, seconds_sdp = 0.0, seconds_certification = 0.0, seconds_total = 0.0;
+  // Set by DesignAndGate (design/gated_design.h) when the certificate states verify's figures for
+  // alpha and the ultimate bound; the design's own are then certification.alpha (the M_* relaxation)
+  // and certification.ultimate_bound_per_kappa.
+  bool figures_from_verify = false;
 };
 DesignResult DesignGains(const RobotModel& model, const DesignOptions& options);
 

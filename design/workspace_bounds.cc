@@ -32,8 +32,9 @@ CertifiedBound MinimumFromResult(const BranchAndBoundResult& r) {
 }
 
 BranchAndBoundOptions SearchOptions(const WorkspaceBoundsOptions& options, const char* label,
-                                    double scale) {
+                                    double scale, bool minimum = false) {
   BranchAndBoundOptions o;
+  o.report_negated = minimum;
   o.rel_tol = options.tol;
   o.scale = scale;
   o.time_budget_seconds = options.time_budget_seconds;
@@ -91,7 +92,7 @@ CertifiedBound CertifyMassMinimum(const RobotModel& model, const std::vector<int
   const int n = model.dof();
   AffineMassFamily negated(model, Eigen::MatrixXd::Zero(n, n), -1.0, Eigen::VectorXd::Ones(n));
   return MinimumFromResult(
-      MaximizeLambdaMax(negated, lo, hi, dependent, SearchOptions(options, "m_min", 0.0)));
+      MaximizeLambdaMax(negated, lo, hi, dependent, SearchOptions(options, "m_min", 0.0, true)));
 }
 
 WorkspaceBounds CertifyWorkspaceBounds(const RobotModel& model,
@@ -125,7 +126,7 @@ CertifiedBound CertifyWeightedMassMinimum(const RobotModel& model, const Eigen::
   const int n = model.dof();
   AffineMassFamily family(model, Eigen::MatrixXd::Zero(n, n), -1.0, w);
   return MinimumFromResult(MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent,
-                                             SearchOptions(options, "cap_min", 0.0)));
+                                             SearchOptions(options, "cap_min", 0.0, true)));
 }
 
 }  // namespace wg2

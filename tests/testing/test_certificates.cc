@@ -127,8 +127,14 @@ void RestateWorkspaceBounds(const RobotModel& model, Certificate* c, double zeta
 
 void RestateDerivedFields(const RobotModel& model, Certificate* c, int grid) {
   const int n = c->dof();
+  // Gamma keeps the rate it was made with: a design's certificate states alpha from eq 8 directly,
+  // above the relaxed rate of Gamma = 2 alpha_relaxed X^T M_star X (docs/design.md, section 4).
+  double gamma_rate = c->alpha;
+  if (c->Gamma.rows() == n && c->X.rows() == n) {
+    gamma_rate = c->Gamma.trace() / (2.0 * c->X.transpose() * c->M_star * c->X).trace();
+  }
   c->X = c->Y.inverse();
-  c->Gamma = 2.0 * c->alpha * c->X.transpose() * c->M_star * c->X;
+  c->Gamma = 2.0 * gamma_rate * c->X.transpose() * c->M_star * c->X;
   c->Gamma = 0.5 * (c->Gamma + c->Gamma.transpose());
   c->Gamma_inv = c->Gamma.inverse();
   c->Gamma_inv = 0.5 * (c->Gamma_inv + c->Gamma_inv.transpose());

@@ -12,8 +12,8 @@
 namespace wg2::testing {
 namespace {
 
-// Spec section 7: alpha* is about 17.6 1/s for omega_max = 20 rad/s (an independent solver).
-constexpr double kSpecAlpha = 17.6;
+// docs/design.md: alpha* is about 17.6 1/s for omega_max = 20 rad/s (an independent solver).
+constexpr double kReferenceAlpha = 17.6;
 
 // min over states of lambda_min(Y + Y^T - dM/dt, 2 M): the rate of V at each state.
 SampledState SampledRate(const Certificate& c) {
@@ -39,10 +39,16 @@ TEST(HypothesisAlpha, HoldsAndVerifysRateMatchesSampling) {
   }
 }
 
-TEST(HypothesisAlpha, TheDesignsRateIsTheSpecsReference) {
+// wg2-design-gains solves for the relaxed rate (zeta I, M_star: the reference of docs/design.md) and
+// states the better one verify proves from eq 8 directly, backed off by 0.2%.
+TEST(HypothesisAlpha, TheDesignStatesTheRateVerifyProves) {
   const NamedCertificate c = Wg2Certificates().front();
   if (c.source != "wg2-design-gains") GTEST_SKIP() << "no design in this build";
-  EXPECT_NEAR(c.certificate.alpha, kSpecAlpha, 0.01 * kSpecAlpha);
+  const VerifyReport report = ExpectProven(c, "alpha");
+  EXPECT_GT(c.certificate.alpha, 1.05 * kReferenceAlpha);
+  EXPECT_LE(c.certificate.alpha, report.figures.alpha_direct);
+  EXPECT_GE(c.certificate.alpha, (1.0 - 3e-3) * report.figures.alpha_direct);
+  EXPECT_NEAR(report.figures.alpha_lmi, kReferenceAlpha, 0.01 * kReferenceAlpha);
 }
 
 TEST(HypothesisAlpha, RefutedWhenTooGoodWithTheStateWhereVDecaysSlower) {
