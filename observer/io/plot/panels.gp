@@ -12,7 +12,9 @@ set terminal pngcairo size 1100 * cols, 330 * rows enhanced font "Sans,10" linew
 set output output_file
 set datafile separator comma
 set grid lc rgb "#dddddd"
-set key top right opaque box lc rgb "#bbbbbb" samplen 2
+# The legend beside the data, never over it; the time axis exactly as long as the data.
+set key outside right top vertical box lc rgb "#bbbbbb" samplen 2
+set autoscale xfix
 set xlabel xlabel_text
 set multiplot layout rows, cols title plot_title font "Sans,12"
 array series_color[6] = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"]
