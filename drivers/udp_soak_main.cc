@@ -161,7 +161,17 @@ Answers RunSchedule(int fd, const StateStream& stream, double rate_hz) {
       }
     }
   }
-  Drain(fd, stream.session, 100, &answers);  // stragglers
+  // Stragglers: a loaded bridge answers the last states late. Wait while answers keep coming (until
+  // 100 ms pass without one), so that a late answer counts as a late one, not as a missing one.
+  const auto answered = [&answers] {
+    return std::count_if(answers.rtt.begin(), answers.rtt.end(), [](double r) { return r >= 0.0; });
+  };
+  for (auto before = answered(); before < static_cast<std::ptrdiff_t>(n); ) {
+    Drain(fd, stream.session, 100, &answers);
+    const auto after = answered();
+    if (after == before) break;
+    before = after;
+  }
   return answers;
 }
 

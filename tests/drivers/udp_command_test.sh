@@ -19,6 +19,8 @@ expect 1 "$bin/wg2-observer-udp" --cert missing.json
 grep -q "missing.json" err.txt || fail "missing certificate not named"
 
 # Serve on a free port, read it from the start line, feed 1 s at 1 kHz (1001 states), stop with SIGTERM.
+pid=
+trap '[ -n "$pid" ] && kill "$pid" 2>/dev/null' EXIT  # a failed check leaves no bridge running
 serve() {  # serve ARGS...: starts the bridge in the background, sets $pid and $port
   rm -f bridge.log
   "$bin/wg2-observer-udp" --cert gains.json --listen 127.0.0.1:0 "$@" 2> bridge.log &
@@ -35,6 +37,7 @@ stop() {
   kill -TERM "$pid"
   wait "$pid"
   local code=$?
+  pid=
   [ "$code" -eq 0 ] || fail "exit $code after SIGTERM (expected 0)"
 }
 serve --stats stats.jsonl --timeout-ms 5000
