@@ -255,7 +255,8 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   WriteRecordedLog(args.out_path, run.log);
   out << "wrote " << args.out_path << "\n";
   if (observe) {
-    ReportEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity, "wg2-simulate", out);
+    ReportEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity,
+                    "wg2-simulate (simulated data)", out);
   }
   return 0;
 }
@@ -331,6 +332,7 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
     spec.t = log.t;
     spec.rows = n;
     spec.cols = 2;
+    spec.same_y_per_row = true;  // the two friction forms of a joint on one scale
     for (int i = 0; i < n; ++i) {
       for (int f = 0; f < 2; ++f) {
         const FormPrediction& p = prediction.forms[f];
@@ -338,9 +340,10 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
         panel.title = "Joint " + std::to_string(i + 1) + ", " + ToString(p.form) +
                       " friction model: rms " + FormatFixed(p.errors[i].rms_error, 4) + " N m";
         panel.ylabel = "torque (N m)";
-        panel.series.push_back({"motor torque", RowValues(log.tau, i)});
+        // The model first, the recorded data drawn over it.
         panel.series.push_back({std::string("dynamic model + ") + ToString(p.form) + " friction model",
                                 RowValues(p.tau_model, i)});
+        panel.series.push_back({"recorded motor torque", RowValues(log.tau, i)});
         spec.panels.push_back(std::move(panel));
       }
     }

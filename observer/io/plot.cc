@@ -4,13 +4,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string_view>
 
+#include "observer/format.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/csv.h"
 #include "observer/io/input_error.h"
@@ -33,6 +37,42 @@ std::string IntArray(const char* name, const std::vector<int>& values) {
   std::string out = "array " + std::string(name) + "[" + std::to_string(values.size()) + "] = [";
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
   return out + "]\n";
+}
+
+std::string NumberArray(const char* name, const std::vector<double>& values) {
+  std::string out = "array " + std::string(name) + "[" + std::to_string(values.size()) + "] = [";
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + FormatNumber(values[i], 17);
+  return out + "]\n";
+}
+
+// Per panel, the y-range gnuplot is given: the same for the panels of a layout row when
+// same_y_per_row (the range of their finite values, 5% margin each side), else none (lower = upper:
+// autoscale).
+void PanelYRanges(const PlotSpec& spec, std::vector<double>* lower, std::vector<double>* upper) {
+  const size_t panels = spec.panels.size();
+  lower->assign(panels, 0.0);
+  upper->assign(panels, 0.0);
+  if (!spec.same_y_per_row) return;
+  for (size_t row_start = 0; row_start < panels; row_start += static_cast<size_t>(spec.cols)) {
+    const size_t row_end = std::min(panels, row_start + static_cast<size_t>(spec.cols));
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (size_t p = row_start; p < row_end; ++p) {
+      for (const PlotSeries& s : spec.panels[p].series) {
+        for (double y : s.y) {
+          if (std::isfinite(y)) {
+            lo = std::min(lo, y);
+            hi = std::max(hi, y);
+          }
+        }
+      }
+    }
+    if (!(hi > lo)) continue;
+    const double margin = 0.05 * (hi - lo);
+    for (size_t p = row_start; p < row_end; ++p) {
+      (*lower)[p] = lo - margin;
+      (*upper)[p] = hi + margin;
+    }
+  }
 }
 
 // Runs `gnuplot script` and waits; returns its exit status, or -1 when it could not start.
@@ -145,6 +185,10 @@ void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
   script += StringArray("panel_ylabel", ylabels);
   script += IntArray("panel_first", first);
   script += IntArray("panel_count", count);
+  std::vector<double> y_lower, y_upper;
+  PanelYRanges(spec, &y_lower, &y_upper);
+  script += NumberArray("panel_ymin", y_lower);
+  script += NumberArray("panel_ymax", y_upper);
   script += StringArray("series_name", names);
   script += std::string(kPanelsPlotScript);
   RunGnuplotScript(script, dir, png_path);

@@ -25,6 +25,7 @@ struct PlotSpec {
   std::string title;
   std::string xlabel = "time (s)";
   int rows = 1, cols = 1;          // layout, rows * cols >= panels.size()
+  bool same_y_per_row = false;     // the panels of a layout row (e.g. one joint) share their y-range
   std::vector<double> t;           // [s]
   std::vector<PlotPanel> panels;
 };

@@ -4,6 +4,7 @@
 #   rows, cols, panels                                layout and panel count
 #   panel_title[p], panel_ylabel[p]                   per panel
 #   panel_first[p], panel_count[p]                    the panel's data columns: first, how many
+#   panel_ymin[p], panel_ymax[p]                      the panel's y-range (equal: autoscale)
 #   series_name[c - 1]                                legend of data column c (column 1 is time)
 # The data file is CSV with one header line; column 1 is time [s]. In each panel the first series
 # is drawn first (the estimate or the measurement), the others over it (references), so that a
@@ -21,6 +22,7 @@ array series_color[6] = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", 
 do for [p = 1:panels] {
   set title panel_title[p]
   set ylabel panel_ylabel[p]
+  if (panel_ymin[p] < panel_ymax[p]) { set yrange [panel_ymin[p]:panel_ymax[p]] } else { set autoscale y }
   first = panel_first[p]
   plot for [s = 0:panel_count[p] - 1] data_file using 1:(column(first + s)) skip 1 \
        with lines lw (s == 0 ? 1.0 : 1.6) lc rgb series_color[(s % 6) + 1] \
