@@ -65,7 +65,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/drivers/udp_datagram.h ${PROJECT_SOURCE_DIR}
 
 install(TARGETS wg2-model wg2-design-gains wg2-verify-gains wg2-simulate wg2-replay
                 wg2-validate-model wg2-identify-friction wg2-identify-inertia wg2-observer-udp
-                wg2-udp-soak
+                wg2-udp-soak wg2-tune-bandwidth
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The Python site directory under the prefix: Debian's interpreter reads

@@ -684,6 +684,7 @@ DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) 
   if (!options.IsValid(n, &why)) throw std::invalid_argument(why);
   DesignResult result;
   result.omega = CapsOf(options, n);
+  for (const JointSpec& joint : model.joints) result.joint_names.push_back(joint.name);
   const bool uniform = (result.omega.array() == result.omega(0)).all();
 
   // Stage 1: bounds.
@@ -746,7 +747,13 @@ std::string DesignSummary(const DesignResult& r) {
   s << "  m range: lambda(M(q)) in [" << b.m_min << " (certified m_min), "
     << LambdaMax(b.M_star) << " (lambda_max(M_*))] [kg*m^2]; inf lambda_min attained "
     << b.lambda_min_M.upper << "; M_* = M_c + " << b.rho.upper << " I\n";
-  s << "  omega_max: " << Joined(r.omega, 1.0) << " rad/s\n";
+  s << "  omega_max (the bandwidth cap of each joint):";
+  for (Eigen::Index i = 0; i < r.omega.size(); ++i) {
+    const bool named = i < static_cast<Eigen::Index>(r.joint_names.size());
+    s << (i ? "," : "") << " " << (named ? r.joint_names[i] : "joint " + std::to_string(i + 1)) << " "
+      << r.omega(i);
+  }
+  s << " rad/s\n";
   if (r.status != DesignStatus::kCertified) {
     // The reason (r.message) is the command's error message, on stderr.
     s << "  times: bounds " << r.seconds_bounds << " s, total " << r.seconds_total << " s\n";

@@ -149,6 +149,7 @@ struct DesignResult {
   Certificate certificate;         // filled when certified
   WorkspaceBounds bounds;
   Eigen::VectorXd omega;           // per-joint caps used [rad/s]
+  std::vector<std::string> joint_names;  // the model's, for the summary
   double cap_mass_min = 0.0;       // certified lower bound of inf lambda_min(W M(q) W)
   double omega_scale_needed = 0.0; // caps must be scaled by more than this for alpha > 0
   GainSdpResult sdp;

@@ -36,4 +36,13 @@ grep -q "kp" err.txt || fail "bad --kp not named"
 expect 1 "$bin/wg2-validate-model" --log missing.csv
 expect 0 "$bin/wg2-validate-model" --log log.csv
 grep -q "summary model_simplified joint1" out.txt || fail "validate-model summary"
+# Choosing the bandwidth on a log at rest: every row names the joints, and the recommendation is a
+# wg2-design-gains line with one cap per joint.
+expect 0 "$bin/wg2-simulate" --trajectory hold --duration 2 --torque-noise 0.002 --out rest.csv
+expect 0 "$bin/wg2-tune-bandwidth" --log rest.csv --omega-grid 10,40 --noise-target 1 --plot tune.png
+grep -q "    ps: noise rms" out.txt && grep -q "    fe: noise rms" out.txt || fail "tune-bandwidth: joints not named"
+grep -q "recommended: wg2-design-gains --omega-max 40,40" out.txt || { cat out.txt >&2; fail "tune-bandwidth: no recommendation"; }
+[ -s tune.png ] || fail "tune-bandwidth: no plot"
+expect 1 "$bin/wg2-tune-bandwidth" --log rest.csv --noise-target 1,2,3
+grep -q -- "--noise-target" err.txt || fail "tune-bandwidth: bad --noise-target not named"
 echo "ok"

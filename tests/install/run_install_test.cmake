@@ -27,7 +27,7 @@ foreach(f include/wg2_ndo/drivers/wg2_ndo.h include/wg2_ndo/observer/ndo.h
           ${WG2_PYTHON_PACKAGE_DIR}/__init__.py ${WG2_PYTHON_PACKAGE_DIR}/_location.py
           bin/wg2-model bin/wg2-design-gains bin/wg2-verify-gains bin/wg2-simulate bin/wg2-replay
           bin/wg2-validate-model bin/wg2-identify-friction bin/wg2-identify-inertia
-          bin/wg2-observer-udp bin/wg2-udp-soak)
+          bin/wg2-observer-udp bin/wg2-udp-soak bin/wg2-tune-bandwidth)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "cmake --install did not install ${f}")
   endif()

@@ -198,8 +198,10 @@ class Observer(_capi.OwnedHandle):
         state is not changed.
 
         `log` is a log file's path, or a mapping or object with t [samples] and q, dq, tau
-        [samples x joints] (numpy arrays or nested sequences). Its times must be finite, strictly
-        increasing and on the certificate's 1 / rate_hz grid (InputError names the offending row)."""
+        [samples x joints] (numpy arrays or nested sequences). Its times must be finite and strictly
+        increasing (InputError names the offending row), at the certificate's rate: a median step
+        of 1 / rate_hz within 5% (InputError otherwise). Jitter within 5% of the step is integrated;
+        the sample after a dropped row or an irregular step is held, with TIME_STEP_MISMATCH."""
         handle = self._live_handle()
         if isinstance(log, (str, bytes)) or hasattr(log, "__fspath__"):
             c_log = _read_log(log, self.dof)
