@@ -7,9 +7,11 @@ wg2_target_defaults(wg2_design_testing)
 wg2_add_gtest(design_numerics_test
   SOURCES interval_linalg_test.cc bounds_test.cc sdp_test.cc design_test.cc
   LIBS wg2_design_testing)
+# BandwidthTuningTest's tests share one evaluated grid of caps (designs, gates, replays): one ctest.
 wg2_add_gtest(design_command_test
   SOURCES command_test.cc bandwidth_tuning_test.cc
-  LIBS wg2_testing wg2_gated_design wg2_drivers)
+  LIBS wg2_testing wg2_gated_design wg2_drivers
+  SUITES BandwidthTuningTest)
 target_compile_definitions(design_command_test PRIVATE
   WG2_DESIGN_GAINS_EXE="$<TARGET_FILE:wg2-design-gains>")
 add_dependencies(design_command_test wg2-design-gains)
