@@ -266,12 +266,12 @@ int RunReplay(const ReplayArgs& args, std::ostream& out) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
   if (args.out_path.empty()) throw InputError("", 0, "--out", "is required");
   const RobotModel model = LoadModel(args.model_path);
-  // The log is checked before the (slow) verification, so that a bad log is reported at once.
+  // The log and its timing are checked before the (slow) verification, so that a bad log is
+  // reported at once; the observer then runs the same certificate, at the same rate.
   RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
   const Certificate certificate = LoadCertificateFile(args.observer.cert_path);
-  CheckLogTiming(log, certificate.rate_hz);
+  LogReplay replay(std::move(log), certificate.rate_hz);
   std::unique_ptr<NdoXd> ndo = MakeObserver(model, args.observer, out);
-  LogReplay replay(std::move(log), ndo->gains().rate_hz());
   out << "replay: " << args.log_path << ", " << replay.log().samples() << " samples at "
       << replay.rate_hz() << " Hz\n"
       << "timing: " << replay.timing().Describe() << "\n";
