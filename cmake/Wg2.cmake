@@ -46,8 +46,8 @@ function(wg2_add_command name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   wg2_target_defaults(${name})
-  # A command's own source parses its options (CLI11, header-only) and calls the libraries, where
-  # the work is: at -O1 it compiles in half the time of -O3 and runs no slower.
+  # A command's own source declares its options and calls the libraries, where the work is: at -O1
+  # it compiles in half the time of -O3 and runs no slower.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
 

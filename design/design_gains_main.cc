@@ -21,8 +21,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "design/gain_design.h"
 #include "design/gated_design.h"
 #include "observer/io/atomic_file.h"
@@ -117,22 +115,22 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
+  wg2::CommandLine command_line{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
                "over the workspace, the LMI through Ipopt, and its certification."};
   std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json", header;
   double tol = 1e-4, time_budget = 60.0;
-  app.add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
-  app.add_option("--omega-max", omega_text,
+  command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
+  command_line.AddOption("--omega-max", omega_text,
                  "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20");
-  app.add_option("--objective", objective, "rate (docs/design.md) or paper (feasp-like)")
-      ->check(CLI::IsMember({"rate", "paper"}));
-  app.add_option("--out", out, "certificate file (default wg2-gains.json)");
-  app.add_option("--emit-header", header,
+  command_line.AddOption("--objective", objective, "rate (docs/design.md) or paper (feasp-like)")
+      .Choices({"rate", "paper"});
+  command_line.AddOption("--out", out, "certificate file (default wg2-gains.json)");
+  command_line.AddOption("--emit-header", header,
                  "also write the certified gains as a self-contained C header (wg2_gain_data.h)");
-  app.add_option("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
-  app.add_option("--time-budget", time_budget,
+  command_line.AddOption("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
+  command_line.AddOption("--time-budget", time_budget,
                  "time limit of each branch-and-bound [s] (default 60)");
-  return wg2::RunCommand("wg2-design-gains", app, argc, argv, [&] {
+  return wg2::RunCommand("wg2-design-gains", command_line, argc, argv, [&] {
     if (!(tol > 0.0 && tol < 1.0)) throw wg2::InputError("", 0, "--tol", "must be in (0, 1)");
     if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");

@@ -14,8 +14,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "design/bandwidth_tuning.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/command_main.h"
@@ -23,26 +21,26 @@
 #include "observer/io/log_files.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
+  wg2::CommandLine command_line{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
                "logs without user torque, and the per-joint caps for a noise target (docs/design.md)."};
   std::string model_path, plot_path;
   std::vector<std::string> log_paths;
   wg2::BandwidthTuningOptions options;
   double time_budget = 60.0;
-  app.add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
-  app.add_option("--log", log_paths,
+  command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
+  command_line.AddOption("--log", log_paths,
                  "recorded log without user torque: at rest first, then moving (repeat --log)")
-      ->required();
-  app.add_option("--omega-grid", options.omega_grid, "caps to try [rad/s] (default 5,10,20,40,80)")
-      ->delimiter(',');
-  app.add_option("--frequency", options.frequency_hz,
+      .Required();
+  command_line.AddOption("--omega-grid", options.omega_grid, "caps to try [rad/s] (default 5,10,20,40,80)")
+      .Delimiter(',');
+  command_line.AddOption("--frequency", options.frequency_hz,
                  "frequency of a user's torque for the attenuation [Hz] (default 0.5)");
-  app.add_option("--noise-target", options.noise_target,
+  command_line.AddOption("--noise-target", options.noise_target,
                  "largest acceptable noise rms [N*m]: one value, or one per joint (n1,n2,...)")
-      ->delimiter(',');
-  app.add_option("--plot", plot_path, "PNG: noise against the time constant, one panel per joint");
-  app.add_option("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)");
-  return wg2::RunCommand("wg2-tune-bandwidth", app, argc, argv, [&] {
+      .Delimiter(',');
+  command_line.AddOption("--plot", plot_path, "PNG: noise against the time constant, one panel per joint");
+  command_line.AddOption("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)");
+  return wg2::RunCommand("wg2-tune-bandwidth", command_line, argc, argv, [&] {
     if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
     }

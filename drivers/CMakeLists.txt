@@ -16,8 +16,8 @@ wg2_target_defaults(wg2_drivers)
 # The commands' library calls, and the options wg2-simulate and wg2-replay share; they configure
 # observers only through the certificate gate.
 add_library(wg2_driver_commands STATIC commands.cc observer_command_options.cc)
-target_link_libraries(wg2_driver_commands PUBLIC wg2_drivers wg2_certificate_gate
-  PRIVATE wg2_io CLI11::CLI11)
+target_link_libraries(wg2_driver_commands PUBLIC wg2_drivers wg2_certificate_gate wg2_command
+  PRIVATE wg2_io)
 wg2_target_defaults(wg2_driver_commands)
 
 wg2_add_command(wg2-simulate SOURCES simulate_main.cc LIBS wg2_driver_commands wg2_command)

@@ -1,20 +1,18 @@
 #include "drivers/observer_command_options.h"
 
-#include <CLI/CLI.hpp>
-
 #include "observer/robot_model.h"
 
 namespace wg2 {
 
-void ObserverCommandOptions::Add(CLI::App* app, ObserverArgs* observer,
+void ObserverCommandOptions::Add(CommandLine* command_line, ObserverArgs* observer,
                                  const FrictionOptionHelp& help) {
-  app->add_option("--plot-quantity", plot_quantity_, "auto, interaction or friction")
-      ->capture_default_str();
-  app->add_option("--friction-form", friction_form_, help.friction_form);
-  app->add_option("--friction-placement", friction_placement_, help.friction_placement);
-  app->add_option("--verify-budget", observer->verify_budget_seconds,
+  command_line->AddOption("--plot-quantity", plot_quantity_, "auto, interaction or friction")
+      .ShowDefault();
+  command_line->AddOption("--friction-form", friction_form_, help.friction_form);
+  command_line->AddOption("--friction-placement", friction_placement_, help.friction_placement);
+  command_line->AddOption("--verify-budget", observer->verify_budget_seconds,
                   "time budget of the certificate's verification [s]")
-      ->capture_default_str();
+      .ShowDefault();
 }
 
 void ObserverCommandOptions::SetFriction(ObserverArgs* observer) const {

@@ -1,6 +1,6 @@
 // The command-line options wg2-simulate and wg2-replay share: how the certified observer runs
 // (--friction-form, --friction-placement, --verify-budget) and what --plot draws (--plot-quantity).
-// Add() declares them on the command's CLI11 app, where --help lists them; once the command line is
+// Add() declares them on the command's CommandLine, where --help lists them; once the command line is
 // parsed, SetFriction() and plot_quantity() turn the text given into values, throwing InputError
 // naming the option for a value that is not one of its choices.
 #ifndef WG2_DRIVERS_OBSERVER_COMMAND_OPTIONS_H_
@@ -9,10 +9,7 @@
 #include <string>
 
 #include "drivers/commands.h"
-
-namespace CLI {
-class App;
-}  // namespace CLI
+#include "observer/io/command_line.h"
 
 namespace wg2 {
 
@@ -24,9 +21,9 @@ struct FrictionOptionHelp {
 
 class ObserverCommandOptions {
  public:
-  // Declares the four options on *app, bound to this object and to observer->verify_budget_seconds
+  // Declares the four options on *command_line, bound to this object and to observer->verify_budget_seconds
   // (whose current value --help shows as the default): both must stay in place until parsing.
-  void Add(CLI::App* app, ObserverArgs* observer, const FrictionOptionHelp& help = {});
+  void Add(CommandLine* command_line, ObserverArgs* observer, const FrictionOptionHelp& help = {});
 
   // --friction-form and --friction-placement as given (empty: the model's) into *observer.
   void SetFriction(ObserverArgs* observer) const;

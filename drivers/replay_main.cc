@@ -6,23 +6,21 @@
 // kTimeStepTolerance (observer/ndo.h) is run; a dropped row or an irregular step is held and counted.
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
 #include "drivers/commands.h"
 #include "drivers/observer_command_options.h"
 #include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Replay a recorded log through the certified nonlinear disturbance observer."};
+  wg2::CommandLine command_line{"Replay a recorded log through the certified nonlinear disturbance observer."};
   wg2::ReplayArgs args;
   wg2::ObserverCommandOptions observer_options;
-  app.add_option("--cert", args.observer.cert_path, "gain certificate JSON")->required();
-  app.add_option("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
-  app.add_option("--log", args.log_path, "recorded log CSV t,q1..,dq1..,tau1..")->required();
-  app.add_option("--out", args.out_path, "estimates CSV to write")->required();
-  app.add_option("--plot", args.plot_path, "PNG of the estimates against the truth or the friction model");
-  observer_options.Add(&app, &args.observer);
-  return wg2::RunCommand("wg2-replay", app, argc, argv, [&] {
+  command_line.AddOption("--cert", args.observer.cert_path, "gain certificate JSON").Required();
+  command_line.AddOption("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
+  command_line.AddOption("--log", args.log_path, "recorded log CSV t,q1..,dq1..,tau1..").Required();
+  command_line.AddOption("--out", args.out_path, "estimates CSV to write").Required();
+  command_line.AddOption("--plot", args.plot_path, "PNG of the estimates against the truth or the friction model");
+  observer_options.Add(&command_line, &args.observer);
+  return wg2::RunCommand("wg2-replay", command_line, argc, argv, [&] {
     observer_options.SetFriction(&args.observer);
     args.plot_quantity = observer_options.plot_quantity();
     return wg2::RunReplay(args, std::cout);

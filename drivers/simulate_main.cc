@@ -8,54 +8,52 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "drivers/commands.h"
 #include "drivers/observer_command_options.h"
 #include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Simulate the WG2 under PD control (RK4 plant, encoder quantization, filtered velocity, "
+  wg2::CommandLine command_line{"Simulate the WG2 under PD control (RK4 plant, encoder quantization, filtered velocity, "
                "true friction with an unmodelled term) and run the certified observer on it."};
   wg2::SimulateArgs args;
   wg2::SimulatedRobotOptions& sim = args.simulation;
   wg2::ObserverCommandOptions observer_options;
   std::string true_friction = "simplified+viscous", trajectory = "sinusoid";
   bool no_quantization = false;
-  app.add_option("--model", args.model_path, "robot model YAML of the observer (default: the built-in WG2)");
-  app.add_option("--plant-model", args.plant_model_path,
+  command_line.AddOption("--model", args.model_path, "robot model YAML of the observer (default: the built-in WG2)");
+  command_line.AddOption("--plant-model", args.plant_model_path,
                  "robot model YAML of the simulated robot's truth (default: --model)");
-  app.add_option("--cert", args.observer.cert_path, "gain certificate JSON: runs the observer online");
-  app.add_option("--profile", args.profile_path, "user torque profile CSV t,tau_int1,tau_int2 (default: none)");
-  app.add_option("--duration", sim.duration, "simulated time [s]")->capture_default_str();
-  app.add_option("--out", args.out_path, "recorded log CSV to write")->required();
-  app.add_option("--estimates", args.estimates_path, "observer estimates CSV to write (needs --cert)");
-  app.add_option("--plot", args.plot_path, "PNG of the estimates against the truth (needs --cert)");
+  command_line.AddOption("--cert", args.observer.cert_path, "gain certificate JSON: runs the observer online");
+  command_line.AddOption("--profile", args.profile_path, "user torque profile CSV t,tau_int1,tau_int2 (default: none)");
+  command_line.AddOption("--duration", sim.duration, "simulated time [s]").ShowDefault();
+  command_line.AddOption("--out", args.out_path, "recorded log CSV to write").Required();
+  command_line.AddOption("--estimates", args.estimates_path, "observer estimates CSV to write (needs --cert)");
+  command_line.AddOption("--plot", args.plot_path, "PNG of the estimates against the truth (needs --cert)");
   // Worded for the observer: --true-friction is the simulated robot's.
-  observer_options.Add(&app, &args.observer,
+  observer_options.Add(&command_line, &args.observer,
                        {"observer's friction model: original, simplified, smooth (default: the model's)",
                         "inside or after the observer (default: the model's)"});
-  app.add_option("--trajectory", trajectory, "hold, sinusoid, constant-velocity or exciting")->capture_default_str();
-  app.add_option("--offset", sim.trajectory.offset, "trajectory centre per joint [rad]")->delimiter(',');
-  app.add_option("--amplitude", sim.trajectory.amplitude, "trajectory amplitude per joint [rad]")->delimiter(',');
-  app.add_option("--frequency", sim.trajectory.frequency, "sinusoid (exciting: base) frequency per joint [Hz]")->delimiter(',');
-  app.add_option("--phase", sim.trajectory.phase, "sinusoid phase per joint [rad] (default -pi/2: start at rest)")->delimiter(',');
-  app.add_option("--velocity", sim.trajectory.velocity, "constant-velocity speed per joint [rad/s] (0: hold)")->delimiter(',');
-  app.add_option("--acceleration", sim.trajectory.acceleration, "constant-velocity turnaround acceleration per joint [rad/s^2]")->delimiter(',');
-  app.add_option("--harmonics", sim.trajectory.harmonics, "exciting trajectory: sinusoids per joint")->capture_default_str();
-  app.add_option("--true-friction", true_friction, "simplified+viscous, simplified, original, smooth or none")->capture_default_str();
-  app.add_option("--viscous", sim.viscous, "unmodelled viscous friction per joint [N*m*s/rad]")->delimiter(',');
-  app.add_option("--kp", sim.kp, "PD position gain per joint [N*m/rad]")->delimiter(',');
-  app.add_option("--kd", sim.kd, "PD velocity gain per joint [N*m*s/rad]")->delimiter(',');
-  app.add_option("--pd-bandwidth", sim.pd_bandwidth, "default PD gains' bandwidth [rad/s]")->capture_default_str();
-  app.add_flag("--no-quantization", no_quantization, "exact encoder positions");
-  app.add_option("--counts-per-rev", sim.counts_per_motor_rev, "encoder counts per motor revolution")->capture_default_str();
-  app.add_flag("--exact-velocity", sim.exact_velocity, "measured velocity = true velocity (no difference, no filter)");
-  app.add_option("--velocity-filter", sim.velocity_filter_hz, "velocity low-pass cutoff [Hz] (0: none)")->capture_default_str();
-  app.add_option("--torque-noise", sim.torque_noise, "standard deviation of the recorded torque's noise [N*m]")->capture_default_str();
-  app.add_option("--substeps", sim.substeps, "RK4 steps per sample period")->capture_default_str();
-  app.add_option("--seed", sim.seed, "random seed (encoder phase, noise, exciting phases)")->capture_default_str();
-  return wg2::RunCommand("wg2-simulate", app, argc, argv, [&] {
+  command_line.AddOption("--trajectory", trajectory, "hold, sinusoid, constant-velocity or exciting").ShowDefault();
+  command_line.AddOption("--offset", sim.trajectory.offset, "trajectory centre per joint [rad]").Delimiter(',');
+  command_line.AddOption("--amplitude", sim.trajectory.amplitude, "trajectory amplitude per joint [rad]").Delimiter(',');
+  command_line.AddOption("--frequency", sim.trajectory.frequency, "sinusoid (exciting: base) frequency per joint [Hz]").Delimiter(',');
+  command_line.AddOption("--phase", sim.trajectory.phase, "sinusoid phase per joint [rad] (default -pi/2: start at rest)").Delimiter(',');
+  command_line.AddOption("--velocity", sim.trajectory.velocity, "constant-velocity speed per joint [rad/s] (0: hold)").Delimiter(',');
+  command_line.AddOption("--acceleration", sim.trajectory.acceleration, "constant-velocity turnaround acceleration per joint [rad/s^2]").Delimiter(',');
+  command_line.AddOption("--harmonics", sim.trajectory.harmonics, "exciting trajectory: sinusoids per joint").ShowDefault();
+  command_line.AddOption("--true-friction", true_friction, "simplified+viscous, simplified, original, smooth or none").ShowDefault();
+  command_line.AddOption("--viscous", sim.viscous, "unmodelled viscous friction per joint [N*m*s/rad]").Delimiter(',');
+  command_line.AddOption("--kp", sim.kp, "PD position gain per joint [N*m/rad]").Delimiter(',');
+  command_line.AddOption("--kd", sim.kd, "PD velocity gain per joint [N*m*s/rad]").Delimiter(',');
+  command_line.AddOption("--pd-bandwidth", sim.pd_bandwidth, "default PD gains' bandwidth [rad/s]").ShowDefault();
+  command_line.AddFlag("--no-quantization", no_quantization, "exact encoder positions");
+  command_line.AddOption("--counts-per-rev", sim.counts_per_motor_rev, "encoder counts per motor revolution").ShowDefault();
+  command_line.AddFlag("--exact-velocity", sim.exact_velocity, "measured velocity = true velocity (no difference, no filter)");
+  command_line.AddOption("--velocity-filter", sim.velocity_filter_hz, "velocity low-pass cutoff [Hz] (0: none)").ShowDefault();
+  command_line.AddOption("--torque-noise", sim.torque_noise, "standard deviation of the recorded torque's noise [N*m]").ShowDefault();
+  command_line.AddOption("--substeps", sim.substeps, "RK4 steps per sample period").ShowDefault();
+  command_line.AddOption("--seed", sim.seed, "random seed (encoder phase, noise, exciting phases)").ShowDefault();
+  return wg2::RunCommand("wg2-simulate", command_line, argc, argv, [&] {
     observer_options.SetFriction(&args.observer);
     sim.true_friction = wg2::ParseTrueFriction(true_friction, "--true-friction");
     sim.trajectory.kind = wg2::ParseTrajectoryKind(trajectory, "--trajectory");

@@ -22,8 +22,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "drivers/commands.h"
 #include "drivers/udp_bridge.h"
 #include "observer/io/builtin_models.h"
@@ -137,27 +135,27 @@ int Serve(const ServeArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Serve the certified nonlinear disturbance observer over UDP: joint-state datagrams in, "
+  wg2::CommandLine command_line{"Serve the certified nonlinear disturbance observer over UDP: joint-state datagrams in, "
                "estimate datagrams out (README.md, section \"The UDP real-time bridge\")."};
   ServeArgs args;
-  app.add_option("--cert", args.cert_path, "gain certificate JSON")->required();
-  app.add_option("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
-  app.add_option("--listen", args.listen, "HOST:PORT to bind (port 0: any free port)")->capture_default_str();
-  app.add_option("--peer", args.peer,
+  command_line.AddOption("--cert", args.cert_path, "gain certificate JSON").Required();
+  command_line.AddOption("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
+  command_line.AddOption("--listen", args.listen, "HOST:PORT to bind (port 0: any free port)").ShowDefault();
+  command_line.AddOption("--peer", args.peer,
                  "HOST:PORT of the only sender answered (port 0: any port of HOST); default: the first "
                  "valid sender is locked in");
-  app.add_option("--timeout-ms", args.timeout_ms, "silence after which the stream times out [ms]")
-      ->capture_default_str();
-  app.add_option("--stats", args.stats_path,
+  command_line.AddOption("--timeout-ms", args.timeout_ms, "silence after which the stream times out [ms]")
+      .ShowDefault();
+  command_line.AddOption("--stats", args.stats_path,
                  "append the statistics lines (JSON) to this file instead of stderr");
-  app.add_option("--stats-interval", args.stats_interval, "statistics interval [s]")->capture_default_str();
-  app.add_option("--duration", args.duration,
+  command_line.AddOption("--stats-interval", args.stats_interval, "statistics interval [s]").ShowDefault();
+  command_line.AddOption("--duration", args.duration,
                  "stop after this many seconds (default: run until SIGINT/SIGTERM)");
-  app.add_option("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
-  app.add_option("--friction-placement", args.placement, "inside or after (default: the model's)");
-  app.add_option("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")
-      ->capture_default_str();
-  app.add_option("--realtime", args.realtime_priority,
+  command_line.AddOption("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
+  command_line.AddOption("--friction-placement", args.placement, "inside or after (default: the model's)");
+  command_line.AddOption("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")
+      .ShowDefault();
+  command_line.AddOption("--realtime", args.realtime_priority,
                  "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed");
-  return wg2::RunCommand("wg2-observer-udp", app, argc, argv, [&] { return Serve(args); });
+  return wg2::RunCommand("wg2-observer-udp", command_line, argc, argv, [&] { return Serve(args); });
 }

@@ -25,8 +25,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "drivers/simulated_robot.h"
 #include "drivers/udp_bridge.h"
 #include "drivers/udp_datagram.h"
@@ -260,14 +258,14 @@ int Soak(const SoakOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
+  wg2::CommandLine command_line{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
                "times and deadline misses."};
   SoakOptions options;
-  app.add_option("--connect", options.connect, "HOST:PORT of the bridge")->capture_default_str();
-  app.add_option("--duration", options.duration, "[s]")->capture_default_str();
-  app.add_option("--rate", options.rate_hz, "send rate [Hz] (the certificate's)")->capture_default_str();
-  app.add_option("--deadline-ms", options.deadline_ms, "an answer later than this is a miss [ms]")
-      ->capture_default_str();
-  app.add_option("--realtime", options.realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
-  return wg2::RunCommand("wg2-udp-soak", app, argc, argv, [&] { return Soak(options); });
+  command_line.AddOption("--connect", options.connect, "HOST:PORT of the bridge").ShowDefault();
+  command_line.AddOption("--duration", options.duration, "[s]").ShowDefault();
+  command_line.AddOption("--rate", options.rate_hz, "send rate [Hz] (the certificate's)").ShowDefault();
+  command_line.AddOption("--deadline-ms", options.deadline_ms, "an answer later than this is a miss [ms]")
+      .ShowDefault();
+  command_line.AddOption("--realtime", options.realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
+  return wg2::RunCommand("wg2-udp-soak", command_line, argc, argv, [&] { return Soak(options); });
 }

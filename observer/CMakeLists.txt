@@ -67,10 +67,12 @@ target_link_libraries(wg2_plot PUBLIC wg2_io)
 wg2_target_defaults(wg2_plot)
 
 
-# The commands' exit codes and main() frame (observer/io/command_main.h).
-add_library(wg2_command STATIC io/command_main.cc)
-target_link_libraries(wg2_command PUBLIC wg2_io CLI11::CLI11)
+# The commands' exit codes, main() frame and options (observer/io/command_main.h, command_line.h):
+# the one place CLI11 is compiled, at -O1 as the commands are (option parsing is not where time goes).
+add_library(wg2_command STATIC io/command_main.cc io/command_line.cc)
+target_link_libraries(wg2_command PUBLIC wg2_io PRIVATE CLI11::CLI11)
 wg2_target_defaults(wg2_command)
+target_compile_options(wg2_command PRIVATE $<$<CONFIG:Release>:-O1>)
 
 wg2_add_command(wg2-model
   SOURCES wg2_model_main.cc

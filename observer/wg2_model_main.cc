@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "observer/chain.h"
@@ -95,21 +94,21 @@ int Check(const wg2::RobotModel& model, const std::string& source) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Validate a WG2-style robot model and evaluate its dynamics."};
-  app.require_subcommand(1);
+  wg2::CommandLine command_line{"Validate a WG2-style robot model and evaluate its dynamics."};
+  command_line.RequireSubcommand();
   std::string model_path;
-  CLI::App* check = app.add_subcommand("check", "validate the model and print a summary");
-  check->add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
-  CLI::App* eval = app.add_subcommand("eval", "print M, C, C dq, G, dM/dt and tau_fri as JSON");
-  eval->add_option("--model", model_path, "robot model YAML (default: the built-in WG2)");
+  wg2::CommandLine& check = command_line.AddSubcommand("check", "validate the model and print a summary");
+  check.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
+  wg2::CommandLine& eval = command_line.AddSubcommand("eval", "print M, C, C dq, G, dM/dt and tau_fri as JSON");
+  eval.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
   std::vector<double> q, dq;
-  eval->add_option("--q", q, "joint positions, comma-separated [rad or m]")->required()->delimiter(',');
-  eval->add_option("--dq", dq, "joint velocities, comma-separated [rad/s or m/s]")
-      ->required()
-      ->delimiter(',');
-  return wg2::RunCommand("wg2-model", app, argc, argv, [&] {
+  eval.AddOption("--q", q, "joint positions, comma-separated [rad or m]").Required().Delimiter(',');
+  eval.AddOption("--dq", dq, "joint velocities, comma-separated [rad/s or m/s]")
+      .Required()
+      .Delimiter(',');
+  return wg2::RunCommand("wg2-model", command_line, argc, argv, [&] {
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
-    if (check->parsed()) return Check(model, model_path.empty() ? wg2::kBuiltinWg2Source : model_path);
+    if (check.parsed()) return Check(model, model_path.empty() ? wg2::kBuiltinWg2Source : model_path);
     return Eval(model, q, dq);
   });
 }

@@ -8,8 +8,6 @@
 #include <iostream>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/command_main.h"
@@ -18,16 +16,16 @@
 #include "verify/verify_certificate.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Independently re-prove every hypothesis of an NDO gain certificate (docs/conventions.md sections 6 and 8, docs/design.md)."};
+  wg2::CommandLine command_line{"Independently re-prove every hypothesis of an NDO gain certificate (docs/conventions.md sections 6 and 8, docs/design.md)."};
   std::string certificate_path, model_path;
   bool json = false, progress = false;
   double budget = wg2::VerifyOptions{}.time_budget_seconds;
-  app.add_option("CERT", certificate_path, "certificate file (wg2-ndo-certificate/1 JSON)")->required();
-  app.add_option("--model", model_path, "robot model file (default: the built-in WG2)");
-  app.add_flag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
-  app.add_option("--time-budget", budget, "bound on the proof work [s]");
-  app.add_flag("--progress", progress, "progress lines on stderr");
-  return wg2::RunCommand("wg2-verify-gains", app, argc, argv, [&] {
+  command_line.AddOption("CERT", certificate_path, "certificate file (wg2-ndo-certificate/1 JSON)").Required();
+  command_line.AddOption("--model", model_path, "robot model file (default: the built-in WG2)");
+  command_line.AddFlag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
+  command_line.AddOption("--time-budget", budget, "bound on the proof work [s]");
+  command_line.AddFlag("--progress", progress, "progress lines on stderr");
+  return wg2::RunCommand("wg2-verify-gains", command_line, argc, argv, [&] {
     if (!std::isfinite(budget) || !(budget > 0.0)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
     }

@@ -8,35 +8,33 @@
 // Exit codes: 0 identified, 1 bad input, 2 the fit did not converge (nothing written).
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
 #include "design/identification/identify_commands.h"
 #include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Identify a joint's friction from constant-velocity runs (paper section 3.3)."};
+  wg2::CommandLine command_line{"Identify a joint's friction from constant-velocity runs (paper section 3.3)."};
   wg2::IdentifyFrictionArgs args;
   std::vector<double> breakpoints;
-  app.add_option("--log", args.log_paths, "recorded log CSV (repeat for several runs)")->required();
-  app.add_option("--joint", args.joint, "joint number, 1-based")->required();
-  app.add_option("--form", args.form, "original | simplified | smooth (default: the model's form)");
-  app.add_option("--model", args.model_path,
+  command_line.AddOption("--log", args.log_paths, "recorded log CSV (repeat for several runs)").Required();
+  command_line.AddOption("--joint", args.joint, "joint number, 1-based").Required();
+  command_line.AddOption("--form", args.form, "original | simplified | smooth (default: the model's form)");
+  command_line.AddOption("--model", args.model_path,
                  "robot model YAML for the rigid-body term (default: --update-model's file, else the built-in WG2)");
-  app.add_option("--update-model", args.update_model_path,
+  command_line.AddOption("--update-model", args.update_model_path,
                  "model YAML to write the fitted law into (in place, atomically)");
-  app.add_flag("--select-form", args.select_form, "also make the fitted form the model's friction.form");
-  app.add_option("--breakpoints", breakpoints, "piecewise breakpoints [rad/s] (default: the model's)")
-      ->delimiter(',');
-  app.add_flag("--fit-breakpoints", args.fit_breakpoints, "move the breakpoints other than 0 to fit");
-  app.add_option("--plot", args.plot_path, "PNG of points and fits (paper Figure 4)");
-  app.add_option("--points", args.points_path, "CSV of the friction points");
-  app.add_option("--filter-hz", args.segments.filter_hz, "zero-phase low-pass of q [Hz]")->capture_default_str();
-  app.add_option("--min-duration", args.segments.min_duration, "shortest segment kept [s]")->capture_default_str();
-  app.add_option("--trim-fraction", args.segments.trim_fraction, "fraction dropped at each end of a plateau")
-      ->capture_default_str();
-  app.add_option("--loss-scale", args.fit.loss_scale, "Huber scale [N*m] (0: automatic)")->capture_default_str();
-  app.add_flag("!--no-robust", args.fit.robust, "plain least squares instead of the Huber loss");
-  return wg2::RunCommand("wg2-identify-friction", app, argc, argv, [&] {
+  command_line.AddFlag("--select-form", args.select_form, "also make the fitted form the model's friction.form");
+  command_line.AddOption("--breakpoints", breakpoints, "piecewise breakpoints [rad/s] (default: the model's)")
+      .Delimiter(',');
+  command_line.AddFlag("--fit-breakpoints", args.fit_breakpoints, "move the breakpoints other than 0 to fit");
+  command_line.AddOption("--plot", args.plot_path, "PNG of points and fits (paper Figure 4)");
+  command_line.AddOption("--points", args.points_path, "CSV of the friction points");
+  command_line.AddOption("--filter-hz", args.segments.filter_hz, "zero-phase low-pass of q [Hz]").ShowDefault();
+  command_line.AddOption("--min-duration", args.segments.min_duration, "shortest segment kept [s]").ShowDefault();
+  command_line.AddOption("--trim-fraction", args.segments.trim_fraction, "fraction dropped at each end of a plateau")
+      .ShowDefault();
+  command_line.AddOption("--loss-scale", args.fit.loss_scale, "Huber scale [N*m] (0: automatic)").ShowDefault();
+  command_line.AddFlag("!--no-robust", args.fit.robust, "plain least squares instead of the Huber loss");
+  return wg2::RunCommand("wg2-identify-friction", command_line, argc, argv, [&] {
     if (!breakpoints.empty()) args.breakpoints = breakpoints;
     return wg2::RunIdentifyFriction(args, std::cout);
   });

@@ -8,30 +8,28 @@
 // Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
 #include "design/identification/identify_commands.h"
 #include "observer/io/command_main.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Identify the links' inertial parameters and the friction from an exciting run."};
+  wg2::CommandLine command_line{"Identify the links' inertial parameters and the friction from an exciting run."};
   wg2::IdentifyInertiaArgs args;
-  app.add_option("--log", args.log_path, "recorded log CSV of an exciting trajectory, every joint moving")
-      ->required();
-  app.add_option("--model", args.model_path,
+  command_line.AddOption("--log", args.log_path, "recorded log CSV of an exciting trajectory, every joint moving")
+      .Required();
+  command_line.AddOption("--model", args.model_path,
                  "starting robot model YAML (default: --update-model's file, else the built-in WG2)");
-  app.add_option("--update-model", args.update_model_path,
+  command_line.AddOption("--update-model", args.update_model_path,
                  "model YAML to write the identified parameters into (in place, atomically)");
-  app.add_option("--friction-form", args.friction_form,
+  command_line.AddOption("--friction-form", args.friction_form,
                  "friction form identified with the links (default: the model's)");
-  app.add_option("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]")->capture_default_str();
-  app.add_option("--state-filter-hz", args.options.state_filter_hz,
-                 "zero-phase low-pass of q before differentiation [Hz]")->capture_default_str();
-  app.add_option("--decimate", args.options.decimation, "use every n-th sample after filtering")
-      ->capture_default_str();
-  app.add_option("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
-      ->capture_default_str();
-  app.add_option("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
-  return wg2::RunCommand("wg2-identify-inertia", app, argc, argv,
+  command_line.AddOption("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]").ShowDefault();
+  command_line.AddOption("--state-filter-hz", args.options.state_filter_hz,
+                 "zero-phase low-pass of q before differentiation [Hz]").ShowDefault();
+  command_line.AddOption("--decimate", args.options.decimation, "use every n-th sample after filtering")
+      .ShowDefault();
+  command_line.AddOption("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
+      .ShowDefault();
+  command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
+  return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
                          [&] { return wg2::RunIdentifyInertia(args, std::cout); });
 }

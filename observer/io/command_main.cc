@@ -9,12 +9,15 @@
 
 namespace wg2 {
 
-int RunCommand(const char* command, CLI::App& app, int argc, char** argv,
+int RunCommand(const char* command, CommandLine& command_line, int argc, char** argv,
                const std::function<int()>& body) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  switch (command_line.Parse(argc, argv)) {
+    case CommandLineOutcome::kRun:
+      break;
+    case CommandLineOutcome::kHelpShown:
+      return kExitOk;
+    case CommandLineOutcome::kUsageError:
+      return kExitBadInput;
   }
   try {
     return body();

@@ -1,11 +1,13 @@
 // What every command of the project shares: its exit codes and the frame of its main(). A command
-// parses its options into a struct with CLI11 and hands RunCommand the body that does the work:
+// declares its options on a CommandLine (observer/io/command_line.h) and hands RunCommand the body
+// that does the work:
 //
 //   int main(int argc, char** argv) {
-//     CLI::App app{"..."};
+//     wg2::CommandLine command_line{"..."};
 //     wg2::ReplayArgs args;
-//     app.add_option("--log", args.log_path, "...")->required();
-//     return wg2::RunCommand("wg2-replay", app, argc, argv, [&] { return wg2::RunReplay(args, std::cout); });
+//     command_line.AddOption("--log", args.log_path, "...").Required();
+//     return wg2::RunCommand("wg2-replay", command_line, argc, argv,
+//                            [&] { return wg2::RunReplay(args, std::cout); });
 //   }
 //
 // RunCommand is the one place where options errors, bad input and anything unexpected become a
@@ -15,7 +17,7 @@
 
 #include <functional>
 
-#include <CLI/CLI.hpp>
+#include "observer/io/command_line.h"
 
 namespace wg2 {
 
@@ -28,11 +30,11 @@ enum ExitCode : int {
   kExitInternalError = 4,   // a bug or an exhausted resource (out of memory): the message says what
 };
 
-// Parses argc/argv with `app` (CLI11 prints its own usage errors, and --help; exit kExitBadInput or
-// kExitOk), then returns body(). An InputError or std::invalid_argument thrown by the body is printed
+// Parses argc/argv with `command_line` (which prints its own usage errors, and --help; exit
+// kExitBadInput or kExitOk), then returns body(). An InputError or std::invalid_argument thrown by the body is printed
 // as "<command>: <what>" and gives kExitBadInput; any other exception "<command>: internal error:
 // <what>" and kExitInternalError.
-int RunCommand(const char* command, CLI::App& app, int argc, char** argv,
+int RunCommand(const char* command, CommandLine& command_line, int argc, char** argv,
                const std::function<int()>& body);
 
 }  // namespace wg2
