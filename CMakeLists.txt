@@ -21,8 +21,9 @@ endif()
 # (a null dereference is a fault ASan reports with its stack), `object-size` (ASan's redzones catch the
 # out-of-bounds access the check guesses at) and `alignment` (on x86-64 a misaligned scalar access is
 # defined by the hardware and a misaligned aligned-vector access faults, which ASan reports). Together
-# they make GCC keep every memory access apart and cost half of this build's compile time (the whole
-# Asan build: 30.4 against 14.1 CPU-minutes); `pointer-overflow` and every arithmetic check stay.
+# they keep the compiler from merging memory accesses: with g++ they cost half of this build's compile
+# time (the whole Asan build: 30.4 against 14.1 CPU-minutes), with clang (bootstrap.sh's choice for this
+# build) 30% of it. `pointer-overflow`, `vptr` and every arithmetic check stay.
 set(WG2_SANITIZE_FLAGS "-fsanitize=address,undefined -fno-sanitize=null,object-size,alignment -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
 # Under AddressSanitizer Eigen switches to its own aligned allocator (a header before each block);
 # Debian's Ceres, built without it, frees Eigen storage with free(), and the linker keeps one copy of
@@ -34,6 +35,13 @@ set(WG2_SANITIZE_EIGEN "-DEIGEN_MALLOC_ALREADY_ALIGNED=1")
 set(CMAKE_C_FLAGS_ASAN "-O1 -g1 ${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 set(CMAKE_CXX_FLAGS_ASAN "-O1 -g1 ${WG2_SANITIZE_FLAGS} ${WG2_SANITIZE_EIGEN}" CACHE STRING "" FORCE)
 set(CMAKE_EXE_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
+# What a program of another project needs to link our sanitized libraries (tests/install): with clang
+# (bootstrap.sh builds Asan with it) the C driver leaves out UBSan's C++ part, which the vptr checks of
+# our C++ code call and which itself needs libstdc++.
+set(WG2_SANITIZE_LINK_FLAGS "${WG2_SANITIZE_FLAGS}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  string(APPEND WG2_SANITIZE_LINK_FLAGS " -fsanitize-link-c++-runtime -lstdc++")
+endif()
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 
 option(WG2_BUILD_TESTS "Build the tests and the benchmark binary" ON)

@@ -2,7 +2,8 @@
 # Sets up a fresh Debian 12 machine and builds the project (see README.md).
 #
 #   ./bootstrap.sh run    install what is missing, build (Release), run the main job
-#   ./bootstrap.sh test   install what is missing, build Release and Asan (ASan + UBSan), run all tests
+#   ./bootstrap.sh test   install what is missing, build Release (g++) and Asan (ASan + UBSan, clang),
+#                         run all tests
 #
 # Needs root or sudo only when Debian packages are missing. Build trees: build/release, build/asan.
 set -euo pipefail
@@ -35,12 +36,13 @@ install_missing_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-build() {  # build <Release|Asan> <dir>
-  # A tree configured by another generator (older checkouts used Make) is configured anew.
-  if [ -f "$2/CMakeCache.txt" ] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$2/CMakeCache.txt"; then
+build() {  # build <Release|Asan> <dir> <C compiler> <C++ compiler>
+  # A tree configured by another generator (older checkouts used Make) or compiler is configured anew.
+  if [ -f "$2/CMakeCache.txt" ] && { ! grep -qx 'CMAKE_GENERATOR:INTERNAL=Ninja' "$2/CMakeCache.txt" ||
+                                     ! grep -qxE "CMAKE_CXX_COMPILER:[A-Z]+=$(command -v "$4")" "$2/CMakeCache.txt"; }; then
     rm -rf "$2"
   fi
-  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1"
+  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1" -DCMAKE_C_COMPILER="$3" -DCMAKE_CXX_COMPILER="$4"
   cmake --build "$2" -j "$(nproc)"
 }
 
@@ -51,14 +53,16 @@ run_tests() {  # run_tests <dir>
 case "${1:-}" in
   run)
     install_missing_packages
-    build Release build/release
+    build Release build/release gcc g++
     ./build/release/bin/wg2-design-gains --out build/release/wg2-gains.json
     ;;
   test)
     install_missing_packages
-    build Release build/release
+    build Release build/release gcc g++
     run_tests build/release
-    build Asan build/asan
+    # The sanitized build with clang: it compiles this code 1.6 times faster than g++ with the same
+    # checks (README "Tests and CI"), and the tests then run on the output of two compilers.
+    build Asan build/asan clang clang++
     run_tests build/asan
     ;;
   *)

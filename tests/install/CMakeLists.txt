@@ -7,6 +7,7 @@ add_test(NAME install_outside_project
           -DWG2_PROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
           -DWG2_BUILD_TYPE=${CMAKE_BUILD_TYPE}
           "-DWG2_SANITIZE_FLAGS=${WG2_SANITIZE_FLAGS} ${WG2_SANITIZE_EIGEN}"  # as the project itself
+          "-DWG2_SANITIZE_LINK_FLAGS=${WG2_SANITIZE_LINK_FLAGS}"
           -DWG2_C_COMPILER=${CMAKE_C_COMPILER}
           -DWG2_CXX_COMPILER=${CMAKE_CXX_COMPILER}
           -DWG2_PYTHON=${Python3_EXECUTABLE}

@@ -5,8 +5,9 @@
 # wg2_ndo::ndo_shared (the shared library, from C), builds and runs both; the installed Python
 # package imports from the prefix alone and runs the observer (not under the sanitizers: Python is
 # not sanitized).
-# Variables: WG2_BUILD_DIR, WG2_WORK_DIR, WG2_PROJECT_DIR, WG2_BUILD_TYPE, WG2_SANITIZE_FLAGS,
-# WG2_C_COMPILER, WG2_CXX_COMPILER (the project's), WG2_PYTHON, WG2_PYTHON_PACKAGE_DIR.
+# Variables: WG2_BUILD_DIR, WG2_WORK_DIR, WG2_PROJECT_DIR, WG2_BUILD_TYPE, WG2_SANITIZE_FLAGS (compile),
+# WG2_SANITIZE_LINK_FLAGS, WG2_C_COMPILER, WG2_CXX_COMPILER (the project's), WG2_PYTHON,
+# WG2_PYTHON_PACKAGE_DIR.
 cmake_minimum_required(VERSION 3.25)
 set(prefix ${WG2_WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WG2_WORK_DIR})
@@ -37,7 +38,7 @@ endforeach()
 set(flags "")
 if(WG2_BUILD_TYPE STREQUAL "Asan")
   set(flags "-DCMAKE_CXX_FLAGS=${WG2_SANITIZE_FLAGS}" "-DCMAKE_C_FLAGS=${WG2_SANITIZE_FLAGS}"
-            "-DCMAKE_EXE_LINKER_FLAGS=${WG2_SANITIZE_FLAGS}")
+            "-DCMAKE_EXE_LINKER_FLAGS=${WG2_SANITIZE_LINK_FLAGS}")
 endif()
 run(${CMAKE_COMMAND} -S ${WG2_PROJECT_DIR} -B ${WG2_WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_C_COMPILER=${WG2_C_COMPILER}

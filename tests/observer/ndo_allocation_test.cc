@@ -30,6 +30,9 @@ using testing::AllocationCounter;
 
 constexpr int kCalls = 2000;
 volatile double g_sink = 0.0;
+// Where the self-test's Eigen block escapes to: clang removes a heap block whose address never leaves
+// the function, and the counter would then see no allocation to count.
+const double* volatile g_escaped_block = nullptr;
 
 TEST(NdoAllocationCounter, CountsHeapAllocations) {
   long count = 0;
@@ -48,6 +51,7 @@ TEST(NdoAllocationCounter, CountsHeapAllocations) {
     AllocationCounter counter;
     Eigen::VectorXd w(16);
     w.setOnes();
+    g_escaped_block = w.data();
     g_sink = w(3);
     eigen = counter.malloc_calls();
   }
