@@ -76,41 +76,49 @@ bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 // "Certified" means the observer runs it: over bandwidth caps from 1 to 1e4 rad/s (one for every
 // joint and per joint) and loop rates from 100 Hz to 10 kHz, every run exits 0 with a certificate
 // that the drivers' gate accepts, or exits 2 and writes nothing; when the rate is what limits, the
-// caps the message names are certified.
-TEST(DesignGainsCommand, EveryCertificateWrittenIsOneTheGateAccepts) {
+// caps the message names are certified. One test per rate, so that ctest runs them side by side.
+class DesignGainsSweep : public ::testing::TestWithParam<double> {};
+
+TEST_P(DesignGainsSweep, EveryCertificateWrittenIsOneTheGateAccepts) {
+  const double rate = GetParam();
   int certified = 0, refused_for_rate = 0;
-  for (const double rate : {100.0, 1000.0, 10000.0}) {
-    wg2::RobotModel model = wg2::BuiltinWg2Model();
-    model.rate_hz = rate;
-    const std::string stem = ::testing::TempDir() + "wg2_sweep_" + std::to_string(::getpid()) + "_" +
-                             std::to_string(static_cast<int>(rate));
-    const std::string model_path = stem + ".yaml";
-    std::ofstream(model_path) << wg2::RobotModelToYaml(model);
-    for (const char* omega : {"1", "20", "300", "10000", "20,300", "1,10000"}) {
-      const std::string out = stem + "_" + omega + ".json";
-      std::remove(out.c_str());
-      const CommandRun run = RunDesign("--model " + model_path + " --omega-max " + omega + " --out " + out);
-      const std::string what = std::string("rate ") + std::to_string(rate) + " Hz, --omega-max " + omega;
-      if (run.exit_code == 0) {
-        ++certified;
-        ASSERT_TRUE(Exists(out)) << what;
-        EXPECT_TRUE(wg2::GateCertificate(model, wg2::LoadCertificateFile(out)).accepted()) << what;
-        continue;
-      }
-      ASSERT_EQ(run.exit_code, 2) << what << "\n" << run.out << run.err;
-      EXPECT_FALSE(Exists(out)) << what;
-      const std::string key = "caps that work at this rate: --omega-max ";
-      const std::size_t at = run.err.find(key);
-      if (at == std::string::npos) continue;
-      ++refused_for_rate;
-      const std::string advised = run.err.substr(at + key.size(), run.err.find(' ', at + key.size()) - at - key.size());
-      const std::string advised_out = stem + "_advised.json";
-      EXPECT_EQ(RunDesign("--model " + model_path + " --omega-max " + advised + " --out " + advised_out)
-                    .exit_code, 0) << what << ": advised " << advised;
+  wg2::RobotModel model = wg2::BuiltinWg2Model();
+  model.rate_hz = rate;
+  const std::string stem = ::testing::TempDir() + "wg2_sweep_" + std::to_string(::getpid()) + "_" +
+                           std::to_string(static_cast<int>(rate));
+  const std::string model_path = stem + ".yaml";
+  std::ofstream(model_path) << wg2::RobotModelToYaml(model);
+  for (const char* omega : {"1", "20", "300", "10000", "20,300", "1,10000"}) {
+    const std::string out = stem + "_" + omega + ".json";
+    std::remove(out.c_str());
+    const CommandRun run = RunDesign("--model " + model_path + " --omega-max " + omega + " --out " + out);
+    const std::string what = std::string("rate ") + std::to_string(rate) + " Hz, --omega-max " + omega;
+    if (run.exit_code == 0) {
+      ++certified;
+      ASSERT_TRUE(Exists(out)) << what;
+      EXPECT_TRUE(wg2::GateCertificate(model, wg2::LoadCertificateFile(out)).accepted()) << what;
+      continue;
     }
+    ASSERT_EQ(run.exit_code, 2) << what << "\n" << run.out << run.err;
+    EXPECT_FALSE(Exists(out)) << what;
+    const std::string key = "caps that work at this rate: --omega-max ";
+    const std::size_t at = run.err.find(key);
+    if (at == std::string::npos) continue;
+    ++refused_for_rate;
+    const std::string advised = run.err.substr(at + key.size(), run.err.find(' ', at + key.size()) - at - key.size());
+    const std::string advised_out = stem + "_advised.json";
+    EXPECT_EQ(RunDesign("--model " + model_path + " --omega-max " + advised + " --out " + advised_out)
+                  .exit_code, 0) << what << ": advised " << advised;
   }
+  // 1 rad/s is certified at every rate, and 1e4 rad/s is refused for the rate at every rate (with
+  // the advice checked above).
   EXPECT_GT(certified, 0);
   EXPECT_GT(refused_for_rate, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Rates, DesignGainsSweep, ::testing::Values(100.0, 1000.0, 10000.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return std::to_string(static_cast<int>(info.param)) + "Hz";
+                         });
 
 }  // namespace
