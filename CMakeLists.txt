@@ -45,6 +45,11 @@ endif()
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "${WG2_SANITIZE_FLAGS}" CACHE STRING "" FORCE)
 
 option(WG2_BUILD_TESTS "Build the tests and the benchmark binary" ON)
+# The library-level test binaries (wg2_add_gtest UNIT, cmake/Wg2.cmake). `bootstrap.sh test` turns
+# them off in its Release build only: its Asan build runs every one of them under the sanitizers, and
+# the Release build then runs the tests of what ships as built (commands, examples, the C interface and
+# shared library, the Python and installed packages, the allocation guards); README "Tests and CI".
+option(WG2_BUILD_UNIT_TESTS "Build the library-level tests (with WG2_BUILD_TESTS)" ON)
 # Unity builds (each target's sources compiled in batches of up to 8 as one translation unit):
 # Eigen, Ceres, GoogleTest, CLI11 and nlohmann_json are parsed, and the templates the sources share
 # instantiated, once per batch instead of once per file, which about halves the build. Names in

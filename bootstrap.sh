@@ -36,13 +36,13 @@ install_missing_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-build() {  # build <Release|Asan> <dir> <C compiler> <C++ compiler>
+build() {  # build <Release|Asan> <dir> <C compiler> <C++ compiler> [CMake option...]
   # A tree configured by another generator (older checkouts used Make) or compiler is configured anew.
   if [ -f "$2/CMakeCache.txt" ] && { ! grep -qx 'CMAKE_GENERATOR:INTERNAL=Ninja' "$2/CMakeCache.txt" ||
                                      ! grep -qxE "CMAKE_CXX_COMPILER:[A-Z]+=$(command -v "$4")" "$2/CMakeCache.txt"; }; then
     rm -rf "$2"
   fi
-  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1" -DCMAKE_C_COMPILER="$3" -DCMAKE_CXX_COMPILER="$4"
+  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1" -DCMAKE_C_COMPILER="$3" -DCMAKE_CXX_COMPILER="$4" "${@:5}"
   cmake --build "$2" -j "$(nproc)"
 }
 
@@ -58,7 +58,9 @@ case "${1:-}" in
     ;;
   test)
     install_missing_packages
-    build Release build/release gcc g++
+    # Every test runs in the Asan build below; the Release build runs the tests of what ships as built
+    # (README "Tests and CI"), not the library-level ones a second time.
+    build Release build/release gcc g++ -DWG2_BUILD_UNIT_TESTS=OFF
     run_tests build/release
     # The sanitized build with clang: it compiles this code 1.6 times faster than g++ with the same
     # checks (README "Tests and CI"), and the tests then run on the output of two compilers.

@@ -66,11 +66,23 @@ endfunction()
 # SUITES: each of those is one ctest (`<name>.<suite>`), run in one process, for suites whose tests
 # share a costly in-process cache (the fits' simulated runs); the binary's other tests stay one by
 # one (`<name>.others`, all that no SUITES entry matches, so nothing is left out).
+#
+# UNIT marks a library-level test binary (one that calls the libraries in-process); it is built only
+# when WG2_BUILD_UNIT_TESTS is on (the default; CMakeLists.txt). The others drive what ships as built:
+# the commands, the C header and interface, the real-time calls' allocation guards.
 function(wg2_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;SUITES" ${ARGN})
+  cmake_parse_arguments(ARG "UNIT" "" "SOURCES;LIBS;LABELS;SUITES" ${ARGN})
+  if(ARG_UNIT AND NOT WG2_BUILD_UNIT_TESTS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   wg2_target_defaults(${name})
+  # The tests' own code at -O1 in Release: the code under test is the libraries', at -O3 (and the
+  # templates the tests instantiate compute the same numbers at any level: no fast-math); -O1
+  # compiles the test files in 80% of the time of -O3. wg2-bench and the libraries it shares with the
+  # tests stay at -O3.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   if(NOT ARG_SUITES)
     gtest_discover_tests(${name}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

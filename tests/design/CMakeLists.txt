@@ -5,6 +5,7 @@ target_compile_definitions(wg2_design_testing PUBLIC WG2_CSDP_EXE="${CSDP_EXE}")
 wg2_target_defaults(wg2_design_testing)
 
 wg2_add_gtest(design_numerics_test
+  UNIT
   SOURCES interval_linalg_test.cc bounds_test.cc sdp_test.cc design_test.cc
   LIBS wg2_design_testing)
 # BandwidthTuningTest's tests share one evaluated grid of caps (designs, gates, replays): one ctest.

@@ -1,12 +1,15 @@
 # Tests of drivers/: the simulated WG2, the figures of merit, model validation, the commands' library
 # calls (replay against online), the interaction-estimate figures, the UDP bridge and the C interface.
 wg2_add_gtest(drivers_test
+  UNIT
   SOURCES simulated_robot_test.cc analysis_test.cc model_validation_test.cc
   LIBS wg2_drivers wg2_testing)
 wg2_add_gtest(drivers_commands_test
+  UNIT
   SOURCES replay_test.cc
   LIBS wg2_driver_commands wg2_testing)
 wg2_add_gtest(drivers_interaction_test
+  UNIT
   SOURCES interaction_test.cc
   LIBS wg2_drivers wg2_certificate_gate wg2_testing)
 # The commands end to end: exit codes, refusals, replay of a simulated log to identical estimates.
@@ -17,9 +20,11 @@ set_tests_properties(drivers_commands_end_to_end PROPERTIES TIMEOUT 600)
 # The UDP bridge: the datagram format, the protocol core with a fake clock, and the loopback test
 # (100000 simulated states plus injected bad datagrams through a served bridge).
 wg2_add_gtest(drivers_udp_test
+  UNIT
   SOURCES udp_datagram_test.cc udp_bridge_test.cc
   LIBS wg2_udp wg2_certificate_gate wg2_testing)
 wg2_add_gtest(drivers_udp_loopback_test
+  UNIT
   SOURCES udp_loopback_test.cc
   LIBS wg2_udp wg2_drivers wg2_certificate_gate wg2_testing Threads::Threads)
 # wg2-observer-udp end to end: refusals, a served run fed by wg2-udp-soak and stopped by SIGTERM.

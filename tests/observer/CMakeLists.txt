@@ -1,6 +1,7 @@
 # Tests of observer/: the dynamics against KDL and its invariants, the interval scalar, the file
 # formats (model YAML, hash, certificate JSON, logs, plots), friction, the NDO and its allocation guard.
 wg2_add_gtest(observer_dynamics_test
+  UNIT
   SOURCES dynamics_kdl_test.cc dynamics_invariants_test.cc dynamics_jet_test.cc
   LIBS wg2_testing)
 # Its own binary: tests/testing/allocation_counter.h replaces the allocation functions.
@@ -8,15 +9,19 @@ wg2_add_gtest(observer_allocation_test
   SOURCES dynamics_allocation_test.cc
   LIBS wg2_testing wg2_allocation_counter)
 wg2_add_gtest(observer_interval_test
+  UNIT
   SOURCES interval_test.cc interval_dynamics_test.cc
   LIBS wg2_testing wg2_interval)
 wg2_add_gtest(observer_io_test
+  UNIT
   SOURCES model_yaml_test.cc model_hash_test.cc certificate_json_test.cc log_files_test.cc plot_test.cc
   LIBS wg2_testing wg2_plot wg2_drivers)
 wg2_add_gtest(observer_friction_test
+  UNIT
   SOURCES friction_test.cc
   LIBS wg2_testing)
 wg2_add_gtest(observer_ndo_test
+  UNIT
   SOURCES ndo_test.cc
   LIBS wg2_testing)
 # Its own binary: it replaces the allocation functions (as above).

@@ -12,10 +12,12 @@ function(wg2_verify_gtest name)
 endfunction()
 
 wg2_verify_gtest(verify_unit_test
+  UNIT
   SOURCES interval_linalg_test.cc workspace_tree_test.cc branch_and_bound_test.cc
   LIBS wg2_verify_test_support)
 # One file per hypothesis (verify/verify_certificate.h).
 wg2_verify_gtest(verify_hypothesis_test
+  UNIT
   SOURCES
     hypothesis_model_test.cc
     hypothesis_x_invertible_test.cc
@@ -30,13 +32,16 @@ wg2_verify_gtest(verify_hypothesis_test
     hypothesis_discrete_test.cc
   LIBS wg2_verify_test_support)
 wg2_verify_gtest(verify_mutation_test
+  UNIT
   SOURCES mutation_test.cc
   LIBS wg2_verify_test_support)
 wg2_verify_gtest(verify_simulation_test
+  UNIT
   SOURCES simulation_test.cc
   LIBS wg2_verify_test_support)
 # The gate from a certificate to CertifiedGains, with the build's designed certificate.
 wg2_verify_gtest(verify_certificate_gate_test
+  UNIT
   SOURCES certificate_gate_test.cc
   LIBS wg2_certificate_gate wg2_testing)
 wg2_verify_gtest(verify_command_test

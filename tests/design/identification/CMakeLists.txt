@@ -7,10 +7,12 @@ wg2_target_defaults(wg2_identification_testing)
 # The suites whose tests share one process's simulated runs (made once per process, about 20 s each
 # under the sanitizers) run as one ctest each.
 wg2_add_gtest(identification_fit_test
+  UNIT
   SOURCES friction_identification_test.cc inertia_identification_test.cc
   LIBS wg2_identification wg2_identification_testing wg2_testing
   SUITES FrictionIdentification InertiaIdentification InertiaIdentificationBadLogs)
 wg2_add_gtest(identification_model_update_test
+  UNIT
   SOURCES model_update_test.cc
   LIBS wg2_identification wg2_io)
 wg2_add_gtest(identification_command_test
