@@ -25,6 +25,10 @@ namespace wg2 {
 namespace {
 
 constexpr int kIrlsRounds = 4;  // reweighting rounds of the robust fit
+// The reach of a zero-phase Butterworth low-pass, in periods of its cutoff: its impulse response
+// has decayed below 0.2% of its peak at 1.5 / cutoff. A rest found on the velocity filtered at
+// state_filter_hz is widened by this reach of that filter on each side.
+constexpr double kFilterReach = 1.5;
 constexpr double kZeroColumn = 1e-10;  // relative norm of a regressor column that is rounding only
 
 using Jet10 = ceres::Jet<double, kLinkParameters>;
@@ -313,6 +317,7 @@ bool InertiaIdentificationOptions::IsValid(std::string* why) const {
     return check.Fail("--rank-tolerance", "must lie in (0, 1)");
   }
   if (!check.Positive(min_range, "--min-range") || !check.Positive(min_speed, "--min-speed")) return false;
+  if (!check.NonNegative(rest_speed, "--rest-speed")) return false;
   if (max_iterations < 1) return check.Fail("--max-iterations", "must be at least 1");
   return true;
 }
@@ -478,13 +483,59 @@ double CheckInertiaLog(const RobotModel& model, const RecordedLog& log,
     throw InputError("", 0, "--state-filter-hz",
                      "must be below half the log's rate " + FormatNumber(rate) + " Hz");
   }
-  // Every joint's parameters enter the chain: each must move (the chain's base parameters of a
-  // joint that stands still are not excited).
-  for (int i = 0; i < n; ++i) {
-    RequireJointMotion(log, i, options.min_range, options.min_speed,
-                       "inertia identification (every joint must move; use an exciting trajectory)");
-  }
   return rate;
+}
+
+// Every joint's parameters enter the chain: each must move (the chain's base parameters of a joint
+// that stands still are not excited). Judged on the velocity derived from q, as the fit uses it.
+void CheckInertiaMotion(const RecordedLog& log, const JointStates& states,
+                        const InertiaIdentificationOptions& options) {
+  for (int i = 0; i < log.dof; ++i) {
+    RequireJointMotion(log, i, options.min_range, options.min_speed,
+                       "inertia identification (every joint must move; use an exciting trajectory)",
+                       &states.dq);
+  }
+}
+
+// The joints' rests (see the header): per joint and sample, 1 where the friction law holds and 0
+// within a rest (widened by the state filter's reach); the rows of the fit (sample-major, as
+// FilteredRegression) whose sample is outside the rests; the time each joint rests [s].
+struct Rests {
+  Eigen::MatrixXd law_holds;     // dof x samples
+  Eigen::VectorXd row_fitted;    // dof * used samples
+  std::vector<double> rest_time;
+  std::vector<int> rows_fitted;
+};
+
+Rests FindRests(const JointStates& states, const std::vector<int>& used,
+                const InertiaIdentificationOptions& options, double rate) {
+  const int n = static_cast<int>(states.dq.rows());
+  const int count = static_cast<int>(states.dq.cols());
+  const int N = static_cast<int>(used.size());
+  const int margin = static_cast<int>(std::ceil(kFilterReach / options.state_filter_hz * rate));
+  Rests out{Eigen::MatrixXd::Ones(n, count), Eigen::VectorXd::Ones(N * n), std::vector<double>(n, 0.0),
+            std::vector<int>(n, N)};
+  for (int i = 0; i < n; ++i) {
+    int rest_samples = 0;
+    for (int k = 0; k < count;) {
+      if (!(std::abs(states.dq(i, k)) < options.rest_speed)) {
+        ++k;
+        continue;
+      }
+      const int begin = k;
+      while (k < count && std::abs(states.dq(i, k)) < options.rest_speed) ++k;
+      rest_samples += k - begin;
+      for (int j = std::max(0, begin - margin); j < std::min(count, k + margin); ++j) out.law_holds(i, j) = 0.0;
+    }
+    out.rest_time[i] = rest_samples / rate;
+    for (int s = 0; s < N; ++s) {
+      if (out.law_holds(i, used[s]) == 0.0) {
+        out.row_fitted(s * n + i) = 0.0;
+        --out.rows_fitted[i];
+      }
+    }
+  }
+  return out;
 }
 
 // The samples that enter the fit: every decimation-th, away from the filters' transients at the
@@ -541,8 +592,11 @@ struct FilteredRegression {
   Eigen::VectorXd y;
 };
 
+// Joint i's samples where law_holds(i, k) is 0 (its rests) are set to 0 in its torque and its
+// regressor rows before the filter: 0 = 0 theta holds there, so the filtered rows near a rest are
+// combinations of samples where the model holds only, and stay exact.
 FilteredRegression ParallelFilter(const RecordedLog& log, const Eigen::MatrixXd& W_full,
-                                  const std::vector<int>& used,
+                                  const Eigen::MatrixXd& law_holds, const std::vector<int>& used,
                                   const InertiaIdentificationOptions& options, double rate) {
   const int n = log.dof;
   const int count = log.samples();
@@ -557,10 +611,12 @@ FilteredRegression ParallelFilter(const RecordedLog& log, const Eigen::MatrixXd&
     if (options.zero_order_hold) {
       for (int k = count - 1; k > 0; --k) tau_i(k) = 0.5 * (tau_i(k) + tau_i(k - 1));
     }
+    const Eigen::VectorXd mask = law_holds.row(i).transpose();
+    tau_i = tau_i.cwiseProduct(mask);
     const Eigen::VectorXd tau_f = ZeroPhaseLowPass(tau_i, options.filter_hz, rate);
     for (int s = 0; s < N; ++s) out.y(s * n + i) = tau_f(used[s]);
     for (int c = 0; c < P; ++c) {
-      const Eigen::VectorXd column = W_full.block(i * count, c, count, 1);
+      const Eigen::VectorXd column = W_full.block(i * count, c, count, 1).cwiseProduct(mask);
       if (column.cwiseAbs().maxCoeff() == 0.0) continue;
       const Eigen::VectorXd filtered = ZeroPhaseLowPass(column, options.filter_hz, rate);
       for (int s = 0; s < N; ++s) out.W(s * n + i, c) = filtered(used[s]);
@@ -681,20 +737,21 @@ struct ConsistentFit {
 };
 
 // Ceres on the links' log-Cholesky coordinates and the friction coefficients from the CAD values,
-// least squares then (robust) Huber weights by iterative reweighting.
+// least squares then (robust) Huber weights by iterative reweighting, on the rows `fitted` marks
+// with 1 (the others weigh 0).
 ConsistentFit FitConsistent(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
-                            const Eigen::VectorXd& theta_cad, int n,
+                            const Eigen::VectorXd& fitted, const Eigen::VectorXd& theta_cad, int n,
                             const InertiaIdentificationOptions& options) {
   const int p = kLinkParameters * n;
   const int nf = static_cast<int>(theta_cad.size()) - p;
-  const int rows = static_cast<int>(W.rows());
+  const double rows = fitted.sum();
   std::vector<double> x = LogCholeskyStart(theta_cad, n), phi(nf > 0 ? nf : 1, 0.0);
   for (int j = 0; j < nf; ++j) phi[j] = theta_cad(p + j);
-  const double tau_rms = std::sqrt(y.squaredNorm() / y.size());
+  const double tau_rms = std::sqrt(fitted.cwiseProduct(y).squaredNorm() / rows);
   const Eigen::VectorXd prior_scale =
-      PriorScale(theta_cad, n, options.prior_weight * tau_rms * std::sqrt(static_cast<double>(rows)));
+      PriorScale(theta_cad, n, options.prior_weight * tau_rms * std::sqrt(rows));
   ConsistentFit fit;
-  fit.sqrt_w = Eigen::VectorXd::Ones(rows);
+  fit.sqrt_w = fitted;
 
   const ceres::Solver::Options solver = FitSolverOptions(options.max_iterations);
   double delta = 0.0;
@@ -719,13 +776,15 @@ ConsistentFit FitConsistent(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
     // least-squares residuals, then w = min(1, delta / |r|).
     const Eigen::VectorXd res = W * ThetaOf(x, phi, n, nf) - y;
     if (round == 0) {
-      std::vector<double> a(res.size());
-      for (int k = 0; k < res.size(); ++k) a[k] = std::abs(res(k));
+      std::vector<double> a;
+      for (int k = 0; k < res.size(); ++k) {
+        if (fitted(k) != 0.0) a.push_back(std::abs(res(k)));
+      }
       delta = kHuberEfficiency * std::max(kMadToSigma * Median(a), 1e-12 * tau_rms);
     }
     for (int k = 0; k < res.size(); ++k) {
       const double ar = std::abs(res(k));
-      fit.sqrt_w(k) = ar > delta ? std::sqrt(delta / ar) : 1.0;
+      fit.sqrt_w(k) = fitted(k) == 0.0 ? 0.0 : (ar > delta ? std::sqrt(delta / ar) : 1.0);
     }
   }
   fit.theta = ThetaOf(x, phi, n, nf);
@@ -733,15 +792,15 @@ ConsistentFit FitConsistent(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
 }
 
 // The base parameters as combinations of the standard ones, CAD and identified values, standard
-// errors s^2 (W_B^T W_B)^-1 with s from the weighted residuals `res` of `samples` samples.
+// errors s^2 (W_B^T W_B)^-1 with s from the weighted residuals `res` of `rows` fitted rows (`samples`
+// samples' worth; the rows left out weigh 0 in sqrt_w and are 0 in base.W_base).
 std::vector<BaseParameter> BaseParameterReport(const BaseSet& base, const std::vector<std::string>& names,
                                                const Eigen::VectorXd& theta_cad,
                                                const Eigen::VectorXd& theta, const Eigen::VectorXd& res,
-                                               const Eigen::VectorXd& sqrt_w, int samples,
+                                               const Eigen::VectorXd& sqrt_w, int rows, double samples,
                                                double determined_relative_error) {
   const int r = base.rank;
   const int P = static_cast<int>(theta.size());
-  const int rows = static_cast<int>(res.size());
   const Eigen::MatrixXd& W_base = base.W_base;
   const double s2 = (sqrt_w.cwiseProduct(res)).squaredNorm() / std::max(1, rows - r);
   const Eigen::MatrixXd cov = s2 * (W_base.transpose() * W_base).inverse();
@@ -760,22 +819,24 @@ std::vector<BaseParameter> BaseParameterReport(const BaseSet& base, const std::v
     b.identified = beta(j);
     b.std_error = std::sqrt(std::max(0.0, cov(j, j)));
     b.determined = b.std_error <= determined_relative_error * std::abs(b.identified);
-    b.torque_rms = W_base.col(j).norm() / std::sqrt(static_cast<double>(samples));
+    b.torque_rms = W_base.col(j).norm() / std::sqrt(samples);
     out.push_back(b);
   }
   return out;
 }
 
-// The standard parameters outside the base set, and why.
-std::vector<std::string> UndeterminedParameters(const BaseSet& base, const Eigen::MatrixXd& W,
+// The standard parameters outside the base set, and why (W_fit: the rows fitted, W: all of them).
+std::vector<std::string> UndeterminedParameters(const BaseSet& base, const Eigen::MatrixXd& W_fit,
+                                                const Eigen::MatrixXd& W,
                                                 const std::vector<std::string>& names) {
   const int r = base.rank;
-  const int P = static_cast<int>(W.cols());
+  const int P = static_cast<int>(W_fit.cols());
   std::vector<std::string> out;
   for (int d = r; d < P; ++d) {
     const int c = base.perm(d);
-    if (W.col(c).norm() == 0.0) {
-      out.push_back(names[c] + ": no effect on the joint torques");
+    if (W_fit.col(c).norm() == 0.0) {
+      out.push_back(names[c] + (W.col(c).norm() == 0.0 ? ": no effect on the joint torques"
+                                                       : ": excited only near the joint's rests, which are left out"));
     } else {
       std::string in;
       for (int j = 0; j < r; ++j) {
@@ -787,13 +848,19 @@ std::vector<std::string> UndeterminedParameters(const BaseSet& base, const Eigen
   return out;
 }
 
-// RMS per joint of sample-major residuals of `samples` samples.
-std::vector<double> RmsPerJoint(const Eigen::VectorXd& res, int n, int samples) {
+// RMS per joint of sample-major residuals over the rows `fitted` marks.
+std::vector<double> RmsPerJoint(const Eigen::VectorXd& res, const Eigen::VectorXd& fitted, int n) {
+  const int samples = static_cast<int>(res.size()) / n;
   std::vector<double> rms;
   for (int i = 0; i < n; ++i) {
     double a = 0.0;
-    for (int s = 0; s < samples; ++s) a += res(s * n + i) * res(s * n + i);
-    rms.push_back(std::sqrt(a / samples));
+    int rows = 0;
+    for (int s = 0; s < samples; ++s) {
+      if (fitted(s * n + i) == 0.0) continue;
+      a += res(s * n + i) * res(s * n + i);
+      ++rows;
+    }
+    rms.push_back(rows > 0 ? std::sqrt(a / rows) : 0.0);
   }
   return rms;
 }
@@ -814,6 +881,7 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   const int n = model.dof();
   const double rate = CheckInertiaLog(model, log, options);
   InertiaIdentification id;
+  id.options = options;
   id.theta_cad = StandardParameters(model, options.friction_form, &id.names);
   const int P = static_cast<int>(id.theta_cad.size());
 
@@ -824,22 +892,38 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
   // removes the PD loop's jitter and the noise from both sides alike.
   const JointStates states = ZeroPhaseJointStates(log.q, options.state_filter_hz, rate);
+  CheckInertiaMotion(log, states, options);
   const std::vector<int> used = UsedSamples(log, options, rate, n, P);
+  Rests rests = FindRests(states, used, options, rate);
   const Eigen::MatrixXd W_full = FullRateRegressor(model, states, options.friction_form, P);
   const int N = static_cast<int>(used.size());
   id.samples = N;
   for (int k : used) id.t.push_back(log.t[k]);
-  FilteredRegression filtered = ParallelFilter(log, W_full, used, options, rate);
+  FilteredRegression filtered = ParallelFilter(log, W_full, rests.law_holds, used, options, rate);
   Eigen::MatrixXd& W = filtered.W;
   const Eigen::VectorXd& y = filtered.y;
 
-  const Eigen::VectorXd scale = ZeroRoundingColumns(&W);
-  const BaseSet base = FindBaseParameters(W, scale, options.rank_tolerance);
+  ZeroRoundingColumns(&W);
+  // The rows fitted: those outside the joints' rests (the others set to 0 here).
+  const Eigen::VectorXd& fitted = rests.row_fitted;
+  const int rows_fitted = static_cast<int>(fitted.sum());
+  if (rows_fitted < 3 * P) {
+    throw InputError(log.source, 0, "",
+                     "too little motion for inertia identification: " + std::to_string(rows_fitted) +
+                         " rows of the fit are outside the joints' rests (needs " +
+                         std::to_string(3 * P) + "); use a longer or faster exciting trajectory");
+  }
+  Eigen::MatrixXd W_fit = fitted.asDiagonal() * W;
+  const Eigen::VectorXd scale = ZeroRoundingColumns(&W_fit);
+  const BaseSet base = FindBaseParameters(W_fit, scale, options.rank_tolerance);
   id.rank = base.rank;
   id.base_map = base.base_map;
+  id.rest_time = std::move(rests.rest_time);
+  id.rows_fitted = std::move(rests.rows_fitted);
+  id.row_fitted = fitted;
 
   // Physically consistent fit in log-Cholesky coordinates, friction free, weak CAD prior.
-  const ConsistentFit fit = FitConsistent(W, y, id.theta_cad, n, options);
+  const ConsistentFit fit = FitConsistent(W, y, fitted, id.theta_cad, n, options);
   id.iterations += fit.iterations;
   id.converged = fit.converged;
   id.message += fit.message;
@@ -855,13 +939,13 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
 
   // Base parameters with standard errors s^2 (W_B^T W_B)^-1, s from the weighted residuals.
   const Eigen::VectorXd res = W * id.theta - y;
-  id.base = BaseParameterReport(base, id.names, id.theta_cad, id.theta, res, fit.sqrt_w, N,
-                                options.determined_relative_error);
-  id.undetermined = UndeterminedParameters(base, W, id.names);
-  // RMS per joint on this log.
+  id.base = BaseParameterReport(base, id.names, id.theta_cad, id.theta, res, fit.sqrt_w, rows_fitted,
+                                static_cast<double>(rows_fitted) / n, options.determined_relative_error);
+  id.undetermined = UndeterminedParameters(base, W_fit, W, id.names);
+  // RMS per joint on the rows fitted.
   const Eigen::VectorXd res_cad = W * id.theta_cad - y;
-  id.rms_cad = RmsPerJoint(res_cad, n, N);
-  id.rms_identified = RmsPerJoint(res, n, N);
+  id.rms_cad = RmsPerJoint(res_cad, fitted, n);
+  id.rms_identified = RmsPerJoint(res, fitted, n);
   return id;
 }
 
@@ -870,6 +954,22 @@ std::string DescribeIdentification(const InertiaIdentification& id) {
   out << "inertia identification: " << id.samples << " samples, " << id.theta.size()
       << " standard parameters, " << id.rank << " base parameters determined by the data, "
       << id.iterations << " Ceres iterations" << (id.converged ? "" : " (not converged)") << "\n";
+  const int n = id.model.dof();
+  auto columns = [n](const char* name) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + std::string(name) + std::to_string(i + 1);
+    return s;
+  };
+  out << "columns used: " << columns("q") << " (zero-phase low-pass at "
+      << FormatNumber(id.options.state_filter_hz) << " Hz, differentiated for dq and ddq) and "
+      << columns("tau") << "; the logged " << columns("dq") << " are not used (a logged velocity may be "
+      << "filtered and lag)\n";
+  for (int i = 0; i < static_cast<int>(id.rest_time.size()); ++i) {
+    if (id.rows_fitted[i] == id.samples) continue;
+    out << "joint " << i + 1 << " rests " << FormatNumber(id.rest_time[i], 3) << " s of the log (|dq| below "
+        << FormatNumber(id.options.rest_speed) << " rad/s: static friction, no law of dq): "
+        << id.rows_fitted[i] << " of its " << id.samples << " rows fitted, the rests left out\n";
+  }
   char line[512];
   for (size_t j = 0; j < id.base.size(); ++j) {
     const BaseParameter& b = id.base[j];

@@ -30,7 +30,18 @@
 // States: q, dq, ddq from the logged positions by zero-phase filtering (zero_phase_filter.h,
 // offline); the regressor's columns and the torque then pass through one more zero-phase low-pass
 // (parallel filtering, see IdentifyInertia) and are decimated: the filtered signals are
-// band-limited far below the log's rate.
+// band-limited far below the log's rate. The log's velocity columns are never used: a drive's
+// logged velocity is often a filtered difference, and its lag biases the inertias.
+//
+// Rests: where a joint stands still or turns round (its velocity below rest_speed) its friction is
+// at its least predictable: a joint with Coulomb friction sticks at a turnaround until the
+// controller's torque overcomes it, and while it sticks the friction is static, whatever the other
+// torques need, which no law of dq describes (on the paper's original law the FE joint of the WG2
+// rests for a fifth of an exciting run). Over a rest, widened by the state filter's reach
+// (1.5 / state_filter_hz) on each side, that joint's torque and regressor row are set to 0 before the
+// parallel filter (0 = 0 theta holds there, so the filtered rows near the rest stay exact), and its
+// rows inside it are left out of the fit. The other joints' rows at those samples stay: the
+// rigid-body model holds at rest.
 #ifndef WG2_DESIGN_IDENTIFICATION_INERTIA_IDENTIFICATION_H_
 #define WG2_DESIGN_IDENTIFICATION_INERTIA_IDENTIFICATION_H_
 
@@ -59,6 +70,7 @@ struct InertiaIdentificationOptions {
   // A base parameter counts as determined by the log when its standard error is at most this
   // fraction of its value; the others are reported as poorly determined (weakly excited).
   double determined_relative_error = 0.005;
+  double rest_speed = 0.005;     // [rad/s] a joint rests where its zero-phase |dq| is below this
   bool robust = true;
   bool zero_order_hold = true;   // the logged torque is held over the following sample period
   int max_iterations = 200;
@@ -76,6 +88,7 @@ struct BaseParameter {
 };
 
 struct InertiaIdentification {
+  InertiaIdentificationOptions options;   // as used
   RobotModel model;                       // the identified model (links and the chosen friction form)
   std::vector<std::string> names;         // names of theta = (pi, phi)
   Eigen::VectorXd theta_cad, theta;       // starting (CAD) and identified standard parameters
@@ -83,11 +96,14 @@ struct InertiaIdentification {
   Eigen::MatrixXd base_map;               // rank x theta.size(): beta = base_map theta
   std::vector<BaseParameter> base;
   std::vector<std::string> undetermined;  // standard parameters outside the base set, and why
-  std::vector<double> rms_cad, rms_identified;  // torque residual RMS per joint on the log [N*m]
+  std::vector<double> rms_cad, rms_identified;  // torque residual RMS per joint on the rows fitted [N*m]
   int samples = 0;                        // samples used
+  std::vector<double> rest_time;          // per joint: time the joint rests in the log [s]
+  std::vector<int> rows_fitted;           // per joint: its rows in the fit (samples less those near rests)
+  Eigen::VectorXd row_fitted;             // per row of W: 1 in the fit, 0 left out (near a rest)
   std::vector<double> t;                  // times of the samples used [s]
   Eigen::MatrixXd W;                      // the stacked regressor (sample-major: row s * dof + i)
-  Eigen::VectorXd y;                      // the filtered torques it was fitted to
+  Eigen::VectorXd y;                      // the filtered torques (the fit uses the rows row_fitted marks)
   int iterations = 0;
   bool converged = false;
   std::string message;
@@ -115,7 +131,8 @@ Eigen::MatrixXd RigidBodyRegressor(const RobotModel& model, const Eigen::VectorX
 InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
                                       const InertiaIdentificationOptions& options = {});
 
-// A report: base parameters (CAD, identified, standard error), the undetermined ones, RMS.
+// A report: the columns used, the rests left out, base parameters (CAD, identified, standard
+// error), the undetermined ones, RMS.
 std::string DescribeIdentification(const InertiaIdentification& id);
 
 }  // namespace wg2

@@ -62,13 +62,13 @@ double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& req
 }
 
 void RequireJointMotion(const RecordedLog& log, int joint, double min_range, double min_speed,
-                        const std::string& purpose) {
+                        const std::string& purpose, const Eigen::MatrixXd* dq) {
   const std::string column = "q" + std::to_string(joint + 1);
   if (joint < 0 || joint >= log.dof) {
     throw InputError(log.source, 0, column, "the log has no joint " + std::to_string(joint + 1));
   }
   const double range = log.q.row(joint).maxCoeff() - log.q.row(joint).minCoeff();
-  const double speed = log.dq.row(joint).cwiseAbs().maxCoeff();
+  const double speed = (dq != nullptr ? *dq : log.dq).row(joint).cwiseAbs().maxCoeff();
   if (!(range >= min_range) || !(speed >= min_speed)) {
     throw InputError(log.source, 0, column,
                      "joint " + std::to_string(joint + 1) + " does not move enough" + For(purpose) +

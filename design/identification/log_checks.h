@@ -27,9 +27,11 @@ struct LogRequirements {
 double CheckIdentificationLog(const RecordedLog& log, const LogRequirements& requirements);
 
 // Throws InputError(log, 0, "q<joint+1>", ...) when joint `joint` (0-based) moves less than
-// min_range [rad or m] (peak to peak) or its velocity never exceeds min_speed [rad/s or m/s].
+// min_range [rad or m] (peak to peak) or its velocity never exceeds min_speed [rad/s or m/s]. The
+// velocity is `dq` (one row per joint, one column per sample: the one derived from the log's q, since
+// a logged velocity may be filtered or missing), or the log's dq column when `dq` is null.
 void RequireJointMotion(const RecordedLog& log, int joint, double min_range, double min_speed,
-                        const std::string& purpose);
+                        const std::string& purpose, const Eigen::MatrixXd* dq = nullptr);
 
 }  // namespace wg2
 

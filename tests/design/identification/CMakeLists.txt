@@ -9,7 +9,8 @@ wg2_target_defaults(wg2_identification_testing)
 wg2_add_gtest(identification_fit_test
   SOURCES friction_identification_test.cc inertia_identification_test.cc
   LIBS wg2_identification wg2_identification_testing wg2_testing
-  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationBadLogs)
+  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationOtherSetup
+         InertiaIdentificationBadLogs)
 wg2_add_gtest(identification_model_update_test
   SOURCES model_update_test.cc
   LIBS wg2_identification wg2_io)
