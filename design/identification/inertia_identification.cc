@@ -29,6 +29,11 @@ constexpr int kIrlsRounds = 4;  // reweighting rounds of the robust fit
 // has decayed below 0.2% of its peak at 1.5 / cutoff. A rest found on the velocity filtered at
 // state_filter_hz is widened by this reach of that filter on each side.
 constexpr double kFilterReach = 1.5;
+// A joint's turnarounds (every passage below rest_speed, however short) are left out as well when
+// that lowers its torque residual by this factor or more: its friction law fails at the turnarounds
+// (a jump at zero velocity, brief sticking). A continuous law's turnarounds are kept: there the
+// friction is small and gravity shows alone.
+constexpr double kTurnaroundGain = 0.75;
 constexpr double kZeroColumn = 1e-10;  // relative norm of a regressor column that is rounding only
 
 using Jet10 = ceres::Jet<double, kLinkParameters>;
@@ -317,7 +322,9 @@ bool InertiaIdentificationOptions::IsValid(std::string* why) const {
     return check.Fail("--rank-tolerance", "must lie in (0, 1)");
   }
   if (!check.Positive(min_range, "--min-range") || !check.Positive(min_speed, "--min-speed")) return false;
-  if (!check.NonNegative(rest_speed, "--rest-speed")) return false;
+  if (!check.NonNegative(rest_speed, "--rest-speed") || !check.NonNegative(rest_seconds, "--rest-seconds")) {
+    return false;
+  }
   if (max_iterations < 1) return check.Fail("--max-iterations", "must be at least 1");
   return true;
 }
@@ -507,8 +514,10 @@ struct Rests {
   std::vector<int> rows_fitted;
 };
 
+// A rest of joint i lasts at least min_seconds[i].
 Rests FindRests(const JointStates& states, const std::vector<int>& used,
-                const InertiaIdentificationOptions& options, double rate) {
+                const InertiaIdentificationOptions& options, double rate,
+                const std::vector<double>& min_seconds) {
   const int n = static_cast<int>(states.dq.rows());
   const int count = static_cast<int>(states.dq.cols());
   const int N = static_cast<int>(used.size());
@@ -516,6 +525,7 @@ Rests FindRests(const JointStates& states, const std::vector<int>& used,
   Rests out{Eigen::MatrixXd::Ones(n, count), Eigen::VectorXd::Ones(N * n), std::vector<double>(n, 0.0),
             std::vector<int>(n, N)};
   for (int i = 0; i < n; ++i) {
+    const int min_rest = std::max(1, static_cast<int>(std::ceil(min_seconds[i] * rate)));
     int rest_samples = 0;
     for (int k = 0; k < count;) {
       if (!(std::abs(states.dq(i, k)) < options.rest_speed)) {
@@ -524,6 +534,7 @@ Rests FindRests(const JointStates& states, const std::vector<int>& used,
       }
       const int begin = k;
       while (k < count && std::abs(states.dq(i, k)) < options.rest_speed) ++k;
+      if (k - begin < min_rest) continue;
       rest_samples += k - begin;
       for (int j = std::max(0, begin - margin); j < std::min(count, k + margin); ++j) out.law_holds(i, j) = 0.0;
     }
@@ -874,32 +885,24 @@ Eigen::MatrixXd RigidBodyRegressor(const RobotModel& model, const Eigen::VectorX
   return W;
 }
 
-InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
-                                      const InertiaIdentificationOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
-  const int n = model.dof();
-  const double rate = CheckInertiaLog(model, log, options);
-  InertiaIdentification id;
-  id.options = options;
-  id.theta_cad = StandardParameters(model, options.friction_form, &id.names);
-  const int P = static_cast<int>(id.theta_cad.size());
+namespace {
 
-  // Parallel filtering (Gautier 1997): the regressor is evaluated at every sample from lightly
-  // filtered states (state_filter_hz, enough to differentiate the quantized encoder twice), then
-  // each of its columns and the torque pass through the same zero-phase low-pass (filter_hz).
-  // tau = W theta is linear in theta, so F(tau) = F(W) theta holds exactly for the linear filter F,
-  // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
-  // removes the PD loop's jitter and the noise from both sides alike.
-  const JointStates states = ZeroPhaseJointStates(log.q, options.state_filter_hz, rate);
-  CheckInertiaMotion(log, states, options);
-  const std::vector<int> used = UsedSamples(log, options, rate, n, P);
-  Rests rests = FindRests(states, used, options, rate);
-  const Eigen::MatrixXd W_full = FullRateRegressor(model, states, options.friction_form, P);
-  const int N = static_cast<int>(used.size());
-  id.samples = N;
-  for (int k : used) id.t.push_back(log.t[k]);
-  FilteredRegression filtered = ParallelFilter(log, W_full, rests.law_holds, used, options, rate);
+// What every fit of one log shares: its states, the samples used and the full-rate regressor.
+struct LogRegression {
+  double rate = 0.0;
+  JointStates states;
+  std::vector<int> used;
+  Eigen::MatrixXd W_full;
+};
+
+// The identification with the rests `rests` left out; `id` holds the starting parameters.
+InertiaIdentification FitOutsideRests(const RobotModel& model, const RecordedLog& log,
+                                      const LogRegression& lr, Rests rests,
+                                      const InertiaIdentificationOptions& options,
+                                      InertiaIdentification id) {
+  const int n = model.dof();
+  const int P = static_cast<int>(id.theta_cad.size());
+  FilteredRegression filtered = ParallelFilter(log, lr.W_full, rests.law_holds, lr.used, options, lr.rate);
   Eigen::MatrixXd& W = filtered.W;
   const Eigen::VectorXd& y = filtered.y;
 
@@ -949,6 +952,62 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   return id;
 }
 
+}  // namespace
+
+InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog& log,
+                                      const InertiaIdentificationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", 0, "", why);
+  const int n = model.dof();
+  LogRegression lr;
+  lr.rate = CheckInertiaLog(model, log, options);
+  InertiaIdentification start;
+  start.options = options;
+  start.theta_cad = StandardParameters(model, options.friction_form, &start.names);
+  const int P = static_cast<int>(start.theta_cad.size());
+
+  // Parallel filtering (Gautier 1997): the regressor is evaluated at every sample from lightly
+  // filtered states (state_filter_hz, enough to differentiate the quantized encoder twice), then
+  // each of its columns and the torque pass through the same zero-phase low-pass (filter_hz).
+  // tau = W theta is linear in theta, so F(tau) = F(W) theta holds exactly for the linear filter F,
+  // whatever the nonlinearity of W in the states (friction kinks, zero-velocity crossings), while F
+  // removes the PD loop's jitter and the noise from both sides alike.
+  lr.states = ZeroPhaseJointStates(log.q, options.state_filter_hz, lr.rate);
+  CheckInertiaMotion(log, lr.states, options);
+  lr.used = UsedSamples(log, options, lr.rate, n, P);
+  lr.W_full = FullRateRegressor(model, lr.states, options.friction_form, P);
+  start.samples = static_cast<int>(lr.used.size());
+  for (int k : lr.used) start.t.push_back(log.t[k]);
+  start.turnarounds_left_out.assign(n, false);
+
+  std::vector<double> min_seconds(n, options.rest_seconds);
+  InertiaIdentification id =
+      FitOutsideRests(model, log, lr, FindRests(lr.states, lr.used, options, lr.rate, min_seconds), options, start);
+  // The turnarounds too, where that explains a joint's torque much better (kTurnaroundGain).
+  const std::vector<double> every(n, 0.0);
+  Rests turnarounds = FindRests(lr.states, lr.used, options, lr.rate, every);
+  if (turnarounds.rows_fitted == id.rows_fitted) return id;
+  const InertiaIdentification without = FitOutsideRests(model, log, lr, std::move(turnarounds), options, start);
+  bool all = true, any = false;
+  for (int i = 0; i < n; ++i) {
+    if (without.rms_identified[i] < kTurnaroundGain * id.rms_identified[i]) {
+      min_seconds[i] = 0.0;
+      start.turnarounds_left_out[i] = true;
+      any = true;
+    } else {
+      all = false;
+    }
+  }
+  if (!any) return id;
+  if (all) {
+    InertiaIdentification out = without;
+    out.turnarounds_left_out = start.turnarounds_left_out;
+    return out;
+  }
+  return FitOutsideRests(model, log, lr, FindRests(lr.states, lr.used, options, lr.rate, min_seconds), options,
+                         start);
+}
+
 std::string DescribeIdentification(const InertiaIdentification& id) {
   std::ostringstream out;
   out << "inertia identification: " << id.samples << " samples, " << id.theta.size()
@@ -967,7 +1026,11 @@ std::string DescribeIdentification(const InertiaIdentification& id) {
   for (int i = 0; i < static_cast<int>(id.rest_time.size()); ++i) {
     if (id.rows_fitted[i] == id.samples) continue;
     out << "joint " << i + 1 << " rests " << FormatNumber(id.rest_time[i], 3) << " s of the log (|dq| below "
-        << FormatNumber(id.options.rest_speed) << " rad/s: static friction, no law of dq): "
+        << FormatNumber(id.options.rest_speed) << " rad/s"
+        << (id.turnarounds_left_out[i]
+                ? ", at every turnaround: its friction law fails there"
+                : " for " + FormatNumber(id.options.rest_seconds) + " s or longer: static friction, no law of dq")
+        << "): "
         << id.rows_fitted[i] << " of its " << id.samples << " rows fitted, the rests left out\n";
   }
   char line[512];

@@ -41,7 +41,10 @@
 // (1.5 / state_filter_hz) on each side, that joint's torque and regressor row are set to 0 before the
 // parallel filter (0 = 0 theta holds there, so the filtered rows near the rest stay exact), and its
 // rows inside it are left out of the fit. The other joints' rows at those samples stay: the
-// rigid-body model holds at rest.
+// rigid-body model holds at rest. A joint's turnarounds (every passage below rest_speed) are left
+// out as well when that lowers its torque residual by a quarter or more: its friction law fails
+// there (a jump at zero velocity, brief sticking); a continuous law's turnarounds stay, where
+// gravity shows alone against a small friction.
 #ifndef WG2_DESIGN_IDENTIFICATION_INERTIA_IDENTIFICATION_H_
 #define WG2_DESIGN_IDENTIFICATION_INERTIA_IDENTIFICATION_H_
 
@@ -70,7 +73,10 @@ struct InertiaIdentificationOptions {
   // A base parameter counts as determined by the log when its standard error is at most this
   // fraction of its value; the others are reported as poorly determined (weakly excited).
   double determined_relative_error = 0.005;
-  double rest_speed = 0.005;     // [rad/s] a joint rests where its zero-phase |dq| is below this
+  // A joint rests where its zero-phase |dq| stays below rest_speed for rest_seconds or longer (a
+  // continuous friction law's zero crossings pass quicker, and are kept: they carry gravity).
+  double rest_speed = 0.005;     // [rad/s]
+  double rest_seconds = 0.01;    // [s]
   bool robust = true;
   bool zero_order_hold = true;   // the logged torque is held over the following sample period
   int max_iterations = 200;
@@ -100,6 +106,7 @@ struct InertiaIdentification {
   int samples = 0;                        // samples used
   std::vector<double> rest_time;          // per joint: time the joint rests in the log [s]
   std::vector<int> rows_fitted;           // per joint: its rows in the fit (samples less those near rests)
+  std::vector<bool> turnarounds_left_out; // per joint: every passage below rest_speed left out
   Eigen::VectorXd row_fitted;             // per row of W: 1 in the fit, 0 left out (near a rest)
   std::vector<double> t;                  // times of the samples used [s]
   Eigen::MatrixXd W;                      // the stacked regressor (sample-major: row s * dof + i)
