@@ -237,11 +237,14 @@ void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& s
   DrawPlot(spec, path);
 }
 
-// Joint `identified`'s link and friction of `form`, rounded, into `joint`; marks them to be written.
-void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, JointSpec* joint,
-                          ModelFields::Joint* field) {
+// Joint `identified`'s link, and with `refit_friction` its friction of `form`, rounded, into `joint`;
+// marks them to be written.
+void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool refit_friction,
+                          JointSpec* joint, ModelFields::Joint* field) {
   joint->link = identified.link;
   Round(&joint->link);
+  field->link = true;
+  if (!refit_friction) return;
   JointFriction& f = joint->friction;
   JointFriction g = identified.friction;
   Round(&g.original);
@@ -262,12 +265,12 @@ void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, JointS
       field->smooth = true;
       break;
   }
-  field->link = true;
 }
 
-// --update-model: every link and the friction of `form` into the model file; the exit code.
+// --update-model: every link, and with `refit_friction` the friction of `form`, into the model file;
+// the exit code.
 int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
-                           int n, std::ostream& out) {
+                           bool refit_friction, int n, std::ostream& out) {
   RobotModel updated = LoadRobotModelFile(path);
   if (updated.dof() != n) {
     throw InputError(path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -276,7 +279,7 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
   ModelFields fields;
   fields.joints.resize(n);
   for (int i = 0; i < n; ++i) {
-    StoreIdentifiedJoint(id.model.joints[i], form, &updated.joints[i], &fields.joints[i]);
+    StoreIdentifiedJoint(id.model.joints[i], form, refit_friction, &updated.joints[i], &fields.joints[i]);
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
@@ -285,8 +288,14 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
     return 2;
   }
   UpdateModelFile(path, updated, fields);
-  out << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
-      << " friction of every joint\n";
+  if (refit_friction) {
+    out << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
+        << " friction of every joint (refit, --refit-friction)\n";
+  } else {
+    out << "updated " << path << ": every link's mass, com and inertia; the file's friction is kept (the "
+        << ToString(form) << " friction identified with the links is not written; --refit-friction writes it)\n";
+  }
+  out << "summary inertia update friction=" << (refit_friction ? "refit" : "kept") << "\n";
   return 0;
 }
 
@@ -338,6 +347,9 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
 
 int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
+  if (args.refit_friction && args.update_model_path.empty()) {
+    throw InputError("", 0, "--refit-friction", "needs --update-model (it says what to write there)");
+  }
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
   const int n = model.dof();
   InertiaIdentificationOptions options = args.options;
@@ -358,7 +370,8 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
     return 2;
   }
   if (!args.update_model_path.empty()) {
-    return WriteIdentifiedInertia(args.update_model_path, id, options.friction_form, n, out);
+    return WriteIdentifiedInertia(args.update_model_path, id, options.friction_form, args.refit_friction, n,
+                                  out);
   }
   return 0;
 }

@@ -43,6 +43,9 @@ struct IdentifyInertiaArgs {
   std::string model_path;              // --model
   std::string update_model_path;       // --update-model
   std::string friction_form;           // --friction-form (empty: the model's)
+  // --refit-friction: --update-model also writes the friction identified with the links; without
+  // it the file's friction (e.g. fitted by wg2-identify-friction) is kept.
+  bool refit_friction = false;
   std::string plot_path;               // --plot: measured against CAD and identified torques
   InertiaIdentificationOptions options;
 };

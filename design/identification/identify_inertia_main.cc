@@ -3,8 +3,10 @@
 // physically consistent, with the base parameters the log determines; optionally written into the
 // model file.
 //
-//   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE]
-//       [--friction-form original|simplified|smooth] [--filter-hz F] [--plot PNG]
+//   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE [--refit-friction]]
+//       [--friction-form original|simplified|smooth] [--filter-hz F] [--rest-speed V] [--plot PNG]
+// --update-model writes the links; the file's friction (e.g. a wg2-identify-friction fit) is kept
+// unless --refit-friction asks for the friction identified here.
 // Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
 #include <iostream>
 
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
                  "model YAML to write the identified parameters into (in place, atomically)");
   command_line.AddOption("--friction-form", args.friction_form,
                  "friction form identified with the links (default: the model's)");
+  command_line.AddFlag("--refit-friction", args.refit_friction,
+               "with --update-model, also write the friction identified with the links (default: keep the file's)");
   command_line.AddOption("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]").ShowDefault();
   command_line.AddOption("--state-filter-hz", args.options.state_filter_hz,
                  "zero-phase low-pass of q before differentiation [Hz]").ShowDefault();
@@ -29,6 +33,11 @@ int main(int argc, char** argv) {
       .ShowDefault();
   command_line.AddOption("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
       .ShowDefault();
+  command_line.AddOption("--rest-speed", args.options.rest_speed,
+                 "a joint rests below this |dq| [rad/s]: its rows there are left out (static friction)")
+      .ShowDefault();
+  command_line.AddOption("--rest-seconds", args.options.rest_seconds,
+                 "... for at least this long [s]").ShowDefault();
   command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
                          [&] { return wg2::RunIdentifyInertia(args, std::cout); });

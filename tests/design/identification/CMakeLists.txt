@@ -17,7 +17,9 @@ wg2_add_gtest(identification_model_update_test
 wg2_add_gtest(identification_command_test
   SOURCES command_test.cc
   LIBS wg2_identification_testing wg2_testing)
+# The README's friction recipe runs as written, with the commands' folder first on PATH.
 target_compile_definitions(identification_command_test PRIVATE
   WG2_IDENTIFY_FRICTION_EXE="$<TARGET_FILE:wg2-identify-friction>"
-  WG2_IDENTIFY_INERTIA_EXE="$<TARGET_FILE:wg2-identify-inertia>")
-add_dependencies(identification_command_test wg2-identify-friction wg2-identify-inertia)
+  WG2_IDENTIFY_INERTIA_EXE="$<TARGET_FILE:wg2-identify-inertia>"
+  WG2_COMMANDS_DIR="$<TARGET_FILE_DIR:wg2-simulate>")
+add_dependencies(identification_command_test wg2-identify-friction wg2-identify-inertia wg2-simulate)

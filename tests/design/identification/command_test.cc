@@ -28,6 +28,12 @@ std::string Dir() {
   return dir;
 }
 
+// `model` with the friction of `friction` (everything else of `model`).
+RobotModel ModelWithFrictionOf(RobotModel model, const RobotModel& friction) {
+  for (int i = 0; i < model.dof(); ++i) model.joints[i].friction = friction.joints[i].friction;
+  return model;
+}
+
 CommandRun RunCommand(const std::string& exe, const std::string& args) {
   static int calls = 0;
   return testing::RunCommand(exe, args, Dir() + "/run" + std::to_string(++calls));
@@ -112,10 +118,19 @@ TEST(IdentifyFrictionCommand, BadLogsAreRefusedWithFileLineAndReason) {
   EXPECT_NE(run.err.find("log too short for friction identification"), std::string::npos) << run.err;
 }
 
-TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill) {
-  const std::string log = Dir() + "/exciting.csv";
-  WriteRecordedLog(log, testing::ExcitingLog(testing::PerturbedWg2(), 30.0,
+// An exciting run of the perturbed WG2 as a file: the --log argument.
+const std::string& ExcitingLogFile() {
+  static const std::string path = [] {
+    const std::string p = Dir() + "/exciting.csv";
+    WriteRecordedLog(p, testing::ExcitingLog(testing::PerturbedWg2(), 30.0,
                                              TrueFriction::kSimplifiedPlusViscous, 0.005, 8));
+    return p;
+  }();
+  return path;
+}
+
+TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill) {
+  const std::string log = ExcitingLogFile();
   const std::string model = Dir() + "/inertia_model.yaml";
   WriteFileAtomically(model, kBuiltinWg2ModelYaml);
   const std::string png = Dir() + "/inertia.png";
@@ -142,6 +157,73 @@ TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill
   EXPECT_NE(run.err.find("hold.csv: q2: joint 2 does not move enough for inertia identification"),
             std::string::npos)
       << run.err;
+}
+
+TEST(IdentifyInertiaCommand, KeepsTheFilesFrictionFitUnlessAskedToRefitIt) {
+  // Joint 2's simplified friction fitted by wg2-identify-friction, then the links by
+  // wg2-identify-inertia --update-model: the friction fit stays (the summary says so); with
+  // --refit-friction the friction identified with the links replaces it.
+  const std::string model = Dir() + "/keep_friction.yaml";
+  WriteFileAtomically(model, kBuiltinWg2ModelYaml);
+  CommandRun run = RunCommand(WG2_IDENTIFY_FRICTION_EXE,
+                              FrictionLogs() + " --joint 2 --form simplified --update-model " + model);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const RobotModel fitted = LoadRobotModelFile(model);
+  const PiecewiseLinearFriction& cad = BuiltinWg2Model().joints[1].friction.simplified;
+  ASSERT_NE(fitted.joints[1].friction.simplified.intercepts, cad.intercepts);
+
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + ExcitingLogFile() + " --update-model " + model);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("summary inertia update friction=kept"), std::string::npos) << run.out;
+  const RobotModel kept = LoadRobotModelFile(model);
+  EXPECT_EQ(RobotModelToYaml(ModelWithFrictionOf(kept, fitted)), RobotModelToYaml(kept));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NE(kept.joints[i].link.mass, fitted.joints[i].link.mass);  // the links are written
+  }
+
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE,
+                   "--log " + ExcitingLogFile() + " --update-model " + model + " --refit-friction");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("summary inertia update friction=refit"), std::string::npos) << run.out;
+  const RobotModel refit = LoadRobotModelFile(model);
+  EXPECT_NE(refit.joints[1].friction.simplified.intercepts, fitted.joints[1].friction.simplified.intercepts);
+  EXPECT_EQ(refit.joints[1].friction.original.intercepts, fitted.joints[1].friction.original.intercepts);
+
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + ExcitingLogFile() + " --refit-friction");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("--refit-friction: needs --update-model"), std::string::npos) << run.err;
+}
+
+// The fenced block under "## Friction" of design/identification/README.md.
+std::string FrictionRecipe() {
+  const std::string readme = ReadTextFile(std::string(WG2_SOURCE_DIR) + "/design/identification/README.md");
+  const size_t section = readme.find("\n## Friction");
+  const size_t begin = readme.find("```\n", section) + 4;
+  const size_t end = readme.find("```\n", begin);
+  return readme.substr(begin, end - begin);
+}
+
+TEST(IdentifyFrictionCommand, TheReadmesRecipeGivesPlateausOfBothSignsAndAFit) {
+  // Pasted into a shell as written (from a folder holding examples/wg2/wg2.yaml), the recipe runs
+  // every velocity there and back, so that eq 10's negative pieces have their points, and writes
+  // the fit into the model file.
+  const std::string dir = Dir() + "/recipe";
+  std::filesystem::create_directories(dir + "/examples/wg2");
+  WriteFileAtomically(dir + "/examples/wg2/wg2.yaml", kBuiltinWg2ModelYaml);
+  WriteFileAtomically(dir + "/recipe.sh", FrictionRecipe());
+  const CommandRun run = RunCommand("cd " + dir + " && PATH=" WG2_COMMANDS_DIR ":$PATH sh", "recipe.sh");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("summary friction_fit joint1 form=original"), std::string::npos) << run.out;
+  for (const char* v : {"0.05", "0.1", "0.2", "0.4"}) {
+    EXPECT_NE(run.out.find(std::string("  -") + v), std::string::npos) << "no negative point at " << v << "\n"
+                                                                     << run.out;
+  }
+  const RobotModel fitted = LoadRobotModelFile(dir + "/my_wg2.yaml");
+  const PiecewiseLinearFriction& f = fitted.joints[0].friction.original;
+  const PiecewiseLinearFriction& truth = BuiltinWg2Model().joints[0].friction.original;
+  for (size_t k = 0; k < truth.intercepts.size(); ++k) {
+    EXPECT_NEAR(f.intercepts[k], truth.intercepts[k], 0.02 * std::abs(truth.intercepts[k])) << k;
+  }
 }
 
 }  // namespace
