@@ -236,13 +236,19 @@ void RequireIncreasing(const std::vector<double>& b) {
   const int zero_piece = ZeroPiece(breakpoints);
   EnoughPoints(piece, breakpoints.size() + 1, zero_piece, &counts);
   std::string detail;
+  bool negative_short = false;  // a piece of negative velocities lacks points
   for (size_t k = 0; k < counts.size(); ++k) {
     detail += (k ? ", " : "") + PieceRange(breakpoints, k) + ": " + std::to_string(counts[k]);
+    const int needed = static_cast<int>(k) == zero_piece ? 1 : 2;
+    if (counts[k] < needed && k < breakpoints.size() && breakpoints[k] <= 0.0) negative_short = true;
   }
   throw InputError("", 0, "--breakpoints",
                    what + ": every piece needs 2 friction points (1 for the piece through the "
                           "origin); points per piece: " + detail +
-                       ". Add runs at those velocities or change the breakpoints");
+                       ". Add runs at those velocities or change the breakpoints" +
+                       (negative_short ? " (a constant-velocity run's negative plateau is its way back: "
+                                         "its duration must cover it, design/identification/README.md)"
+                                       : ""));
 }
 
 // The fit's quality on its points, and the progress line.

@@ -230,6 +230,23 @@ TEST(FrictionIdentification, TooFewPointsInAPieceIsAClearError) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "--breakpoints");
     EXPECT_NE(std::string(e.what()).find("dq > 1.97: 0"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("way back"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FrictionIdentification, RunsWithoutTheirWayBackAreNamedAsTheCause) {
+  // The README's old recipe: runs too short for their way back give positive plateaus only, and
+  // eq 10's negative pieces have no points; the message says where negative plateaus come from.
+  std::vector<FrictionPoint> positive;
+  for (const FrictionPoint& p : Points(0, TrueFriction::kOriginal)) {
+    if (p.velocity > 0.0) positive.push_back(p);
+  }
+  try {
+    FitPiecewiseFriction(positive, FrictionForm::kOriginal, PiecewiseStructure{{-0.5, 0.0, 0.5}, false});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("-0.5 < dq < 0: 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("negative plateau is its way back"), std::string::npos) << e.what();
   }
 }
 
