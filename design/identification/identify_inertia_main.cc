@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
                  "a joint rests below this |dq| [rad/s]: its rows there are left out (static friction)")
       .ShowDefault();
   command_line.AddOption("--rest-seconds", args.options.rest_seconds,
-                 "... for at least this long [s]").ShowDefault();
+                 "shortest rest [s] (a joint whose friction law fails at its turnarounds has them all left out)")
+      .ShowDefault();
   command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
                          [&] { return wg2::RunIdentifyInertia(args, std::cout); });
