@@ -70,9 +70,15 @@ endfunction()
 # UNIT marks a library-level test binary (one that calls the libraries in-process); it is built only
 # when WG2_BUILD_UNIT_TESTS is on (the default; CMakeLists.txt). The others drive what ships as built:
 # the commands, the C header and interface, the real-time calls' allocation guards.
+# NOT_SANITIZED marks a binary of accuracy tests on long simulated runs, built in every build type but
+# Asan: under the sanitizers the simulations take 40 times as long (minutes), and the code they feed
+# runs there through the commands' tests instead (README "Tests and CI").
 function(wg2_add_gtest name)
-  cmake_parse_arguments(ARG "UNIT" "" "SOURCES;LIBS;LABELS;SUITES" ${ARGN})
+  cmake_parse_arguments(ARG "UNIT;NOT_SANITIZED" "" "SOURCES;LIBS;LABELS;SUITES" ${ARGN})
   if(ARG_UNIT AND NOT WG2_BUILD_UNIT_TESTS)
+    return()
+  endif()
+  if(ARG_NOT_SANITIZED AND CMAKE_BUILD_TYPE STREQUAL "Asan")
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})

@@ -4,14 +4,22 @@ add_library(wg2_identification_testing STATIC sim_logs.cc)
 target_link_libraries(wg2_identification_testing PUBLIC wg2_drivers wg2_io)
 wg2_target_defaults(wg2_identification_testing)
 
-# The suites whose tests share one process's simulated runs (made once per process, about 20 s each
-# under the sanitizers) run as one ctest each.
+# The accuracy of the fits against the simulated plant's true parameters: long simulated runs (a
+# minute of 1 kHz samples and more), 5-7 s per suite in Release and minutes under the sanitizers, so
+# not in the Asan build, where the same fits run through identification_command_test (every friction
+# form, the inertial fit, the model update). The suites whose tests share one process's simulated runs
+# run as one ctest each.
 wg2_add_gtest(identification_fit_test
-  UNIT
+  NOT_SANITIZED
   SOURCES friction_identification_test.cc inertia_identification_test.cc
   LIBS wg2_identification wg2_identification_testing wg2_testing
-  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationOtherSetup
-         InertiaIdentificationBadLogs)
+  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationOtherSetup)
+# The logs inertial identification refuses; the suite shares one short simulated run.
+wg2_add_gtest(identification_bad_logs_test
+  UNIT
+  SOURCES inertia_bad_logs_test.cc
+  LIBS wg2_identification wg2_identification_testing wg2_testing
+  SUITES InertiaIdentificationBadLogs)
 wg2_add_gtest(identification_model_update_test
   UNIT
   SOURCES model_update_test.cc
