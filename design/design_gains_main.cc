@@ -121,15 +121,15 @@ int main(int argc, char** argv) {
   double tol = 1e-4, time_budget = 60.0;
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
   command_line.AddOption("--omega-max", omega_text,
-                 "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20");
+                         "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20");
   command_line.AddOption("--objective", objective, "rate (docs/design.md) or paper (feasp-like)")
       .Choices({"rate", "paper"});
   command_line.AddOption("--out", out, "certificate file (default wg2-gains.json)");
   command_line.AddOption("--emit-header", header,
-                 "also write the certified gains as a self-contained C header (wg2_gain_data.h)");
+                         "also write the certified gains as a self-contained C header (wg2_gain_data.h)");
   command_line.AddOption("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
   command_line.AddOption("--time-budget", time_budget,
-                 "time limit of each branch-and-bound [s] (default 60)");
+                         "time limit of each branch-and-bound [s] (default 60)");
   return wg2::RunCommand("wg2-design-gains", command_line, argc, argv, [&] {
     if (!(tol > 0.0 && tol < 1.0)) throw wg2::InputError("", 0, "--tol", "must be in (0, 1)");
     if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {

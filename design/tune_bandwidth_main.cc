@@ -29,14 +29,14 @@ int main(int argc, char** argv) {
   double time_budget = 60.0;
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
   command_line.AddOption("--log", log_paths,
-                 "recorded log without user torque: at rest first, then moving (repeat --log)")
+                         "recorded log without user torque: at rest first, then moving (repeat --log)")
       .Required();
   command_line.AddOption("--omega-grid", options.omega_grid, "caps to try [rad/s] (default 5,10,20,40,80)")
       .Delimiter(',');
   command_line.AddOption("--frequency", options.frequency_hz,
-                 "frequency of a user's torque for the attenuation [Hz] (default 0.5)");
+                         "frequency of a user's torque for the attenuation [Hz] (default 0.5)");
   command_line.AddOption("--noise-target", options.noise_target,
-                 "largest acceptable noise rms [N*m]: one value, or one per joint (n1,n2,...)")
+                         "largest acceptable noise rms [N*m]: one value, or one per joint (n1,n2,...)")
       .Delimiter(',');
   command_line.AddOption("--plot", plot_path, "PNG: noise against the time constant, one panel per joint");
   command_line.AddOption("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)");

@@ -11,7 +11,7 @@ void ObserverCommandOptions::Add(CommandLine* command_line, ObserverArgs* observ
   command_line->AddOption("--friction-form", friction_form_, help.friction_form);
   command_line->AddOption("--friction-placement", friction_placement_, help.friction_placement);
   command_line->AddOption("--verify-budget", observer->verify_budget_seconds,
-                  "time budget of the certificate's verification [s]")
+                          "time budget of the certificate's verification [s]")
       .ShowDefault();
 }
 

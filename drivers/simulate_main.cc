@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   bool no_quantization = false;
   command_line.AddOption("--model", args.model_path, "robot model YAML of the observer (default: the built-in WG2)");
   command_line.AddOption("--plant-model", args.plant_model_path,
-                 "robot model YAML of the simulated robot's truth (default: --model)");
+                         "robot model YAML of the simulated robot's truth (default: --model)");
   command_line.AddOption("--cert", args.observer.cert_path, "gain certificate JSON: runs the observer online");
   command_line.AddOption("--profile", args.profile_path, "user torque profile CSV t,tau_int1,tau_int2 (default: none)");
   command_line.AddOption("--duration", sim.duration, "simulated time [s]").ShowDefault();

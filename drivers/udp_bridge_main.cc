@@ -142,20 +142,20 @@ int main(int argc, char** argv) {
   command_line.AddOption("--model", args.model_path, "robot model YAML (default: the built-in WG2)");
   command_line.AddOption("--listen", args.listen, "HOST:PORT to bind (port 0: any free port)").ShowDefault();
   command_line.AddOption("--peer", args.peer,
-                 "HOST:PORT of the only sender answered (port 0: any port of HOST); default: the first "
-                 "valid sender is locked in");
+                         "HOST:PORT of the only sender answered (port 0: any port of HOST); default: the first "
+                         "valid sender is locked in");
   command_line.AddOption("--timeout-ms", args.timeout_ms, "silence after which the stream times out [ms]")
       .ShowDefault();
   command_line.AddOption("--stats", args.stats_path,
-                 "append the statistics lines (JSON) to this file instead of stderr");
+                         "append the statistics lines (JSON) to this file instead of stderr");
   command_line.AddOption("--stats-interval", args.stats_interval, "statistics interval [s]").ShowDefault();
   command_line.AddOption("--duration", args.duration,
-                 "stop after this many seconds (default: run until SIGINT/SIGTERM)");
+                         "stop after this many seconds (default: run until SIGINT/SIGTERM)");
   command_line.AddOption("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
   command_line.AddOption("--friction-placement", args.placement, "inside or after (default: the model's)");
   command_line.AddOption("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")
       .ShowDefault();
   command_line.AddOption("--realtime", args.realtime_priority,
-                 "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed");
+                         "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed");
   return wg2::RunCommand("wg2-observer-udp", command_line, argc, argv, [&] { return Serve(args); });
 }

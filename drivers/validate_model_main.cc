@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   command_line.AddOption("--out", args.out_path, "CSV of the recorded and predicted torques");
   command_line.AddOption("--plot", args.plot_path, "PNG in the layout of the paper's Figure 5");
   command_line.AddOption("--filter-hz", args.acceleration_filter_hz,
-                 "zero-phase low-pass of the differentiated velocity [Hz]").ShowDefault();
+                         "zero-phase low-pass of the differentiated velocity [Hz]").ShowDefault();
   return wg2::RunCommand("wg2-validate-model", command_line, argc, argv, [&] {
     return wg2::RunValidateModel(args, std::cout);
   });

@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
   command_line.AddOption("--joint", args.joint, "joint number, 1-based").Required();
   command_line.AddOption("--form", args.form, "original | simplified | smooth (default: the model's form)");
   command_line.AddOption("--model", args.model_path,
-                 "robot model YAML for the rigid-body term (default: --update-model's file, else the built-in WG2)");
+                         "robot model YAML for the rigid-body term (default: --update-model's file, else the built-in WG2)");
   command_line.AddOption("--update-model", args.update_model_path,
-                 "model YAML to write the fitted law into (in place, atomically)");
+                         "model YAML to write the fitted law into (in place, atomically)");
   command_line.AddFlag("--select-form", args.select_form, "also make the fitted form the model's friction.form");
   command_line.AddOption("--breakpoints", breakpoints, "piecewise breakpoints [rad/s] (default: the model's)")
       .Delimiter(',');

@@ -19,25 +19,25 @@ int main(int argc, char** argv) {
   command_line.AddOption("--log", args.log_path, "recorded log CSV of an exciting trajectory, every joint moving")
       .Required();
   command_line.AddOption("--model", args.model_path,
-                 "starting robot model YAML (default: --update-model's file, else the built-in WG2)");
+                         "starting robot model YAML (default: --update-model's file, else the built-in WG2)");
   command_line.AddOption("--update-model", args.update_model_path,
-                 "model YAML to write the identified parameters into (in place, atomically)");
+                         "model YAML to write the identified parameters into (in place, atomically)");
   command_line.AddOption("--friction-form", args.friction_form,
-                 "friction form identified with the links (default: the model's)");
+                         "friction form identified with the links (default: the model's)");
   command_line.AddFlag("--refit-friction", args.refit_friction,
-               "with --update-model, also write the friction identified with the links (default: keep the file's)");
+                       "with --update-model, also write the friction identified with the links (default: keep the file's)");
   command_line.AddOption("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]").ShowDefault();
   command_line.AddOption("--state-filter-hz", args.options.state_filter_hz,
-                 "zero-phase low-pass of q before differentiation [Hz]").ShowDefault();
+                         "zero-phase low-pass of q before differentiation [Hz]").ShowDefault();
   command_line.AddOption("--decimate", args.options.decimation, "use every n-th sample after filtering")
       .ShowDefault();
   command_line.AddOption("--prior-weight", args.options.prior_weight, "weight of the starting model's values")
       .ShowDefault();
   command_line.AddOption("--rest-speed", args.options.rest_speed,
-                 "a joint rests below this |dq| [rad/s]: its rows there are left out (static friction)")
+                         "a joint rests below this |dq| [rad/s]: its rows there are left out (static friction)")
       .ShowDefault();
   command_line.AddOption("--rest-seconds", args.options.rest_seconds,
-                 "shortest rest [s] (a joint whose friction law fails at its turnarounds has them all left out)")
+                         "shortest rest [s] (a joint whose friction law fails at its turnarounds has them all left out)")
       .ShowDefault();
   command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
