@@ -81,7 +81,7 @@ ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const Trajecto
   }
   Resolve("acceleration", n, &o.acceleration, {});
   if (o.acceleration.empty()) {
-    for (int i = 0; i < n; ++i) acceleration[i] = 5.0 * o.velocity[i];
+    for (int i = 0; i < n; ++i) acceleration[i] = 5.0 * std::abs(o.velocity[i]);
     o.acceleration = acceleration;
   }
 
@@ -94,8 +94,8 @@ ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const Trajecto
       Fail("frequency", i, "must be positive, got " + FormatNumber(o.frequency[i], 10));
     }
     if (o.kind == TrajectoryKind::kConstantVelocity) {
-      if (!(o.velocity[i] >= 0.0)) Fail("velocity", i, "must not be negative, got " + FormatNumber(o.velocity[i], 10));
-      if (o.velocity[i] > 0.0) {
+      if (!std::isfinite(o.velocity[i])) Fail("velocity", i, "must be a finite number, got " + FormatNumber(o.velocity[i], 10));
+      if (o.velocity[i] != 0.0) {
         if (!(o.acceleration[i] > 0.0)) {
           Fail("acceleration", i, "must be positive, got " + FormatNumber(o.acceleration[i], 10));
         }
@@ -104,7 +104,7 @@ ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const Trajecto
         if (!(2.0 * o.amplitude[i] > needed)) {
           Fail("amplitude", i,
                "travel 2 * " + FormatNumber(o.amplitude[i], 10) + " is too short to reach velocity " +
-                   FormatNumber(o.velocity[i], 10) + " at acceleration " + FormatNumber(o.acceleration[i], 10) +
+                   FormatNumber(std::abs(o.velocity[i]), 10) + " at acceleration " + FormatNumber(o.acceleration[i], 10) +
                    " (needs more than " + FormatNumber(needed, 10) + ")");
         }
       }
@@ -146,7 +146,9 @@ void ReferenceTrajectory::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd
         break;
       }
       case TrajectoryKind::kConstantVelocity: {
-        const double v = o.velocity[i];
+        // A negative velocity runs the same legs mirrored: from the top of the travel down first.
+        const double direction = o.velocity[i] < 0.0 ? -1.0 : 1.0;
+        const double v = std::abs(o.velocity[i]);
         if (v == 0.0) break;
         const double a = o.acceleration[i];
         const double travel = 2.0 * o.amplitude[i];
@@ -168,9 +170,9 @@ void ReferenceTrajectory::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd
           s = travel - 0.5 * a * rest * rest;
           ds = a * rest;
         }
-        const double low = o.offset[i] - o.amplitude[i];
-        qi = back ? low + travel - s : low + s;
-        dqi = back ? -ds : ds;
+        const double start = o.offset[i] - direction * o.amplitude[i];
+        qi = start + direction * (back ? travel - s : s);
+        dqi = direction * (back ? -ds : ds);
         break;
       }
       case TrajectoryKind::kExciting: {

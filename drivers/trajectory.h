@@ -2,8 +2,9 @@
 //   hold               q_ref = offset
 //   sinusoid           q_ref = offset + amplitude sin(2 pi frequency t + phase)     (paper section 4)
 //   constant-velocity  back and forth over offset +- amplitude at +-velocity, with turnarounds at
-//                      constant acceleration (trapezoidal velocity; paper section 3.3's friction runs);
-//                      a joint with velocity 0 holds its offset
+//                      constant acceleration (trapezoidal velocity; paper section 3.3's friction runs),
+//                      from the bottom of the travel up first, or for a negative velocity from the top
+//                      down first; a joint with velocity 0 holds its offset
 //   exciting           offset + sum_{k=1..harmonics} a_k sin(2 pi k frequency t + phi_k), random
 //                      phases from the seed, a_k = amplitude / harmonics scaled down so that the peak
 //                      velocity stays within 0.9 dq_max (identification runs)
@@ -41,7 +42,7 @@ struct TrajectoryOptions {
   std::vector<double> amplitude;     // [rad or m], > 0 (>= 0 for hold)
   std::vector<double> frequency;     // [Hz], sinusoid and exciting (base frequency)
   std::vector<double> phase;         // [rad], sinusoid
-  std::vector<double> velocity;      // [rad/s or m/s], >= 0, constant-velocity
+  std::vector<double> velocity;      // [rad/s or m/s], constant-velocity; the sign is the first leg's
   std::vector<double> acceleration;  // [rad/s^2 or m/s^2], > 0, constant-velocity turnarounds
   int harmonics = 5;                 // exciting
 };

@@ -177,6 +177,30 @@ TEST(SimulatedRobot, ConstantVelocityRunsHoldTheirSpeed) {
   EXPECT_GT(cruising, log.samples() / 2) << cruising << " of " << log.samples();
 }
 
+// A negative velocity is the same run mirrored about the offset: from the top of the travel down
+// first, so that its first plateau is at the negative speed.
+TEST(SimulatedRobot, NegativeConstantVelocityIsTheMirroredRun) {
+  const RobotModel model = Wg2();
+  TrajectoryOptions up;
+  up.kind = TrajectoryKind::kConstantVelocity;
+  up.velocity = {0.3, 0.0};
+  TrajectoryOptions down = up;
+  down.velocity = {-0.3, 0.0};
+  const ReferenceTrajectory a(model, up, 1), b(model, down, 1);
+  const double offset = a.options().offset[0];
+  Eigen::VectorXd qa(2), dqa(2), qb(2), dqb(2);
+  for (int k = 0; k < 20000; k += 7) {
+    a.Evaluate(k * 1e-3, &qa, &dqa);
+    b.Evaluate(k * 1e-3, &qb, &dqb);
+    EXPECT_NEAR(qb(0) - offset, -(qa(0) - offset), 1e-12) << k;
+    EXPECT_EQ(dqb(0), -dqa(0)) << k;
+    EXPECT_EQ(qb(1), qa(1));
+  }
+  b.Evaluate(2.0, &qb, &dqb);  // past the first turnaround (0.2 s at the default 1.5 rad/s^2)
+  EXPECT_DOUBLE_EQ(dqb(0), -0.3);
+  EXPECT_DOUBLE_EQ(b.options().acceleration[0], 1.5);  // 5 |velocity| per second
+}
+
 TEST(SimulatedRobot, RunsAreReproducibleFromTheSeed) {
   const RobotModel model = Wg2();
   SimulatedRobotOptions options = OptionsFor(1.0);
