@@ -46,17 +46,22 @@ void DrawFrictionPlot(const std::vector<FrictionPoint>& points, const std::vecto
   script += "set output output_file\n";
   script += "set datafile separator comma\n";
   script += "set grid lc rgb \"#dddddd\"\n";
-  script += "set key top left opaque box lc rgb \"#bbbbbb\"\n";
+  // The key outside the data, in one row above the plot: the points near zero velocity are where
+  // the forms differ.
+  script += "set key outside top center horizontal box lc rgb \"#bbbbbb\"\n";
   script += "set title " + GnuplotString(title) + "\n";
   script += "set xlabel \"joint velocity (rad/s)\"\nset ylabel \"friction torque (N m)\"\n";
   script += "array color[5] = [\"#d62728\", \"#2ca02c\", \"#ff7f0e\", \"#9467bd\", \"#8c564b\"]\n";
-  script += "plot " + GnuplotString(points_path) +
-            " using 1:2:3 skip 1 with yerrorbars pt 7 ps 0.8 lc rgb \"#1f77b4\" title \"friction points\"";
-  for (size_t c = 0; c < curves.size(); ++c) {
-    script += ", \\\n     " + GnuplotString(curves_path) + " using 1:" + std::to_string(c + 2) +
-              " skip 1 with lines lw 1.6 lc rgb color[" + std::to_string(c % 5 + 1) + "] title " +
-              GnuplotString(curves[c].name);
+  // The other curves dashed under the first (the fit), and the data over every curve.
+  script += "plot ";
+  for (size_t c = curves.size(); c-- > 0;) {
+    script += GnuplotString(curves_path) + " using 1:" + std::to_string(c + 2) +
+              " skip 1 with lines lw " + (c == 0 ? "1.8" : "1.4 dt 2") + " lc rgb color[" +
+              std::to_string(c % 5 + 1) + "] title " + GnuplotString(curves[c].name) + ", \\\n     ";
   }
+  script += GnuplotString(points_path) +
+            " using 1:2:3 skip 1 with yerrorbars pt 7 ps 0.8 lc rgb \"#1f77b4\""
+            " title \"friction points (plateau mean, error bar +-1 s.d. over the plateau)\"";
   script += "\n";
   RunGnuplotScript(script, scratch, png_path);
 }

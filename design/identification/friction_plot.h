@@ -1,6 +1,7 @@
 // The friction plot of paper Figure 4: friction points (velocity, friction torque) from the
 // constant-velocity segments as markers, with their standard deviation over the segment as error
-// bars, and the fitted laws as curves over the velocity range. Drawn by gnuplot (gnuplot-nox,
+// bars, and the laws as curves over the velocity range: the first (the fit) solid over the others
+// (dashed), the points over every curve. Drawn by gnuplot (gnuplot-nox,
 // pngcairo), like the commands' other plots (observer/io/plot.h); the PNG is written atomically.
 #ifndef WG2_DESIGN_IDENTIFICATION_FRICTION_PLOT_H_
 #define WG2_DESIGN_IDENTIFICATION_FRICTION_PLOT_H_
