@@ -116,7 +116,7 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
-               "over the workspace, the LMI through Ipopt, and its certification."};
+                                "over the workspace, the LMI through Ipopt, and its certification."};
   std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json", header;
   double tol = 1e-4, time_budget = 60.0;
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");

@@ -22,7 +22,7 @@
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
-               "logs without user torque, and the per-joint caps for a noise target (docs/design.md)."};
+                                "logs without user torque, and the per-joint caps for a noise target (docs/design.md)."};
   std::string model_path, plot_path;
   std::vector<std::string> log_paths;
   wg2::BandwidthTuningOptions options;

@@ -14,7 +14,7 @@
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Simulate the WG2 under PD control (RK4 plant, encoder quantization, filtered velocity, "
-               "true friction with an unmodelled term) and run the certified observer on it."};
+                                "true friction with an unmodelled term) and run the certified observer on it."};
   wg2::SimulateArgs args;
   wg2::SimulatedRobotOptions& sim = args.simulation;
   wg2::ObserverCommandOptions observer_options;

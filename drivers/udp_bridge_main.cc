@@ -136,7 +136,7 @@ int Serve(const ServeArgs& args) {
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Serve the certified nonlinear disturbance observer over UDP: joint-state datagrams in, "
-               "estimate datagrams out (README.md, section \"The UDP real-time bridge\")."};
+                                "estimate datagrams out (README.md, section \"The UDP real-time bridge\")."};
   ServeArgs args;
   command_line.AddOption("--cert", args.cert_path, "gain certificate JSON").Required();
   command_line.AddOption("--model", args.model_path, "robot model YAML (default: the built-in WG2)");

@@ -259,7 +259,7 @@ int Soak(const SoakOptions& options) {
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Soak client of wg2-observer-udp: simulated WG2 states at the loop rate, round-trip "
-               "times and deadline misses."};
+                                "times and deadline misses."};
   SoakOptions options;
   command_line.AddOption("--connect", options.connect, "HOST:PORT of the bridge").ShowDefault();
   command_line.AddOption("--duration", options.duration, "[s]").ShowDefault();
