@@ -59,11 +59,6 @@ CommandOption CommandLine::AddOption(const std::string& name, std::vector<double
   return CommandOption(app_->add_option(name, value, help));
 }
 
-CommandOption CommandLine::AddOption(const std::string& name, std::vector<int>& value,
-                                     const std::string& help) {
-  return CommandOption(app_->add_option(name, value, help));
-}
-
 CommandOption CommandLine::AddFlag(const std::string& name, bool& value, const std::string& help) {
   return CommandOption(app_->add_flag(name, value, help));
 }

@@ -66,7 +66,6 @@ class CommandLine {
   CommandOption AddOption(const std::string& name, std::vector<std::string>& value,
                           const std::string& help);
   CommandOption AddOption(const std::string& name, std::vector<double>& value, const std::string& help);
-  CommandOption AddOption(const std::string& name, std::vector<int>& value, const std::string& help);
   CommandOption AddFlag(const std::string& name, bool& value, const std::string& help);
 
   // A subcommand ("wg2-model check"), owned by this command line; with RequireSubcommand(), exactly
