@@ -247,14 +247,16 @@ void PlotTuning(const RobotModel& model, const BandwidthTuning& tuning,
     PlotPanel panel;
     panel.title = "Joint " + std::to_string(i + 1) + " (" + model.joints[i].name + ")";
     panel.ylabel = "tau_{int} estimate (N m)";
-    PlotSeries rms{"noise rms", {}}, peak{"noise peak", {}};
+    // Measured at the grid's caps only: each one marked.
+    PlotSeries rms{"noise rms", {}, PlotStyle::kLinePoints}, peak{"noise peak", {}, PlotStyle::kLinePoints};
     for (const CapTuning* cap : caps) {
       rms.y.push_back(cap->joints[i].noise_rms);
       peak.y.push_back(cap->joints[i].noise_peak);
     }
     panel.series = {rms, peak};
     if (!options.noise_target.empty()) {
-      panel.series.push_back({"target rms", std::vector<double>(caps.size(), TargetOf(options, i))});
+      panel.series.push_back(
+          {"target rms", std::vector<double>(caps.size(), TargetOf(options, i)), PlotStyle::kDashed});
     }
     spec.panels.push_back(std::move(panel));
   }

@@ -145,6 +145,7 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
     quantity = !truth || (tau_int.size() > 0 && tau_int.cwiseAbs().maxCoeff() > 0.0) ? PlotQuantity::kInteraction
                                                                                     : PlotQuantity::kFriction;
   }
+  // A log with truth columns was written by wg2-simulate: its curves are marked simulated.
   PlotSpec spec;
   spec.t = est.t;
   spec.rows = log.dof;
@@ -153,19 +154,20 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
     panel.title = "Joint " + std::to_string(i + 1);
     panel.ylabel = "torque (N m)";
     if (quantity == PlotQuantity::kInteraction) {
-      panel.series.push_back({"estimated tau_{int}", RowValues(est.tau_int_hat, i)});
-      if (tau_int.size() > 0) panel.series.push_back({"true tau_{int}", RowValues(tau_int, i)});
+      panel.series.push_back({"NDO estimate of tau_{int}", RowValues(est.tau_int_hat, i)});
+      if (tau_int.size() > 0) panel.series.push_back({"true tau_{int} (simulated)", RowValues(tau_int, i)});
     } else {
-      panel.series.push_back({"NDO estimate -tau_{d}", RowValues(-est.tau_d_hat, i)});
-      panel.series.push_back({"friction model", RowValues(est.tau_fri_hat, i)});
-      if (tau_fri.size() > 0) panel.series.push_back({"true friction", RowValues(tau_fri, i)});
+      panel.series.push_back({"NDO estimate of the friction, -tau_{d}", RowValues(-est.tau_d_hat, i)});
+      panel.series.push_back({"friction model at the measured dq", RowValues(est.tau_fri_hat, i), PlotStyle::kDashed});
+      if (tau_fri.size() > 0) panel.series.push_back({"true friction (simulated)", RowValues(tau_fri, i)});
     }
     spec.panels.push_back(std::move(panel));
   }
-  spec.title = title + (quantity == PlotQuantity::kInteraction
-                            ? (tau_int.size() > 0 ? ": interaction torque, estimate and truth"
-                                                  : ": estimated interaction torque (the log has no truth)")
-                            : ": friction seen by the observer");
+  spec.title = title + (truth ? " (simulated log)" : "") +
+               (quantity == PlotQuantity::kInteraction
+                    ? (tau_int.size() > 0 ? ": interaction torque, estimate and truth"
+                                          : ": estimated interaction torque (the log has no truth)")
+                    : ": friction seen by the observer, no user torque");
   DrawPlot(spec, png);
 }
 
@@ -256,7 +258,7 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   out << "wrote " << args.out_path << "\n";
   if (observe) {
     ReportEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity,
-                    "wg2-simulate (simulated data)", out);
+                    "wg2-simulate", out);
   }
   return 0;
 }
@@ -328,7 +330,11 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
   if (!args.plot_path.empty()) {
     // The paper's Figure 5: one column per piecewise-linear friction form, one row per joint.
     PlotSpec spec;
-    spec.title = "Motor torque against the dynamic model plus friction models (" + log.source + ")";
+    // A log with truth columns was written by wg2-simulate: its torque is marked simulated.
+    const bool simulated = ExtraGroup(log, "tau_fri").size() > 0 || ExtraGroup(log, "dq_true").size() > 0;
+    const std::string measured = simulated ? "simulated motor torque" : "recorded motor torque";
+    spec.title = "Motor torque against the dynamic model plus friction models (" + log.source +
+                 (simulated ? ", simulated" : "") + ")";
     spec.t = log.t;
     spec.rows = n;
     spec.cols = 2;
@@ -343,7 +349,7 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
         // The model first, the recorded data drawn over it.
         panel.series.push_back({std::string("dynamic model + ") + ToString(p.form) + " friction model",
                                 RowValues(p.tau_model, i)});
-        panel.series.push_back({"recorded motor torque", RowValues(log.tau, i)});
+        panel.series.push_back({measured, RowValues(log.tau, i)});
         spec.panels.push_back(std::move(panel));
       }
     }

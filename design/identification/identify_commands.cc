@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "design/identification/friction_plot.h"
 #include "design/identification/model_update.h"
@@ -212,27 +214,74 @@ void PrintInertiaSummary(const InertiaIdentification& id, int n, std::ostream& o
   }
 }
 
-// The filtered torque the fit saw against the CAD and the identified models, a panel per joint.
+// --plot-window's form, checked before the identification runs.
+void CheckPlotWindow(const std::vector<double>& window) {
+  if (window.empty()) return;
+  if (window.size() != 2 || !std::isfinite(window[0]) || !std::isfinite(window[1]) || !(window[0] < window[1])) {
+    throw InputError("", 0, "--plot-window", "must be START,END in seconds with START < END");
+  }
+}
+
+// The time window of the inertia plot: --plot-window, else the log's first 10 s. Refused when it
+// holds none of the fit's samples.
+std::pair<double, double> InertiaPlotWindow(const std::vector<double>& window, const std::vector<double>& t) {
+  constexpr double kDefaultSeconds = 10.0;
+  if (window.empty()) return {t.front(), t.front() + kDefaultSeconds};
+  if (window[1] < t.front() || window[0] > t.back()) {
+    throw InputError("", 0, "--plot-window",
+                     "[" + FormatNumber(window[0], 6) + ", " + FormatNumber(window[1], 6) +
+                         "] s holds no sample of the log, which runs over [" + FormatNumber(t.front(), 6) +
+                         ", " + FormatNumber(t.back(), 6) + "] s");
+  }
+  return {window[0], window[1]};
+}
+
+// Per joint, in a window of the log: the filtered torque the fit saw (points, one per decimated
+// sample) over the CAD and the identified models; beside it the residuals of both, the torque the
+// models leave unexplained. The RMS in the titles are over the whole log.
 void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& source,
-                    const std::string& path) {
+                    const std::pair<double, double>& window, const std::string& path) {
+  constexpr const char* kCadColor = "#d62728";
+  constexpr const char* kIdentifiedColor = "#2ca02c";
+  constexpr const char* kDataColor = "#222222";
   PlotSpec spec;
-  spec.title = "Inertia identification: filtered motor torque against the model (" + source + ")";
-  spec.t = id.t;
+  spec.title = "Inertia identification (" + source + "), " + FormatNumber(window.first, 4) + " to " +
+               FormatNumber(window.second, 4) + " s: the filtered motor torque against the models";
   spec.rows = n;
+  spec.cols = 2;
+  std::vector<int> shown;
+  for (int s = 0; s < id.samples; ++s) {
+    if (id.t[s] >= window.first && id.t[s] <= window.second) {
+      shown.push_back(s);
+      spec.t.push_back(id.t[s]);
+    }
+  }
   const Eigen::VectorXd cad = id.W * id.theta_cad, identified = id.W * id.theta;
   for (int i = 0; i < n; ++i) {
-    PlotPanel panel;
-    panel.title = "Joint " + std::to_string(i + 1) + ": rms CAD " + FormatFixed(id.rms_cad[i], 4) +
-                  " N m, identified " + FormatFixed(id.rms_identified[i], 4) + " N m";
-    panel.ylabel = "torque (N m)";
-    std::vector<double> y, c, d;
-    for (int s = 0; s < id.samples; ++s) {
-      y.push_back(id.y(s * n + i));
-      c.push_back(cad(s * n + i));
-      d.push_back(identified(s * n + i));
+    std::vector<double> y, c, d, residual_cad, residual_identified;
+    for (int s : shown) {
+      const int row = s * n + i;
+      y.push_back(id.y(row));
+      c.push_back(cad(row));
+      d.push_back(identified(row));
+      residual_cad.push_back(id.y(row) - cad(row));
+      residual_identified.push_back(id.y(row) - identified(row));
     }
-    panel.series = {{"motor torque (filtered)", y}, {"CAD model", c}, {"identified model", d}};
-    spec.panels.push_back(panel);
+    PlotPanel torque;
+    torque.title = "Joint " + std::to_string(i + 1) + ": motor torque and models";
+    torque.ylabel = "torque (N m)";
+    torque.series = {{"CAD model", c, PlotStyle::kDashed, kCadColor},
+                     {"identified model", d, PlotStyle::kLine, kIdentifiedColor},
+                     {"motor torque (filtered)", y, PlotStyle::kPoints, kDataColor}};
+    PlotPanel residual;
+    residual.title = "Joint " + std::to_string(i + 1) + ": residual, motor torque - model (rms over the log: CAD " +
+                     FormatFixed(id.rms_cad[i], 4) + ", identified " + FormatFixed(id.rms_identified[i], 4) +
+                     " N m)";
+    residual.ylabel = "residual (N m)";
+    residual.series = {{"CAD model", residual_cad, PlotStyle::kDashed, kCadColor},
+                       {"identified model", residual_identified, PlotStyle::kLine, kIdentifiedColor}};
+    spec.panels.push_back(std::move(torque));
+    spec.panels.push_back(std::move(residual));
   }
   DrawPlot(spec, path);
 }
@@ -350,6 +399,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   if (args.refit_friction && args.update_model_path.empty()) {
     throw InputError("", 0, "--refit-friction", "needs --update-model (it says what to write there)");
   }
+  CheckPlotWindow(args.plot_window);
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
   const int n = model.dof();
   InertiaIdentificationOptions options = args.options;
@@ -361,7 +411,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   out << DescribeIdentification(id);
   PrintInertiaSummary(id, n, out);
   if (!args.plot_path.empty()) {
-    PlotInertiaFit(id, n, log.source, args.plot_path);
+    PlotInertiaFit(id, n, log.source, InertiaPlotWindow(args.plot_window, id.t), args.plot_path);
     out << "wrote " << args.plot_path << "\n";
   }
   if (!id.converged || !ValidateRobotModel(id.model).empty()) {

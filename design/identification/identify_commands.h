@@ -47,6 +47,9 @@ struct IdentifyInertiaArgs {
   // it the file's friction (e.g. fitted by wg2-identify-friction) is kept.
   bool refit_friction = false;
   std::string plot_path;               // --plot: measured against CAD and identified torques
+  // --plot-window START,END [s]: the stretch of the log the plot shows (empty: its first 10 s, so
+  // that single periods stay readable).
+  std::vector<double> plot_window;
   InertiaIdentificationOptions options;
 };
 int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out);

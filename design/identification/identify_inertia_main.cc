@@ -4,7 +4,7 @@
 // model file.
 //
 //   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE [--refit-friction]]
-//       [--friction-form original|simplified|smooth] [--filter-hz F] [--rest-speed V] [--plot PNG]
+//       [--friction-form original|simplified|smooth] [--filter-hz F] [--rest-speed V] [--plot PNG [--plot-window START,END]]
 // --update-model writes the links; the file's friction (e.g. a wg2-identify-friction fit) is kept
 // unless --refit-friction asks for the friction identified here.
 // Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
@@ -39,7 +39,10 @@ int main(int argc, char** argv) {
   command_line.AddOption("--rest-seconds", args.options.rest_seconds,
                          "shortest rest [s] (a joint whose friction law fails at its turnarounds has them all left out)")
       .ShowDefault();
-  command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
+  command_line.AddOption("--plot", args.plot_path,
+                         "PNG per joint: the filtered torque against the CAD and identified models, and their residuals");
+  command_line.AddOption("--plot-window", args.plot_window, "START,END [s]: the part of the log the plot shows "
+                         "(default: its first 10 s)").Delimiter(',');
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
                          [&] { return wg2::RunIdentifyInertia(args, std::cout); });
 }

@@ -4,7 +4,8 @@
 # sinusoids (wg2-simulate); the log is replayed through the observer with gains certified by
 # wg2-design-gains (omega_max 20 rad/s), with the friction model added after the observer as in the
 # paper, once with the original (eqs 10-11) and once with the simplified (eqs 12-13) friction model.
-# Plotted per joint: -tau_d_hat (the friction the observer sees) and tau_fri_hat(dq).
+# Plotted per joint: -tau_d_hat (the friction the observer sees), tau_fri_hat(dq) and the simulation's
+# true friction (the log's tau_fri columns), a joint's two panels on one y-range.
 #
 #   examples/fig6/run.sh [OUT_DIR]      (default OUT_DIR: build/examples/fig6; binaries from
 #                                        $WG2_BIN, default build/release/bin)
@@ -24,6 +25,6 @@ mkdir -p "$out"
       --friction-form "$form" --friction-placement after
   done
 } | tee "$out/summary.txt"
-gnuplot -e "original='$out/estimates_original.csv'; simplified='$out/estimates_simplified.csv'; output_file='$out/fig6.png'" \
+gnuplot -e "log='$out/log.csv'; original='$out/estimates_original.csv'; simplified='$out/estimates_simplified.csv'; output_file='$out/fig6.png'" \
   "$here/fig6.gp"
 echo "wrote $out/fig6.png" | tee -a "$out/summary.txt"

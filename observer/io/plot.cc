@@ -39,6 +39,11 @@ std::string IntArray(const char* name, const std::vector<int>& values) {
   return out + "]\n";
 }
 
+// One panel's columns as panels.gp's lists: "3 4" (lines, in drawing order) and "2" (points).
+void AppendColumn(int column, std::string* list) {
+  *list += (list->empty() ? "" : " ") + std::to_string(column);
+}
+
 std::string NumberArray(const char* name, const std::vector<double>& values) {
   std::string out = "array " + std::string(name) + "[" + std::to_string(values.size()) + "] = [";
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + FormatNumber(values[i], 17);
@@ -145,18 +150,30 @@ void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
       spec.rows * spec.cols < static_cast<int>(spec.panels.size())) {
     fail("plot layout too small for its panels");
   }
-  std::vector<std::string> columns = {"t"}, names, titles, ylabels;
-  std::vector<int> first, count;
+  // Colours by a series' place in its panel, as the legend lists them.
+  static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+  std::vector<std::string> columns = {"t"}, names, colors, titles, ylabels, lines, points;
+  std::vector<double> widths, point_sizes;
+  std::vector<int> dashes, marked;
   for (const PlotPanel& panel : spec.panels) {
     if (panel.series.empty()) fail("a plot panel without series");
-    first.push_back(static_cast<int>(columns.size()) + 1);
-    count.push_back(static_cast<int>(panel.series.size()));
     titles.push_back(panel.title);
     ylabels.push_back(panel.ylabel);
-    for (const PlotSeries& s : panel.series) {
-      if (s.y.size() != spec.t.size()) fail("a plot series has a different length than time");
-      columns.push_back("c" + std::to_string(columns.size() + 1));
-      names.push_back(s.name);
+    lines.emplace_back();
+    points.emplace_back();
+    marked.push_back(0);
+    for (size_t s = 0; s < panel.series.size(); ++s) {
+      const PlotSeries& series = panel.series[s];
+      if (series.y.size() != spec.t.size()) fail("a plot series has a different length than time");
+      const int column = static_cast<int>(columns.size()) + 1;
+      columns.push_back("c" + std::to_string(column));
+      names.push_back(series.name);
+      colors.push_back(series.color.empty() ? kColors[s % 6] : series.color);
+      widths.push_back(series.style == PlotStyle::kLine && s == 0 ? 1.0 : 1.6);
+      dashes.push_back(series.style == PlotStyle::kDashed ? 2 : 1);
+      point_sizes.push_back(series.style == PlotStyle::kLinePoints ? 0.8 : 0.0);
+      if (series.style == PlotStyle::kPoints || series.style == PlotStyle::kLinePoints) marked.back() = 1;
+      AppendColumn(column, series.style == PlotStyle::kPoints ? &points.back() : &lines.back());
     }
   }
 
@@ -183,13 +200,18 @@ void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
   script += "panels = " + std::to_string(spec.panels.size()) + "\n";
   script += StringArray("panel_title", titles);
   script += StringArray("panel_ylabel", ylabels);
-  script += IntArray("panel_first", first);
-  script += IntArray("panel_count", count);
+  script += StringArray("panel_lines", lines);
+  script += StringArray("panel_points", points);
   std::vector<double> y_lower, y_upper;
   PanelYRanges(spec, &y_lower, &y_upper);
   script += NumberArray("panel_ymin", y_lower);
   script += NumberArray("panel_ymax", y_upper);
+  script += IntArray("panel_marked", marked);
   script += StringArray("series_name", names);
+  script += StringArray("series_color", colors);
+  script += NumberArray("series_width", widths);
+  script += IntArray("series_dash", dashes);
+  script += NumberArray("series_point_size", point_sizes);
   script += std::string(kPanelsPlotScript);
   RunGnuplotScript(script, dir, png_path);
 }

@@ -10,15 +10,24 @@
 
 namespace wg2 {
 
+enum class PlotStyle {
+  kLine,    // solid: a panel's first series thin (a noisy estimate), the others thicker over it
+  kDashed,  // a model's or a reference's curve
+  kPoints,  // measured samples: drawn after every line, so that no curve hides the data
+  kLinePoints,  // values at a sparse grid of x, marked, with a line to guide the eye
+};
+
 struct PlotSeries {
   std::string name;       // legend
-  std::vector<double> y;  // one value per time
+  std::vector<double> y;  // one value per time (NaN: no point there)
+  PlotStyle style = PlotStyle::kLine;
+  std::string color;      // "#rrggbb"; empty: by the series' place in its panel
 };
 
 struct PlotPanel {
   std::string title;
   std::string ylabel;
-  std::vector<PlotSeries> series;  // the first one is drawn first, the others over it
+  std::vector<PlotSeries> series;  // lines in order, each over the previous ones, then the points
 };
 
 struct PlotSpec {

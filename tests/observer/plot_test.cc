@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -49,6 +50,29 @@ TEST(DrawPlot, WritesAPng) {
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) files += entry.is_regular_file();
   EXPECT_EQ(files, 1);
+  fs::remove_all(dir);
+}
+
+// Every branch of panels.gp: lines only, points only, both, dashed, marked and coloured series,
+// with NaN where a series has no value. A gnuplot error in any of them fails the draw.
+TEST(DrawPlot, DrawsEveryStyleOfSeries) {
+  PlotSpec spec = TwoPanels();
+  spec.cols = 2;
+  spec.same_y_per_row = true;
+  spec.panels[0].series[1].style = PlotStyle::kPoints;
+  spec.panels[0].series[1].color = "#222222";
+  spec.panels[1].series[0].style = PlotStyle::kDashed;
+  spec.panels[1].series[1].style = PlotStyle::kLinePoints;
+  PlotPanel points_only = spec.panels[0];
+  points_only.series.erase(points_only.series.begin());
+  points_only.series[0].y[3] = std::nan("");
+  spec.panels.push_back(points_only);
+  spec.rows = 2;
+  const fs::path dir = fs::path(::testing::TempDir()) / "wg2-plot-styles";
+  fs::create_directories(dir);
+  const std::string png = (dir / "styles.png").string();
+  DrawPlot(spec, png);
+  EXPECT_GT(fs::file_size(png), 10000u);
   fs::remove_all(dir);
 }
 

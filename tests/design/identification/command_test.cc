@@ -159,6 +159,28 @@ TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill
       << run.err;
 }
 
+TEST(IdentifyInertiaCommand, PlotsAWindowOfTheLogThatHoldsSamples) {
+  const std::string log = ExcitingLogFile();
+  const std::string png = Dir() + "/inertia_window.png";
+  std::filesystem::remove(png);
+  // Not an interval: refused before any work, nothing drawn.
+  CommandRun run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + log + " --plot " + png + " --plot-window 6,2");
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("--plot-window: must be START,END in seconds with START < END"), std::string::npos)
+      << run.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  // After the log's end: the message gives the log's time span.
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + log + " --plot " + png + " --plot-window 1000,1010");
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("--plot-window: [1000, 1010] s holds no sample of the log, which runs over ["),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + log + " --plot " + png + " --plot-window 2,6");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+}
+
 TEST(IdentifyInertiaCommand, KeepsTheFilesFrictionFitUnlessAskedToRefitIt) {
   // Joint 2's simplified friction fitted by wg2-identify-friction, then the links by
   // wg2-identify-inertia --update-model: the friction fit stays (the summary says so); with
