@@ -43,6 +43,7 @@ struct ChainLink {
   Scalar mass = Scalar(0);            // [kg]
   Vector3<Scalar> com;                // COM in frame {i} [m]
   Matrix3<Scalar> inertia;            // about the COM, axes of frame {i} [kg*m^2]
+  Scalar armature = Scalar(0);        // reflected rotor inertia, added to M(i, i) [kg*m^2] or [kg]
 };
 
 template <typename Scalar, int N>
@@ -93,6 +94,7 @@ ChainTpl<Scalar, N> MakeChain(const RobotModel& model) {
     link.inertia << Scalar(in.ixx), Scalar(in.ixy), Scalar(in.ixz),  //
         Scalar(in.ixy), Scalar(in.iyy), Scalar(in.iyz),              //
         Scalar(in.ixz), Scalar(in.iyz), Scalar(in.izz);
+    link.armature = Scalar(joint.armature);
   }
   chain.gravity << Scalar(model.gravity[0]), Scalar(model.gravity[1]), Scalar(model.gravity[2]);
   return chain;

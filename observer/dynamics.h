@@ -188,6 +188,9 @@ void AccumulateMassMatrix(const ChainTpl<Scalar, N>& chain, DynamicsData<Scalar,
     data->M.topLeftCorner(cols, cols).noalias() +=
         data->Jw_local[i].leftCols(cols).transpose().lazyProduct(data->IJw[i].leftCols(cols));
   }
+  // The rotor turns with its joint at gear_ratio times its rate: its kinetic energy
+  // 1/2 armature dq_i^2 adds armature to M(i, i) alone, constant, so dM/dq, C and G keep none of it.
+  for (int i = 0; i < n; ++i) data->M(i, i) += chain.links[i].armature;
 }
 
 // dM/dq_k from the kinematics already in data and Jw_local, IJw (AccumulateMassMatrix first).

@@ -141,6 +141,9 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
     if (problems.Finite(field + ".gear_ratio", joint.gear_ratio) && !(joint.gear_ratio > 0.0)) {
       problems.Add(field + ".gear_ratio", "must be positive, got " + FormatNumber(joint.gear_ratio, 17));
     }
+    if (problems.Finite(field + ".armature", joint.armature) && !(joint.armature >= 0.0)) {
+      problems.Add(field + ".armature", "must be >= 0 (a rotor inertia), got " + FormatNumber(joint.armature, 17));
+    }
     // Both ends checked (and reported) whatever the first gives.
     const bool min_finite = problems.Finite(field + ".position_limits[0]", joint.q_min);
     const bool max_finite = problems.Finite(field + ".position_limits[1]", joint.q_max);

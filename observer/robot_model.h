@@ -84,6 +84,10 @@ struct JointSpec {
   DhRow dh;
   double direction = 1.0;     // +1 or -1: sign of q in the moving DH entry
   double gear_ratio = 1.0;    // motor turns per joint turn (cable drive), > 0
+  // Reflected rotor inertia at the joint, J_motor * gear_ratio^2 [kg*m^2] ([kg] for a prismatic
+  // joint), >= 0: it adds to M's diagonal (docs/notation.md). On a geared arm it dominates M at the
+  // wrist; the WG2's cable drive has none to speak of (0).
+  double armature = 0.0;
   double q_min = 0.0;         // [rad] or [m], certified workspace
   double q_max = 0.0;
   double dq_max = 0.0;        // [rad/s] or [m/s], |dq| <= dq_max in the certified workspace

@@ -81,6 +81,10 @@ int Check(const wg2::RobotModel& model, const std::string& source) {
                 i + 1, j.name.c_str(), wg2::ToString(j.type), j.q_min, j.q_max,
                 j.type == wg2::JointType::kRevolute ? "rad" : "m", j.dq_max, j.gear_ratio,
                 j.link.mass);
+    if (j.armature != 0.0) {
+      std::printf("           armature %g %s (on M's diagonal)\n", j.armature,
+                  j.type == wg2::JointType::kRevolute ? "kg*m^2" : "kg");
+    }
   }
   std::printf("  total moving mass %g kg\n", total_mass);
   const wg2::MassMatrixRange range = wg2::SampleMassMatrixRange(model);

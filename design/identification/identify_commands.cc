@@ -212,6 +212,11 @@ void PrintInertiaSummary(const InertiaIdentification& id, int n, std::ostream& o
                   i + 1, l.mass, l.com[0], l.com[1], l.com[2], l.ixx, l.iyy, l.izz, l.ixy, l.iyz, l.ixz);
     out << line;
   }
+  if (id.options.identify_armature) {
+    out << "identified armatures (rotor inertia at the joint, kg*m^2 or kg):";
+    for (int i = 0; i < n; ++i) out << " joint " << i + 1 << " " << FormatNumber(id.model.joints[i].armature, 6);
+    out << "\n";
+  }
 }
 
 // --plot-window's form, checked before the identification runs.
@@ -289,10 +294,14 @@ void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& s
 // Joint `identified`'s link, and with `refit_friction` its friction of `form`, rounded, into `joint`;
 // marks them to be written.
 void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool refit_friction,
-                          JointSpec* joint, ModelFields::Joint* field) {
+                          bool armature, JointSpec* joint, ModelFields::Joint* field) {
   joint->link = identified.link;
   Round(&joint->link);
   field->link = true;
+  if (armature) {
+    joint->armature = Round(identified.armature);
+    field->armature = true;
+  }
   if (!refit_friction) return;
   JointFriction& f = joint->friction;
   JointFriction g = identified.friction;
@@ -320,6 +329,7 @@ void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool r
 // the exit code.
 int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
                            bool refit_friction, int n, std::ostream& out) {
+  const bool armature = id.options.identify_armature;
   RobotModel updated = LoadRobotModelFile(path);
   if (updated.dof() != n) {
     throw InputError(path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -328,7 +338,8 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
   ModelFields fields;
   fields.joints.resize(n);
   for (int i = 0; i < n; ++i) {
-    StoreIdentifiedJoint(id.model.joints[i], form, refit_friction, &updated.joints[i], &fields.joints[i]);
+    StoreIdentifiedJoint(id.model.joints[i], form, refit_friction, armature, &updated.joints[i],
+                         &fields.joints[i]);
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
@@ -337,11 +348,13 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
     return 2;
   }
   UpdateModelFile(path, updated, fields);
+  const char* links = armature ? "every link's mass, com and inertia and every joint's armature"
+                               : "every link's mass, com and inertia";
   if (refit_friction) {
-    out << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
+    out << "updated " << path << ": " << links << ", and the " << ToString(form)
         << " friction of every joint (refit, --refit-friction)\n";
   } else {
-    out << "updated " << path << ": every link's mass, com and inertia; the file's friction is kept (the "
+    out << "updated " << path << ": " << links << "; the file's friction is kept (the "
         << ToString(form) << " friction identified with the links is not written; --refit-friction writes it)\n";
   }
   out << "summary inertia update friction=" << (refit_friction ? "refit" : "kept") << "\n";

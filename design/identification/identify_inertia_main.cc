@@ -4,7 +4,8 @@
 // model file.
 //
 //   wg2-identify-inertia --log LOG [--model FILE] [--update-model FILE [--refit-friction]]
-//       [--friction-form original|simplified|smooth] [--filter-hz F] [--rest-speed V] [--plot PNG [--plot-window START,END]]
+//       [--friction-form original|simplified|smooth] [--identify-armature] [--filter-hz F] [--rest-speed V]
+//       [--plot PNG [--plot-window START,END]]
 // --update-model writes the links; the file's friction (e.g. a wg2-identify-friction fit) is kept
 // unless --refit-friction asks for the friction identified here.
 // Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
                          "model YAML to write the identified parameters into (in place, atomically)");
   command_line.AddOption("--friction-form", args.friction_form,
                          "friction form identified with the links (default: the model's)");
+  command_line.AddFlag("--identify-armature", args.options.identify_armature,
+                       "also identify each joint's armature (rotor inertia at the joint, >= 0); else the model's is used");
   command_line.AddFlag("--refit-friction", args.refit_friction,
                        "with --update-model, also write the friction identified with the links (default: keep the file's)");
   command_line.AddOption("--filter-hz", args.options.filter_hz, "parallel zero-phase filter [Hz]").ShowDefault();

@@ -330,7 +330,7 @@ bool InertiaIdentificationOptions::IsValid(std::string* why) const {
 }
 
 Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
-                                   std::vector<std::string>* names) {
+                                   std::vector<std::string>* names, bool armature) {
   const int n = model.dof();
   int nf = 0;
   for (const JointSpec& j : model.joints) {
@@ -341,7 +341,7 @@ Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
     }
     nf += FrictionParameterCount(j.friction, form);
   }
-  Eigen::VectorXd theta(kLinkParameters * n + nf);
+  Eigen::VectorXd theta(kLinkParameters * n + nf + (armature ? n : 0));
   if (names) names->clear();
   static const char* kNames[kLinkParameters] = {"m", "mcx", "mcy", "mcz", "Ixx",
                                                 "Iyy", "Izz", "Ixy", "Iyz", "Ixz"};
@@ -382,10 +382,17 @@ Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
     }
     c += count;
   }
+  if (armature) {
+    for (int i = 0; i < n; ++i) {
+      theta(c + i) = model.joints[i].armature;
+      if (names) names->push_back("armature" + std::to_string(i + 1));
+    }
+  }
   return theta;
 }
 
-RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const Eigen::VectorXd& theta) {
+RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const Eigen::VectorXd& theta,
+                               bool armature) {
   RobotModel out = model;
   const int n = model.dof();
   for (int i = 0; i < n; ++i) {
@@ -407,6 +414,9 @@ RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const
     JointFriction& f = out.joints[i].friction;
     SetFrictionValues(theta.data() + c, form, &f);
     c += FrictionParameterCount(f, form);
+  }
+  if (armature) {
+    for (int i = 0; i < n; ++i) out.joints[i].armature = theta(c + i);
   }
   return out;
 }
@@ -569,7 +579,7 @@ std::vector<int> UsedSamples(const RecordedLog& log, const InertiaIdentification
 
 // Full-rate regressor, one row block per joint: rows [i * count, (i + 1) * count) are joint i.
 Eigen::MatrixXd FullRateRegressor(const RobotModel& model, const JointStates& states,
-                                  FrictionForm form, int P) {
+                                  FrictionForm form, bool armature, int P) {
   const int n = model.dof();
   const int p = kLinkParameters * n;
   const int count = static_cast<int>(states.q.cols());
@@ -592,6 +602,10 @@ Eigen::MatrixXd FullRateRegressor(const RobotModel& model, const JointStates& st
       for (int j = 0; j < count_i; ++j) W_full(i * count + k, c + j) = columns[j];
       c += count_i;
     }
+    // The armature's torque armature_i ddq_i (observer/dynamics.h: on M's diagonal only).
+    if (armature) {
+      for (int i = 0; i < n; ++i) W_full(i * count + k, c + i) = states.ddq(i, k);
+    }
   }
   return W_full;
 }
@@ -607,6 +621,7 @@ struct FilteredRegression {
 // regressor rows before the filter: 0 = 0 theta holds there, so the filtered rows near a rest are
 // combinations of samples where the model holds only, and stay exact.
 FilteredRegression ParallelFilter(const RecordedLog& log, const Eigen::MatrixXd& W_full,
+                                  const Eigen::MatrixXd& known_torque,
                                   const Eigen::MatrixXd& law_holds, const std::vector<int>& used,
                                   const InertiaIdentificationOptions& options, double rate) {
   const int n = log.dof;
@@ -622,6 +637,8 @@ FilteredRegression ParallelFilter(const RecordedLog& log, const Eigen::MatrixXd&
     if (options.zero_order_hold) {
       for (int k = count - 1; k > 0; --k) tau_i(k) = 0.5 * (tau_i(k) + tau_i(k - 1));
     }
+    // The part of the torque no parameter of the fit explains, at the states' timestamps.
+    tau_i -= known_torque.row(i).transpose();
     const Eigen::VectorXd mask = law_holds.row(i).transpose();
     tau_i = tau_i.cwiseProduct(mask);
     const Eigen::VectorXd tau_f = ZeroPhaseLowPass(tau_i, options.filter_hz, rate);
@@ -771,6 +788,10 @@ ConsistentFit FitConsistent(const Eigen::MatrixXd& W, const Eigen::VectorXd& y,
     auto* cost = new RegressionCost(&W, &y, &fit.sqrt_w, n, nf, theta_cad.head(p), prior_scale);
     if (nf > 0) {
       problem.AddResidualBlock(cost, nullptr, x.data(), phi.data());
+      // Armatures last in phi: a rotor inertia is not negative.
+      if (options.identify_armature) {
+        for (int j = nf - n; j < nf; ++j) problem.SetParameterLowerBound(phi.data(), j, 0.0);
+      }
     } else {
       problem.AddResidualBlock(cost, nullptr, x.data());
     }
@@ -893,6 +914,7 @@ struct LogRegression {
   JointStates states;
   std::vector<int> used;
   Eigen::MatrixXd W_full;
+  Eigen::MatrixXd known_torque;  // dof x samples: the model's armature torque when not identified
 };
 
 // The identification with the rests `rests` left out; `id` holds the starting parameters.
@@ -902,7 +924,8 @@ InertiaIdentification FitOutsideRests(const RobotModel& model, const RecordedLog
                                       InertiaIdentification id) {
   const int n = model.dof();
   const int P = static_cast<int>(id.theta_cad.size());
-  FilteredRegression filtered = ParallelFilter(log, lr.W_full, rests.law_holds, lr.used, options, lr.rate);
+  FilteredRegression filtered =
+      ParallelFilter(log, lr.W_full, lr.known_torque, rests.law_holds, lr.used, options, lr.rate);
   Eigen::MatrixXd& W = filtered.W;
   const Eigen::VectorXd& y = filtered.y;
 
@@ -933,7 +956,7 @@ InertiaIdentification FitOutsideRests(const RobotModel& model, const RecordedLog
   id.theta = fit.theta;
   id.W = W;
   id.y = y;
-  id.model = ModelFromParameters(model, options.friction_form, id.theta);
+  id.model = ModelFromParameters(model, options.friction_form, id.theta, options.identify_armature);
   const std::vector<ModelProblem> problems = ValidateRobotModel(id.model);
   if (!problems.empty()) {
     id.message += "the identified model is not valid: " + problems.front().field + ": " +
@@ -963,7 +986,7 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   lr.rate = CheckInertiaLog(model, log, options);
   InertiaIdentification start;
   start.options = options;
-  start.theta_cad = StandardParameters(model, options.friction_form, &start.names);
+  start.theta_cad = StandardParameters(model, options.friction_form, &start.names, options.identify_armature);
   const int P = static_cast<int>(start.theta_cad.size());
 
   // Parallel filtering (Gautier 1997): the regressor is evaluated at every sample from lightly
@@ -975,7 +998,11 @@ InertiaIdentification IdentifyInertia(const RobotModel& model, const RecordedLog
   lr.states = ZeroPhaseJointStates(log.q, options.state_filter_hz, lr.rate);
   CheckInertiaMotion(log, lr.states, options);
   lr.used = UsedSamples(log, options, lr.rate, n, P);
-  lr.W_full = FullRateRegressor(model, lr.states, options.friction_form, P);
+  lr.W_full = FullRateRegressor(model, lr.states, options.friction_form, options.identify_armature, P);
+  lr.known_torque = Eigen::MatrixXd::Zero(n, log.samples());
+  if (!options.identify_armature) {
+    for (int i = 0; i < n; ++i) lr.known_torque.row(i) = model.joints[i].armature * lr.states.ddq.row(i);
+  }
   start.samples = static_cast<int>(lr.used.size());
   for (int k : lr.used) start.t.push_back(log.t[k]);
   start.turnarounds_left_out.assign(n, false);

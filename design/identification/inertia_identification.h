@@ -77,6 +77,10 @@ struct InertiaIdentificationOptions {
   // continuous friction law's zero crossings pass quicker, and are kept: they carry gravity).
   double rest_speed = 0.005;     // [rad/s]
   double rest_seconds = 0.01;    // [s]
+  // Each joint's armature (reflected rotor inertia, >= 0) is identified with the links, its
+  // regressor column ddq_i; otherwise the model's armature is known and its torque armature_i ddq_i
+  // is subtracted from the measured one.
+  bool identify_armature = false;
   bool robust = true;
   bool zero_order_hold = true;   // the logged torque is held over the following sample period
   int max_iterations = 200;
@@ -120,13 +124,14 @@ struct InertiaIdentification {
 };
 
 // theta of a model: its links' standard parameters, then its friction coefficients of `form`
-// (layout as FrictionColumns). Also the names.
+// (layout as FrictionColumns), then with `armature` the joints' armatures. Also the names.
 Eigen::VectorXd StandardParameters(const RobotModel& model, FrictionForm form,
-                                   std::vector<std::string>* names = nullptr);
+                                   std::vector<std::string>* names = nullptr, bool armature = false);
 
-// The model with its links (and friction of `form`) set from theta. Throws std::invalid_argument
-// when a link's mass is not positive.
-RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const Eigen::VectorXd& theta);
+// The model with its links (and friction of `form`, and with `armature` the joints' armatures) set
+// from theta. Throws std::invalid_argument when a link's mass is not positive.
+RobotModel ModelFromParameters(const RobotModel& model, FrictionForm form, const Eigen::VectorXd& theta,
+                               bool armature = false);
 
 // Rigid-body regressor of one state: tau_rigid = W pi, dof x (kLinkParameters dof), by Jets through
 // observer/dynamics.h (the model supplies the kinematics and gravity; its mass properties are not used).

@@ -343,6 +343,7 @@ RobotModel ExpectedModel(const RobotModel& before, const RobotModel& updated, co
       f.smooth = u.smooth;
     }
     if (want.link) expected.joints[i].link = updated.joints[i].link;
+    if (want.armature) expected.joints[i].armature = updated.joints[i].armature;
   }
   return expected;
 }
@@ -366,6 +367,7 @@ std::string UpdateModelText(std::string_view text, const std::string& source,
       SetJointFriction(&ed, node, jfield, want, joint.friction);
     }
     if (want.link) SetLink(&ed, node, jfield, joint.link);
+    if (want.armature) ed.SetNumber(node, jfield, "armature", joint.armature);
   }
   const std::string out = ed.Apply();
   // The result must load, and load to exactly the updated model.

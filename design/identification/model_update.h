@@ -30,6 +30,7 @@ struct ModelFields {
     bool simplified = false;  // friction.simplified
     bool smooth = false;      // friction.smooth (the five coefficients)
     bool link = false;        // link.mass, link.com, link.inertia.{xx, yy, zz, xy, yz, xz}
+    bool armature = false;    // armature
   };
   std::vector<Joint> joints;  // empty or one per joint
   bool friction_form = false; // the top-level friction.form (the form the observer uses)

@@ -27,6 +27,9 @@ joints:
     dh: {a: 0, alpha: -pi/2, d: 0.085, theta: -pi/2}
     direction: 1
     gear_ratio: 15                  # paper section 2: PS cable drive 15:1
+    # armature (optional, default 0): the rotor inertia reflected to the joint, J_motor * gear_ratio^2
+    # [kg*m^2] ([kg] for a prismatic joint), added to M's diagonal (docs/notation.md). The paper gives no
+    # motor data and its model has none, so the WG2 keeps 0 on both joints; a geared arm's wrist needs it.
     position_limits: [-pi/2, pi/2]  # docs/conventions.md section 4 (assumed range of motion)
     velocity_limit: 2.0             # docs/conventions.md section 4: range of the paper's friction experiments
     torque_limit: 2.0               # assumed joint-side saturation; the paper gives no motor data

@@ -154,7 +154,7 @@ std::string GainHeaderText(const RobotModel& model, const Certificate& c,
     h << "    {" << Quote(j.name) << ", " << (j.type == JointType::kPrismatic ? 1 : 0) << ",\n"
       << "     " << Num(j.dh.a) << ", " << Num(j.dh.alpha) << ", " << Num(j.dh.d) << ", "
       << Num(j.dh.theta) << ",\n"
-      << "     " << Num(j.direction) << ", " << Num(j.gear_ratio) << ",\n"
+      << "     " << Num(j.direction) << ", " << Num(j.gear_ratio) << ", " << Num(j.armature) << ",\n"
       << "     " << Num(j.q_min) << ", " << Num(j.q_max) << ", " << Num(j.dq_max) << ", "
       << Num(j.torque_limit) << ",\n"
       << "     " << Num(l.mass) << ", " << List(l.com.data(), 3) << ", " << List(inertia, 6) << ",\n"
@@ -250,6 +250,7 @@ void ModelAndCertificateFromGainData(const wg2_gain_data& d, RobotModel* model, 
     s.dh = {j.dh_a, j.dh_alpha, j.dh_d, j.dh_theta};
     s.direction = j.direction;
     s.gear_ratio = j.gear_ratio;
+    s.armature = j.armature;
     s.q_min = j.q_min;
     s.q_max = j.q_max;
     s.dq_max = j.dq_max;

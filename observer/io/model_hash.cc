@@ -49,6 +49,9 @@ std::string CanonicalModelText(const RobotModel& model) {
             {"xy", link.ixy}, {"yz", link.iyz}, {"xz", link.ixz}}}}},
         {"friction", friction},
     });
+    // Only where there is one, so that the identity of every model written before armature
+    // existed stays what it was.
+    if (joint.armature != 0.0) joints.back()["armature"] = joint.armature;
   }
   const nlohmann::json canonical = {
       {"format", "wg2-robot-model/1"},

@@ -287,8 +287,8 @@ class ModelReader {
   JointSpec ReadJoint(const YAML::Node& node, const std::string& field) {
     ExpectMap(node, field);
     CheckKeys(node, field,
-              {"name", "type", "dh", "direction", "gear_ratio", "position_limits", "velocity_limit",
-               "torque_limit", "link", "friction"},
+              {"name", "type", "dh", "direction", "gear_ratio", "armature", "position_limits",
+               "velocity_limit", "torque_limit", "link", "friction"},
               {"name", "type", "dh", "position_limits", "velocity_limit", "torque_limit", "link"});
     JointSpec joint;
     joint.name = Text(node["name"], field + ".name");
@@ -305,6 +305,7 @@ class ModelReader {
 
     if (node["direction"]) joint.direction = Number(node["direction"], field + ".direction");
     if (node["gear_ratio"]) joint.gear_ratio = Number(node["gear_ratio"], field + ".gear_ratio");
+    if (node["armature"]) joint.armature = Number(node["armature"], field + ".armature");
     const std::vector<double> limits =
         Numbers(node["position_limits"], field + ".position_limits", 2);
     joint.q_min = limits[0];
@@ -444,6 +445,7 @@ std::string RobotModelToYaml(const RobotModel& model) {
     EmitNumberMap(out, joint.dh, kDhFields);
     out << YAML::Key << "direction" << YAML::Value << Exact(joint.direction);
     out << YAML::Key << "gear_ratio" << YAML::Value << Exact(joint.gear_ratio);
+    if (joint.armature != 0.0) out << YAML::Key << "armature" << YAML::Value << Exact(joint.armature);
     out << YAML::Key << "position_limits" << YAML::Value;
     EmitNumbers(out, {joint.q_min, joint.q_max});
     out << YAML::Key << "velocity_limit" << YAML::Value << Exact(joint.dq_max);

@@ -1,6 +1,7 @@
-/* The certified gains as plain C data ("wg2-gain-header/1"): what `wg2-design-gains --emit-header
- * FILE.h` writes for targets that cannot read JSON (a microcontroller, a Simulink S-function), and what
- * wg2_ndo_create_from_gain_data() (drivers/wg2_ndo.h) builds an observer from.
+/* The certified gains as plain C data ("wg2-gain-header/2"; /2 added the joints' armature): what
+ * `wg2-design-gains --emit-header FILE.h` writes for targets that cannot read JSON (a microcontroller,
+ * a Simulink S-function), and what wg2_ndo_create_from_gain_data() (drivers/wg2_ndo.h) builds an
+ * observer from.
  *
  * One record holds the robot model the certificate was made for (every parameter the observer and the
  * model's SHA-256 depend on) and the certificate itself: workspace, rate, X = Y^-1, Y and the figures
@@ -14,7 +15,7 @@
 #ifndef WG2_GAIN_DATA_TYPES_
 #define WG2_GAIN_DATA_TYPES_
 
-#define WG2_GAIN_DATA_FORMAT "wg2-gain-header/1"
+#define WG2_GAIN_DATA_FORMAT "wg2-gain-header/2"
 #define WG2_GAIN_MAX_JOINTS 6
 #define WG2_GAIN_MAX_FRICTION_PIECES 8
 
@@ -33,6 +34,7 @@ typedef struct wg2_gain_joint {
   double dh_a, dh_alpha, dh_d, dh_theta;       /* standard DH row [m, rad] */
   double direction;                            /* +1 or -1 */
   double gear_ratio;
+  double armature;                             /* reflected rotor inertia on M's diagonal [kg*m^2] */
   double q_min, q_max, dq_max, torque_limit;   /* the model's limits */
   double mass;                                 /* [kg] */
   double com[3];                               /* [m], in DH frame {i} */

@@ -52,6 +52,7 @@ TEST(GainHeader, ArraysHoldTheCertificatesNumbersExactly) {
   }
   EXPECT_EQ(wg2_gains.joints[0].mass, BuiltinWg2Model().joints[0].link.mass);
   EXPECT_EQ(wg2_gains.joints[1].inertia[5], BuiltinWg2Model().joints[1].link.ixz);
+  EXPECT_EQ(wg2_gains.joints[1].armature, 0.0);
 }
 
 TEST(GainHeader, ObserverFromTheHeaderEqualsObserverFromTheJson) {
@@ -93,6 +94,12 @@ TEST(GainHeader, TamperedHeaderDataIsRefusedByTheGate) {
   EXPECT_EQ(wg2_ndo_create_from_gain_data(&other_model, &ndo, error, sizeof error), WG2_NDO_ERROR_REFUSED);
   EXPECT_NE(std::strstr(error, "model.sha256"), nullptr) << error;
   EXPECT_EQ(ndo, nullptr);
+
+  // The armature is part of the model the data carries (read, and in its identity).
+  wg2_gain_data geared = wg2_gains;
+  geared.joints[1].armature = 0.002;
+  EXPECT_EQ(wg2_ndo_create_from_gain_data(&geared, &ndo, error, sizeof error), WG2_NDO_ERROR_REFUSED);
+  EXPECT_NE(std::strstr(error, "model.sha256"), nullptr) << error;
 
   wg2_gain_data other_gains = wg2_gains;
   other_gains.Y[0][0] *= 1.5;  // X is no longer Y^-1

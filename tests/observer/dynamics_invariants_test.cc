@@ -132,6 +132,7 @@ TEST(DynamicsInvariants, KineticEnergyMatchesTimeDerivativeOfPoses) {
             joint.link.ixz, joint.link.iyz, joint.link.izz;
         energy +=
             0.5 * joint.link.mass * v.squaredNorm() + 0.5 * w.dot(R * inertia * R.transpose() * w);
+        energy += 0.5 * joint.armature * s.dq(i) * s.dq(i);  // the rotor, turning with joint i
       }
       ExpectKineticEnergy(model, chain, s, energy, scales.inertia, &data);
     }

@@ -235,6 +235,9 @@ TEST(DynamicsKdl, ThreeDofPrismaticArmDynamicSizeMatchesBeyondWorkspace) {
 TEST(DynamicsKdl, ThreeDofPrismaticArmFixedSizeMatchesBeyondWorkspace) {
   ExpectAgreesWithKdl<3>(testing::ThreeDofPrismaticArm(), kBeyondWorkspace, 7);
 }
+TEST(DynamicsKdl, GearedThreeDofArmWithArmatureMatchesBeyondWorkspace) {
+  ExpectAgreesWithKdl<Eigen::Dynamic>(testing::GearedThreeDofArm(), kBeyondWorkspace, 12);
+}
 TEST(DynamicsKdl, FastHeavyArmFixedSizeMatchesInWorkspace) {
   ExpectAgreesWithKdl<2>(testing::FastHeavyArm(), kInWorkspace, 8);
 }

@@ -25,7 +25,7 @@ inline constexpr double kBeyondWorkspace = 3.0;
 
 // WG2 and every synthetic arm of test_models.h (prismatic joint, large dM/dt, textbook closed form).
 inline std::vector<RobotModel> AllModels() {
-  return {Wg2ModelFromSpec(), ThreeDofPrismaticArm(), FastHeavyArm(), PlanarTwoLinkArm()};
+  return {Wg2ModelFromSpec(), ThreeDofPrismaticArm(), GearedThreeDofArm(), FastHeavyArm(), PlanarTwoLinkArm()};
 }
 
 // A model's chain and work area in double and the same in Jets: the closed forms computed in

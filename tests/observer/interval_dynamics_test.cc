@@ -304,6 +304,11 @@ TEST(IntervalDynamics, PrismaticArmBoxesEncloseDoubleDynamicsAtSampledPoints) {
   EXPECT_GE(checker.RunRandomBoxes(103), MinimumChecks(3));
 }
 
+TEST(IntervalDynamics, GearedArmBoxesEncloseDoubleDynamicsAtSampledPoints) {
+  EnclosureChecker<Eigen::Dynamic> checker(wg2::testing::GearedThreeDofArm());
+  EXPECT_GE(checker.RunRandomBoxes(105), MinimumChecks(3));
+}
+
 TEST(IntervalDynamics, FastHeavyArmBoxesEncloseDoubleDynamicsAtSampledPoints) {
   EnclosureChecker<2> checker(wg2::testing::FastHeavyArm());
   EXPECT_GE(checker.RunRandomBoxes(104), MinimumChecks(2));

@@ -55,6 +55,7 @@ TEST(ModelSha256, ChangesWithEveryValue) {
       {"form", [](RobotModel& m) { m.friction_form = FrictionForm::kOriginal; }},
       {"placement", [](RobotModel& m) { m.friction_placement = FrictionPlacement::kAfter; }},
       {"gear", [](RobotModel& m) { m.joints[0].gear_ratio = 16; }},
+      {"armature", [](RobotModel& m) { m.joints[1].armature = 1e-4; }},
   };
   std::set<std::string> hashes = {ModelSha256(base)};
   for (const auto& [what, edit] : edits) {

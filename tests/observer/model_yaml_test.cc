@@ -99,14 +99,35 @@ TEST(ModelYaml, ExampleEqualsTheSpecTypedInCode) {
 
 TEST(ModelYaml, WriterRoundTripsEveryModel) {
   for (const RobotModel& model :
-       {BuiltinWg2Model(), testing::ThreeDofPrismaticArm(), testing::FastHeavyArm(),
-        testing::PlanarTwoLinkArm()}) {
+       {BuiltinWg2Model(), testing::ThreeDofPrismaticArm(), testing::GearedThreeDofArm(),
+        testing::FastHeavyArm(), testing::PlanarTwoLinkArm()}) {
     SCOPED_TRACE(model.name);
     const std::string yaml = RobotModelToYaml(model);
     const RobotModel back = ParseRobotModelYaml(yaml, "roundtrip");
     EXPECT_EQ(CanonicalModelText(back), CanonicalModelText(model));
     EXPECT_EQ(RobotModelToYaml(back), yaml);
   }
+}
+
+// The armature is optional (WG2's file has none) and lands on M's diagonal's joint; a model with
+// one writes it and reads it back, and a model without writes none (its identity stays the same).
+TEST(ModelYaml, ArmatureIsReadWrittenAndOnlyWhereThereIsOne) {
+  const RobotModel m = ParseRobotModelYaml(
+      Mutate("gear_ratio: 16                  # paper section 2: FE cable drive 16:1",
+             "gear_ratio: 16\n    armature: 0.0123"),
+      "armature.yaml");
+  EXPECT_EQ(m.joints[0].armature, 0.0);
+  EXPECT_EQ(m.joints[1].armature, 0.0123);
+  EXPECT_NE(RobotModelToYaml(m).find("armature: 0.0123"), std::string::npos);
+  EXPECT_EQ(RobotModelToYaml(BuiltinWg2Model()).find("armature"), std::string::npos);
+  EXPECT_NE(ModelSha256(m), ModelSha256(BuiltinWg2Model()));
+}
+
+TEST(ModelYamlRefuses, NegativeOrNonFiniteArmature) {
+  ExpectRefusedAt("gear_ratio: 16                  # paper section 2: FE cable drive 16:1",
+                  "gear_ratio: 16\n    armature: -0.001", "joints[1].armature", "must be >= 0");
+  ExpectRefusedAt("gear_ratio: 16                  # paper section 2: FE cable drive 16:1",
+                  "gear_ratio: 16\n    armature: .nan", "joints[1].armature", "finite");
 }
 
 TEST(ModelYaml, PiExpressionsAreExactMultiples) {

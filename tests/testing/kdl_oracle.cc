@@ -35,7 +35,8 @@ KDL::Chain MakeKdlChain(const RobotModel& model) {
     // KDL's argument order is (Ixx, Iyy, Izz, Ixy, Ixz, Iyz), the tensor entries.
     const KDL::RotationalInertia inertia_about_com(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
     chain.addSegment(
-        KDL::Segment(joint.name, KDL::Joint(joint.name, type, joint.direction, 0.0),
+        // KDL's joint inertia is the armature: JntToMass adds it to H(k, k).
+        KDL::Segment(joint.name, KDL::Joint(joint.name, type, joint.direction, 0.0, joint.armature),
                      KDL::Frame::DH(joint.dh.a, joint.dh.alpha, joint.dh.d, joint.dh.theta),
                      KDL::RigidBodyInertia(in.mass, KDL::Vector(in.com[0], in.com[1], in.com[2]),
                                            inertia_about_com)));
@@ -138,6 +139,8 @@ double KdlOracle::KineticEnergy(const Eigen::VectorXd& q, const Eigen::VectorXd&
     const KDL::Twist twist = frames[i].GetFrame().M.Inverse(frames[i].GetTwist());
     const KDL::Wrench momentum = d.chain.getSegment(i).getInertia() * twist;
     energy += 0.5 * KDL::dot(twist, momentum);
+    // The rotor's own energy: it turns with the joint (KDL's twists do not see it).
+    energy += 0.5 * d.chain.getSegment(i).getJoint().getInertia() * d.dq(i) * d.dq(i);
   }
   return energy;
 }

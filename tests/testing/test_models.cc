@@ -158,6 +158,15 @@ RobotModel ThreeDofPrismaticArm() {
   return model;
 }
 
+RobotModel GearedThreeDofArm() {
+  RobotModel model = ThreeDofPrismaticArm();
+  model.name = "geared_three_dof_arm";
+  model.joints[0].armature = 0.05;   // [kg*m^2]
+  model.joints[1].armature = 0.8;    // [kg] (a ball screw)
+  model.joints[2].armature = 0.02;   // [kg*m^2], five times link 3's own inertia
+  return model;
+}
+
 RobotModel PlanarTwoLinkArm(const PlanarArmParameters& p) {
   RobotModel model;
   model.name = "planar_two_link_arm";

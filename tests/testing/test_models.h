@@ -19,6 +19,10 @@ RobotModel Wg2ModelFromSpec();
 // a tilted gravity vector: exercises the prismatic path and every DH parameter.
 RobotModel ThreeDofPrismaticArm();
 
+// ThreeDofPrismaticArm with reflected rotor inertias (armature) of the size a geared drive has:
+// comparable to the links' own inertia at the shoulder, dominating at the wrist.
+RobotModel GearedThreeDofArm();
+
 // The textbook planar two-link arm (Spong, Hutchinson and Vidyasagar, sec. 7.4.1): links of
 // length l1, l2 along x of their frames, COMs at lc1, lc2 on that axis, inertias I1, I2 about z
 // (the other moments chosen so the inertias are physical), gravity -g along y0.

@@ -13,7 +13,8 @@ wg2_add_gtest(identification_fit_test
   NOT_SANITIZED
   SOURCES friction_identification_test.cc inertia_identification_test.cc
   LIBS wg2_identification wg2_identification_testing wg2_testing
-  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationOtherSetup)
+  SUITES FrictionIdentification InertiaIdentification InertiaIdentificationOtherSetup
+         InertiaIdentificationArmature)
 # The logs inertial identification refuses; the suite shares one short simulated run.
 wg2_add_gtest(identification_bad_logs_test
   UNIT

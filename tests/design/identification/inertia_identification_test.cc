@@ -358,5 +358,104 @@ TEST(InertiaIdentificationOtherSetup, TheLoggedVelocityIsNotUsed) {
             std::string::npos);
 }
 
+// ---- armature --------------------------------------------------------------------------------
+// A geared WG2: rotor inertias at the joints (armature) of twice link 2's own inertia about its
+// axis at the wrist. Identified with the links from the CAD model (which has none), or known.
+constexpr double kArmatureSeconds = 40.0;  // [s]
+
+struct ArmatureSetup {
+  RobotModel plant = Geared(testing::PerturbedWg2());
+  RecordedLog log = testing::ExcitingLog(plant, kArmatureSeconds, TrueFriction::kSimplifiedPlusViscous,
+                                         testing::kTorqueNoise, 31);
+  InertiaIdentification identified = Identify(BuiltinWg2Model(), true);
+  // The armature given (the plant's), the links identified around it.
+  InertiaIdentification known = Identify(Geared(BuiltinWg2Model()), false);
+  // The armature ignored: a model of the links alone.
+  InertiaIdentification ignored = Identify(BuiltinWg2Model(), false);
+
+  static RobotModel Geared(RobotModel m) {
+    m.joints[0].armature = 0.004;  // [kg*m^2]
+    m.joints[1].armature = 0.002;
+    return m;
+  }
+  InertiaIdentification Identify(const RobotModel& start, bool armature) const {
+    InertiaIdentificationOptions options;
+    options.identify_armature = armature;
+    return IdentifyInertia(start, log, options);
+  }
+};
+
+const ArmatureSetup& TheArmatureSetup() {
+  static const ArmatureSetup* s = [] {
+    auto* p = new ArmatureSetup;
+    std::printf("%s", DescribeIdentification(p->identified).c_str());
+    return p;
+  }();
+  return *s;
+}
+
+TEST(InertiaIdentificationArmature, MAndGWithinTwoPercentWhenTheArmatureIsIdentifiedOrKnown) {
+  const ArmatureSetup& s = TheArmatureSetup();
+  PrintDynamicsErrors("CAD, no armature", CompareDynamics(s.plant, BuiltinWg2Model()));
+  const DynamicsErrors identified = CompareDynamics(s.plant, s.identified.model);
+  const DynamicsErrors known = CompareDynamics(s.plant, s.known.model);
+  PrintDynamicsErrors("armature identified", identified);
+  PrintDynamicsErrors("armature known", known);
+  EXPECT_LT(identified.worst(), kDynamicsTolerance);
+  EXPECT_LT(known.worst(), kDynamicsTolerance);
+  EXPECT_TRUE(ValidateRobotModel(s.identified.model).empty());
+  // Known, it stays the plant's; the links' fit does not touch it.
+  EXPECT_EQ(s.known.model.joints[1].armature, 0.002);
+}
+
+// A standard parameter of `model` by its name in the identification's layout ("Izz2", "mcx2").
+double StandardParameter(const RobotModel& model, const std::string& name) {
+  std::vector<std::string> names;
+  const Eigen::VectorXd theta = StandardParameters(model, FrictionForm::kSimplified, &names);
+  const auto at = std::find(names.begin(), names.end(), name);
+  EXPECT_NE(at, names.end()) << name;
+  return at == names.end() ? std::nan("") : theta(at - names.begin());
+}
+
+// What M22 sees of link 2 about the FE axis (WG2: a2 = 0.05 m), the armature left aside.
+double WristLinkInertia(const RobotModel& m) {
+  return StandardParameter(m, "Izz2") + 0.05 * StandardParameter(m, "mcx2");
+}
+
+TEST(InertiaIdentificationArmature, OnTheWg2EachArmatureMergesWithItsLinksInertiaAboutTheAxis) {
+  // Each WG2 joint's armature enters M only where its link's inertia about the joint axis does
+  // (M22 alone for joint 2; M11's constant part for joint 1): the log cannot tell them apart, and
+  // the report says so with the base parameters that hold both.
+  const ArmatureSetup& s = TheArmatureSetup();
+  std::vector<std::string> expressions;
+  for (const BaseParameter& b : s.identified.base) expressions.push_back(b.expression);
+  const auto holds = [&](const std::string& part) {
+    return std::any_of(expressions.begin(), expressions.end(),
+                       [&](const std::string& e) { return e.find(part) != std::string::npos; });
+  };
+  EXPECT_TRUE(holds("Izz2 + armature2"));
+  EXPECT_TRUE(holds("armature1"));
+  // Their sum is what the log determines, within the 2%.
+  const double truth = WristLinkInertia(s.plant) + s.plant.joints[1].armature;
+  const double identified = WristLinkInertia(s.identified.model) + s.identified.model.joints[1].armature;
+  std::printf("[ inertia ] link 2 about the FE axis + armature 2: identified %.6g, true %.6g kg*m^2\n",
+              identified, truth);
+  EXPECT_NEAR(identified, truth, kBaseTolerance * truth);
+  for (const JointSpec& j : s.identified.model.joints) EXPECT_GE(j.armature, 0.0);
+}
+
+TEST(InertiaIdentificationArmature, AKnownArmatureIsSubtractedAndAnIgnoredOneAbsorbedByTheLinks) {
+  const ArmatureSetup& s = TheArmatureSetup();
+  const double links = WristLinkInertia(s.plant), armature = s.plant.joints[1].armature;
+  const double known = WristLinkInertia(s.known.model), ignored = WristLinkInertia(s.ignored.model);
+  std::printf("[ inertia ] link 2 about the FE axis: true %.6g, armature known %.6g, ignored %.6g "
+              "(true + armature %.6g) kg*m^2\n", links, known, ignored, links + armature);
+  // Within 2% of what M22 holds (links and armature), the scale of the torque the log measures.
+  EXPECT_NEAR(known, links, kBaseTolerance * (links + armature));
+  EXPECT_NEAR(ignored, links + armature, kBaseTolerance * (links + armature));
+  // Known, the links do not take the armature up: far from the ignored case's value.
+  EXPECT_GT(ignored - known, 0.8 * armature);
+}
+
 }  // namespace
 }  // namespace wg2

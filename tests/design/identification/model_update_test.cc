@@ -87,6 +87,24 @@ TEST(ModelUpdate, SmoothFrictionIsInsertedWhereTheFileHasNone) {
   EXPECT_EQ(RobotModelToYaml(ParseRobotModelYaml(again, "again")), RobotModelToYaml(updated));
 }
 
+TEST(ModelUpdate, ArmatureIsInsertedThenRewrittenInPlace) {
+  const std::string text(kBuiltinWg2ModelYaml);
+  RobotModel updated = ParseRobotModelYaml(text, "wg2.yaml");
+  updated.joints[1].armature = 0.00215;
+  ModelFields fields;
+  fields.joints.resize(2);
+  fields.joints[1].armature = true;
+  const std::string inserted = UpdateModelText(text, "wg2.yaml", updated, fields);
+  EXPECT_EQ(ChangedLines(text, inserted), 1) << inserted;
+  EXPECT_NE(inserted.find("\n    armature: 0.00215\n"), std::string::npos) << inserted;
+  EXPECT_EQ(RobotModelToYaml(ParseRobotModelYaml(inserted, "updated")), RobotModelToYaml(updated));
+  // A second identification finds the key and rewrites its value only.
+  updated.joints[1].armature = 0.0021;
+  const std::string rewritten = UpdateModelText(inserted, "wg2.yaml", updated, fields);
+  EXPECT_EQ(ChangedLines(inserted, rewritten), 1);
+  EXPECT_NE(rewritten.find("\n    armature: 0.0021\n"), std::string::npos) << rewritten;
+}
+
 TEST(ModelUpdate, LinkParametersKeepTheirComments) {
   const std::string text(kBuiltinWg2ModelYaml);
   RobotModel updated = ParseRobotModelYaml(text, "wg2.yaml");
