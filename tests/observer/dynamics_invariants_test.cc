@@ -2,7 +2,9 @@
 // structure of the Euler-Lagrange equations (skew-symmetry of Mdot - 2C, symmetry of the
 // Christoffel form, energy), WG2's symmetries, the textbook closed form of the planar two-link arm,
 // and the forward kinematics against KDL. Each test computes its reference by another route.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -203,6 +205,29 @@ TEST(DynamicsInvariants, MassMatrixIsSymmetricPositiveDefiniteOverTheWorkspace) 
 
 // d1 shifts the whole chain along z0, which is joint 1's axis and perpendicular to gravity (docs/conventions.md
 // sections 1 and 3): neither the kinetic nor the potential energy changes, nor do M, C, G, Mdot.
+// The armature is what makes a geared arm's M well conditioned (issue 14's figures): on the PUMA 560
+// example, lambda(M) spreads over about 31 with it and about 1e5 without (wg2-model check's grid).
+TEST(DynamicsInvariants, Puma560ArmatureConditionsTheMassMatrix) {
+  RobotModel with = Puma560Example(), without = with;
+  for (JointSpec& j : without.joints) j.armature = 0.0;
+  const auto worst_ratio = [](const RobotModel& model) {
+    const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
+    DynamicsDataX data(chain.dof());
+    double ratio = 0.0;
+    for (const JointState& s : RandomStates(model, kInvariantStates, 1.0, 33)) {
+      ComputeMassMatrix(chain, s.q, &data);
+      const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(data.M).eigenvalues();
+      ratio = std::max(ratio, eig.maxCoeff() / eig.minCoeff());
+    }
+    return ratio;
+  };
+  const double ratio_with = worst_ratio(with), ratio_without = worst_ratio(without);
+  std::printf("[ puma560 ] worst cond(M) over %d workspace states: %.4g with armature, %.4g without\n",
+              kInvariantStates, ratio_with, ratio_without);
+  EXPECT_LT(ratio_with, 35.0);
+  EXPECT_GT(ratio_without, 1e4);
+}
+
 TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
   const RobotModel wg2 = Wg2ModelFromSpec();
   const Chain2d chain = MakeChain<double, 2>(wg2);

@@ -238,6 +238,12 @@ TEST(DynamicsKdl, ThreeDofPrismaticArmFixedSizeMatchesBeyondWorkspace) {
 TEST(DynamicsKdl, GearedThreeDofArmWithArmatureMatchesBeyondWorkspace) {
   ExpectAgreesWithKdl<Eigen::Dynamic>(testing::GearedThreeDofArm(), kBeyondWorkspace, 12);
 }
+TEST(DynamicsKdl, Puma560ExampleMatchesInWorkspace) {
+  ExpectAgreesWithKdl<Eigen::Dynamic>(testing::Puma560Example(), kInWorkspace, 13);
+}
+TEST(DynamicsKdl, Puma560ExampleFixedSizeMatchesBeyondWorkspace) {
+  ExpectAgreesWithKdl<6>(testing::Puma560Example(), kBeyondWorkspace, 14);
+}
 TEST(DynamicsKdl, FastHeavyArmFixedSizeMatchesInWorkspace) {
   ExpectAgreesWithKdl<2>(testing::FastHeavyArm(), kInWorkspace, 8);
 }

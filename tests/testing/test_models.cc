@@ -1,11 +1,13 @@
-// Models for tests, typed in by hand (no YAML): see test_models.h.
+// Models for tests, typed in by hand (no YAML), and the examples' model files: see test_models.h.
 #include "tests/testing/test_models.h"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <utility>
 
+#include "observer/io/model_yaml.h"
 #include "observer/math/constants.h"
 
 namespace wg2::testing {
@@ -165,6 +167,10 @@ RobotModel GearedThreeDofArm() {
   model.joints[1].armature = 0.8;    // [kg] (a ball screw)
   model.joints[2].armature = 0.02;   // [kg*m^2], five times link 3's own inertia
   return model;
+}
+
+RobotModel Puma560Example() {
+  return LoadRobotModelFile(std::string(WG2_SOURCE_DIR) + "/examples/puma560/puma560.yaml");
 }
 
 RobotModel PlanarTwoLinkArm(const PlanarArmParameters& p) {

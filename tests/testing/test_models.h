@@ -1,4 +1,5 @@
-// Models for tests, written out in code so that they are independent of the YAML loader.
+// Models for tests, written out in code so that they are independent of the YAML loader (and the
+// examples' model files, loaded, for tests of the examples).
 #ifndef WG2_TESTS_TESTING_TEST_MODELS_H_
 #define WG2_TESTS_TESTING_TEST_MODELS_H_
 
@@ -22,6 +23,9 @@ RobotModel ThreeDofPrismaticArm();
 // ThreeDofPrismaticArm with reflected rotor inertias (armature) of the size a geared drive has:
 // comparable to the links' own inertia at the shoulder, dominating at the wrist.
 RobotModel GearedThreeDofArm();
+
+// examples/puma560/puma560.yaml, loaded (6 joints, published parameters, armature Jm G^2).
+RobotModel Puma560Example();
 
 // The textbook planar two-link arm (Spong, Hutchinson and Vidyasagar, sec. 7.4.1): links of
 // length l1, l2 along x of their frames, COMs at lc1, lc2 on that axis, inertias I1, I2 about z
