@@ -168,7 +168,8 @@ int main(int argc, char** argv) {
     std::cout << "  certificate: " << out << "\n";
     if (!header.empty()) {
       // The header names the certificate by the SHA-256 of the file's bytes as written.
-      wg2::WriteGainHeader(header, model, result.certificate, wg2::Sha256Hex(wg2::ReadTextFile(out)));
+      wg2::WriteGainHeader(header, model, result.certificate,
+                           wg2::Sha256Hex(wg2::ReadTextFile(out, wg2::kCertificateFile)));
       std::cout << "  C header: " << header << "\n";
     }
     return wg2::kExitOk;

@@ -379,7 +379,7 @@ std::string UpdateModelText(std::string_view text, const std::string& source,
 }
 
 void UpdateModelFile(const std::string& path, const RobotModel& updated, const ModelFields& fields) {
-  const std::string text = ReadTextFile(path);
+  const std::string text = ReadTextFile(path, kModelFile);
   WriteFileAtomically(path, UpdateModelText(text, path, updated, fields));
 }
 

@@ -6,21 +6,59 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "observer/io/input_error.h"
 
 namespace wg2 {
 
-std::string ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", std::string("cannot open for reading: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "read error");
-  return text.str();
+namespace {
+
+std::string LimitText(const TextFileKind& kind) {
+  const std::string limit = kind.max_bytes % kMiB == 0 ? std::to_string(kind.max_bytes / kMiB) + " MiB"
+                                                       : std::to_string(kind.max_bytes) + " bytes";
+  return "larger than " + limit + ", the limit for " + std::string(kind.what);
+}
+
+// Why the file at `fd` is not one to read as `kind` (empty when it is): a directory, a device or a
+// socket never is (/dev/zero would never end), a regular file is when it is within the limit.
+std::string RefusalOf(int fd, const TextFileKind& kind) {
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) return std::string("cannot read: ") + std::strerror(errno);
+  if (S_ISDIR(info.st_mode)) return std::string("is a directory, not ") + kind.what;
+  if (!S_ISREG(info.st_mode) && !S_ISFIFO(info.st_mode)) {
+    return std::string("is not a regular file (a device or a socket), not ") + kind.what;
+  }
+  if (S_ISREG(info.st_mode) && static_cast<std::size_t>(info.st_size) > kind.max_bytes) {
+    return LimitText(kind);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string ReadTextFile(const std::string& path, const TextFileKind& kind) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(path, 0, "", std::string("cannot open for reading: ") + std::strerror(errno));
+  const auto fail = [&](const std::string& reason) {
+    ::close(fd);
+    throw InputError(path, 0, "", reason);
+  };
+  if (const std::string refusal = RefusalOf(fd, kind); !refusal.empty()) fail(refusal);
+  // Read to the end, and stop past the limit: a pipe has no size to check beforehand, and a
+  // regular file may grow while it is read.
+  std::string text;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail(std::string("read error: ") + std::strerror(errno));
+    if (got == 0) break;
+    if (text.size() + static_cast<std::size_t>(got) > kind.max_bytes) fail(LimitText(kind));
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  return text;
 }
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {

@@ -4,13 +4,31 @@
 #ifndef WG2_OBSERVER_IO_ATOMIC_FILE_H_
 #define WG2_OBSERVER_IO_ATOMIC_FILE_H_
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
 namespace wg2 {
 
-// Throws InputError (file, reason) when the file cannot be read.
-std::string ReadTextFile(const std::string& path);
+// What a file is read as, and the most it may hold. The limits are far above any real file of the
+// kind (the WG2 model is 9 KiB, its certificate 3 KiB, an hour of a 1 kHz log about 500 MiB); they
+// are there so that a wrong path (/dev/zero, a disk image) is refused at once with a message instead
+// of being read until memory runs out.
+struct TextFileKind {
+  const char* what;       // "a model", for the messages
+  std::size_t max_bytes;
+};
+inline constexpr std::size_t kMiB = std::size_t{1} << 20;
+inline constexpr TextFileKind kModelFile{"a model", 16 * kMiB};
+inline constexpr TextFileKind kCertificateFile{"a certificate", 16 * kMiB};
+inline constexpr TextFileKind kLogFile{"a log", 1024 * kMiB};  // recorded logs, estimates, CSV tables
+inline constexpr TextFileKind kTorqueProfileFile{"a torque profile", 256 * kMiB};
+inline constexpr TextFileKind kAnyTextFile{"a text file", 1024 * kMiB};
+
+// The whole file. Throws InputError (file, reason) when it cannot be read, is a directory or a
+// device, or holds more than kind.max_bytes ("larger than 16 MiB, the limit for a model"). A pipe
+// is read, up to the limit.
+std::string ReadTextFile(const std::string& path, const TextFileKind& kind = kAnyTextFile);
 
 // Throws InputError (file, reason) when the file cannot be written; the target is then unchanged.
 void WriteFileAtomically(const std::string& path, std::string_view contents);

@@ -247,7 +247,7 @@ Certificate ParseCertificateJson(std::string_view text, const std::string& sourc
 }
 
 Certificate LoadCertificateFile(const std::string& path) {
-  return ParseCertificateJson(ReadTextFile(path), path);
+  return ParseCertificateJson(ReadTextFile(path, kCertificateFile), path);
 }
 
 void WriteCertificateFile(const std::string& path, const Certificate& certificate) {

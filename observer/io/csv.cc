@@ -134,7 +134,7 @@ CsvTable ParseCsv(std::string_view text, const std::string& source, const CsvRea
 }
 
 CsvTable ReadCsvFile(const std::string& path, const CsvReadOptions& options) {
-  return ParseCsv(ReadTextFile(path), path, options);
+  return ParseCsv(ReadTextFile(path, kLogFile), path, options);
 }
 
 void AppendCsvNumber(double v, std::string* out) {

@@ -104,7 +104,7 @@ RecordedLog ParseRecordedLog(std::string_view text, const std::string& source, i
 void CheckLogTimes(const RecordedLog& log) { CheckTimes(log.source, log.t, log.lines); }
 
 RecordedLog ReadRecordedLog(const std::string& path, int dof) {
-  return ParseRecordedLog(ReadTextFile(path), path, dof);
+  return ParseRecordedLog(ReadTextFile(path, kLogFile), path, dof);
 }
 
 namespace {
@@ -266,7 +266,7 @@ TorqueProfile ParseTorqueProfile(std::string_view text, const std::string& sourc
 }
 
 TorqueProfile ReadTorqueProfile(const std::string& path, int dof) {
-  return ParseTorqueProfile(ReadTextFile(path), path, dof);
+  return ParseTorqueProfile(ReadTextFile(path, kTorqueProfileFile), path, dof);
 }
 
 }  // namespace wg2

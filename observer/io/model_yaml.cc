@@ -420,7 +420,7 @@ RobotModel ParseRobotModelYaml(std::string_view text, const std::string& source)
 }
 
 RobotModel LoadRobotModelFile(const std::string& path) {
-  return ParseRobotModelYaml(ReadTextFile(path), path);
+  return ParseRobotModelYaml(ReadTextFile(path, kModelFile), path);
 }
 
 std::string RobotModelToYaml(const RobotModel& model) {
