@@ -238,6 +238,17 @@ TEST(ModelYamlRefuses, DuplicateJointNames) {
   ExpectRefusedAt("- name: fe", "- name: ps", "joints[1].name", "already the name");
 }
 
+// A model's texts go into JSON (certificates, reports), whose writer throws on bytes that are not
+// UTF-8: the loader refuses them, with the field and its line.
+TEST(ModelYamlRefuses, TextsThatAreNotUtf8) {
+  ExpectRefusedAt("name: wg2", "name: \"wg\xff" "2\"", "name", "not valid UTF-8");
+  ExpectRefusedAt("- name: fe", "- name: f\xc3", "joints[1].name", "not valid UTF-8");
+  ExpectRefusedAt("name: wg2", "name: \"\xc0\xaf\"", "name", "not valid UTF-8");      // overlong '/'
+  ExpectRefusedAt("name: wg2", "name: \"\xed\xa0\x80\"", "name", "not valid UTF-8");  // a surrogate
+  EXPECT_EQ(ParseRobotModelYaml(Mutate("name: wg2", "name: \"w\xc3\xa9g\xe2\x82\xac" "2\""), "ok.yaml").name,
+            "w\xc3\xa9g\xe2\x82\xac" "2");  // é and €
+}
+
 TEST(ModelYamlRefuses, SmoothFormWithoutSmoothParameters) {
   const Refusal r = ExpectRefused(Mutate("form: simplified", "form: smooth"));
   EXPECT_EQ(r.field, "joints[0].friction.smooth");
