@@ -15,6 +15,16 @@
 // Each option is bound to a variable that must outlive the parse; the variable's value before parsing
 // is the option's default. A list (std::vector) option takes the option once per value, and with
 // Delimiter(',') also "1,2,3".
+//
+// What a given value must be, checked here so that no command can forget it (a refusal is a usage
+// error, exit 1, naming the option and the value):
+// - a number (double, int, unsigned long, and each element of a std::vector<double>) is written in
+//   plain decimal: an optional sign (none for unsigned), digits with an optional point and, for
+//   doubles, an optional exponent ("-2", "0.5", ".5", "1e-3"). Not "0x10", "inf", "nan", "1e",
+//   " 1", "" nor an empty element ("0,,0", "0,0,"), and within the type's range (1e400 is no
+//   double): every double given is finite. AtLeast(), Positive(), Range() ... narrow the range.
+// - a text (std::string, and each element of a std::vector<std::string>) is not empty: an empty
+//   path or name given on purpose is a mistake, not "use the default".
 #ifndef WG2_OBSERVER_IO_COMMAND_LINE_H_
 #define WG2_OBSERVER_IO_COMMAND_LINE_H_
 
@@ -29,6 +39,8 @@ class Option;
 
 namespace wg2 {
 
+struct NumberRules;  // how a numeric option's values are split and checked (command_line.cc)
+
 // One declared option, refined in place (each call returns the same option).
 class CommandOption {
  public:
@@ -37,10 +49,21 @@ class CommandOption {
   CommandOption& ShowDefault();                  // --help shows the variable's value before parsing
   CommandOption& Choices(const std::vector<std::string>& choices);  // the value must be one of them
 
+  // The range of a numeric option's values (each element of a list); only for numeric options (a
+  // std::logic_error otherwise). Bounds combine: Positive().AtMost(99) is (0, 99].
+  CommandOption& AtLeast(double lo);         // >= lo
+  CommandOption& Above(double lo);           // > lo
+  CommandOption& AtMost(double hi);          // <= hi
+  CommandOption& Below(double hi);           // < hi
+  CommandOption& Range(double lo, double hi);  // [lo, hi]
+  CommandOption& Positive() { return Above(0.0); }
+  CommandOption& NonNegative() { return AtLeast(0.0); }
+
  private:
   friend class CommandLine;
-  explicit CommandOption(CLI::Option* option) : option_(option) {}
+  CommandOption(CLI::Option* option, NumberRules* rules) : option_(option), rules_(rules) {}
   CLI::Option* option_;  // owned by the CommandLine's parser
+  NumberRules* rules_;   // owned by the CommandLine; null for a text option or a flag
 };
 
 // What parsing decided.
@@ -81,9 +104,14 @@ class CommandLine {
  private:
   explicit CommandLine(CLI::App* subcommand);
 
+  template <typename T>
+  CommandOption AddNumber(const std::string& name, T& value, const std::string& help);
+  CommandOption AddText(CLI::Option* option);
+
   std::unique_ptr<CLI::App> owned_app_;  // null for a subcommand, which its parent's parser owns
   CLI::App* app_;
   std::vector<std::unique_ptr<CommandLine>> subcommands_;
+  std::vector<std::unique_ptr<NumberRules>> number_rules_;  // of this (sub)command's numeric options
 };
 
 }  // namespace wg2

@@ -11,15 +11,16 @@ namespace wg2 {
 
 int RunCommand(const char* command, CommandLine& command_line, int argc, char** argv,
                const std::function<int()>& body) {
-  switch (command_line.Parse(argc, argv)) {
-    case CommandLineOutcome::kRun:
-      break;
-    case CommandLineOutcome::kHelpShown:
-      return kExitOk;
-    case CommandLineOutcome::kUsageError:
-      return kExitBadInput;
-  }
   try {
+    // Parsing too runs code that may throw (the options' callbacks allocate): inside the try.
+    switch (command_line.Parse(argc, argv)) {
+      case CommandLineOutcome::kRun:
+        break;
+      case CommandLineOutcome::kHelpShown:
+        return kExitOk;
+      case CommandLineOutcome::kUsageError:
+        return kExitBadInput;
+    }
     return body();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", command, e.what());
