@@ -116,7 +116,7 @@ bool BandwidthTuningOptions::IsValid(int dof, std::string* why) const {
   };
   if (omega_grid.empty()) return bad("omega_grid: needs at least one cap");
   for (double w : omega_grid) {
-    if (!(std::isfinite(w) && w > 0.0)) return bad("omega_grid: caps must be positive and finite, got " + FormatNumber(w));
+    if (!(w > 0.0 && w <= kMaxOmegaMax)) return bad("omega_grid: caps must be positive and at most 1e9 rad/s, got " + FormatNumber(w));
   }
   if (!(std::isfinite(frequency_hz) && frequency_hz > 0.0)) {
     return bad("frequency_hz must be positive and finite, got " + FormatNumber(frequency_hz));

@@ -36,29 +36,9 @@
 
 namespace {
 
-// "20" or "30,60": one cap for every joint or one per joint [rad/s].
-std::vector<double> ParseOmega(const std::string& text, int dof) {
-  std::vector<double> values;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, end - begin);
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size()) {
-      throw wg2::InputError("", 0, "--omega-max", "'" + item + "' is not a number");
-    }
-    if (!(v > 0.0) || !std::isfinite(v)) {
-      throw wg2::InputError("", 0, "--omega-max", "values must be positive and finite, got '" + item + "'");
-    }
-    values.push_back(v);
-    begin = end + 1;
-  }
+// "20" or "30,60": one cap for every joint or one per joint [rad/s] (each value already a positive
+// number: the option checks that).
+std::vector<double> CapsPerJoint(const std::vector<double>& values, int dof) {
   if (values.size() != 1 && static_cast<int>(values.size()) != dof) {
     throw wg2::InputError("", 0, "--omega-max",
                           "expected one value or " + std::to_string(dof) + " (one per joint), got " +
@@ -117,28 +97,31 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
                                 "over the workspace, the LMI through Ipopt, and its certification."};
-  std::string model_path, omega_text = "20", objective = "rate", out = "wg2-gains.json", header;
+  std::string model_path, objective = "rate", out = "wg2-gains.json", header;
+  std::vector<double> omega_max = {20.0};
   double tol = 1e-4, time_budget = 60.0;
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
-  command_line.AddOption("--omega-max", omega_text,
-                         "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20");
+  command_line.AddOption("--omega-max", omega_max,
+                         "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20")
+      .Delimiter(',')
+      .Positive()
+      .AtMost(wg2::kMaxOmegaMax);
   command_line.AddOption("--objective", objective, "rate (docs/design.md) or paper (feasp-like)")
       .Choices({"rate", "paper"});
   command_line.AddOption("--out", out, "certificate file (default wg2-gains.json)");
   command_line.AddOption("--emit-header", header,
                          "also write the certified gains as a self-contained C header (wg2_gain_data.h)");
-  command_line.AddOption("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)");
+  command_line.AddOption("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)")
+      .Positive()
+      .Below(1.0);
   command_line.AddOption("--time-budget", time_budget,
-                         "time limit of each branch-and-bound [s] (default 60)");
+                         "time limit of each branch-and-bound [s] (default 60)")
+      .Positive();
   return wg2::RunCommand("wg2-design-gains", command_line, argc, argv, [&] {
-    if (!(tol > 0.0 && tol < 1.0)) throw wg2::InputError("", 0, "--tol", "must be in (0, 1)");
-    if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
-      throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
-    }
     if (out.empty()) throw wg2::InputError("", 0, "--out", "must not be empty");
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     wg2::DesignOptions options;
-    options.omega_max = ParseOmega(omega_text, model.dof());
+    options.omega_max = CapsPerJoint(omega_max, model.dof());
     options.objective =
         objective == "paper" ? wg2::DesignObjective::kPaper : wg2::DesignObjective::kRate;
     options.tol = tol;

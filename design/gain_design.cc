@@ -185,7 +185,7 @@ bool DesignOptions::IsValid(int dof, std::string* why) const {
                 std::to_string(omega_max.size()));
   }
   for (double w : omega_max) {
-    if (!(w > 0.0) || !std::isfinite(w)) return fail("omega_max: every value must be positive and finite");
+    if (!(w > 0.0 && w <= kMaxOmegaMax)) return fail("omega_max: every value must be positive and at most 1e9 rad/s");
   }
   if (!(tol > 0.0 && tol < 1.0)) return fail("tol: must be in (0, 1)");
   if (!(time_budget_seconds > 0.0) || !std::isfinite(time_budget_seconds)) {

@@ -51,6 +51,11 @@ const char* ToString(DesignObjective objective);
 
 inline constexpr double kStage2AlphaFraction = 1.0 - 1e-3;  // docs/design.md
 
+// The largest bandwidth cap a design takes [rad/s]: far above the Nyquist frequency pi rate_hz of any
+// loop rate (a cap there can never be certified, hypothesis `discrete`), and below the caps whose
+// squares overflow the solvers' numbers (1e200 rad/s ran without end).
+inline constexpr double kMaxOmegaMax = 1e9;
+
 struct DesignOptions {
   std::vector<double> omega_max{20.0};  // bandwidth cap [rad/s]: one value, or one per joint
   DesignObjective objective = DesignObjective::kRate;

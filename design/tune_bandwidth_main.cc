@@ -32,18 +32,20 @@ int main(int argc, char** argv) {
                          "recorded log without user torque: at rest first, then moving (repeat --log)")
       .Required();
   command_line.AddOption("--omega-grid", options.omega_grid, "caps to try [rad/s] (default 5,10,20,40,80)")
-      .Delimiter(',');
+      .Delimiter(',')
+      .Positive()
+      .AtMost(wg2::kMaxOmegaMax);
   command_line.AddOption("--frequency", options.frequency_hz,
-                         "frequency of a user's torque for the attenuation [Hz] (default 0.5)");
+                         "frequency of a user's torque for the attenuation [Hz] (default 0.5)")
+      .Positive();
   command_line.AddOption("--noise-target", options.noise_target,
                          "largest acceptable noise rms [N*m]: one value, or one per joint (n1,n2,...)")
-      .Delimiter(',');
+      .Delimiter(',')
+      .Positive();
   command_line.AddOption("--plot", plot_path, "PNG: noise against the time constant, one panel per joint");
-  command_line.AddOption("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)");
+  command_line.AddOption("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)")
+      .Positive();
   return wg2::RunCommand("wg2-tune-bandwidth", command_line, argc, argv, [&] {
-    if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
-      throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
-    }
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     std::string why;
     if (!options.IsValid(model.dof(), &why)) {

@@ -12,7 +12,8 @@ void ObserverCommandOptions::Add(CommandLine* command_line, ObserverArgs* observ
   command_line->AddOption("--friction-placement", friction_placement_, help.friction_placement);
   command_line->AddOption("--verify-budget", observer->verify_budget_seconds,
                           "time budget of the certificate's verification [s]")
-      .ShowDefault();
+      .ShowDefault()
+      .Positive();
 }
 
 void ObserverCommandOptions::SetFriction(ObserverArgs* observer) const {

@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
   command_line.AddOption("--phase", sim.trajectory.phase, "sinusoid phase per joint [rad] (default -pi/2: start at rest)").Delimiter(',');
   command_line.AddOption("--velocity", sim.trajectory.velocity, "constant-velocity speed per joint [rad/s] (0: hold; negative: the first leg goes down)").Delimiter(',');
   command_line.AddOption("--acceleration", sim.trajectory.acceleration, "constant-velocity turnaround acceleration per joint [rad/s^2]").Delimiter(',');
-  command_line.AddOption("--harmonics", sim.trajectory.harmonics, "exciting trajectory: sinusoids per joint").ShowDefault();
+  command_line.AddOption("--harmonics", sim.trajectory.harmonics, "exciting trajectory: sinusoids per joint (1-50)")
+      .ShowDefault()
+      .Range(1, 50);
   command_line.AddOption("--true-friction", true_friction, "simplified+viscous, simplified, original, smooth or none").ShowDefault();
   command_line.AddOption("--viscous", sim.viscous, "unmodelled viscous friction per joint [N*m*s/rad]").Delimiter(',');
   command_line.AddOption("--kp", sim.kp, "PD position gain per joint [N*m/rad]").Delimiter(',');

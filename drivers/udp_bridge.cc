@@ -66,10 +66,13 @@ UdpEndpoint ParseUdpEndpoint(const std::string& text, const std::string& option,
   UdpEndpoint endpoint;
   endpoint.host = text.substr(0, colon);
   const std::string port_text = text.substr(colon + 1);
+  // Digits only: std::stol alone would also take " 80" and "+80".
   long port = -1;
   std::size_t used = 0;
   try {
-    port = std::stol(port_text, &used);
+    if (port_text.find_first_not_of("0123456789") == std::string::npos && port_text.size() <= 5) {
+      port = std::stol(port_text, &used);
+    }
   } catch (const std::exception&) {
     used = 0;
   }

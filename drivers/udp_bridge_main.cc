@@ -57,12 +57,7 @@ wg2::UdpBridgeOptions BridgeOptions(const ServeArgs& args) {
   wg2::UdpBridgeOptions options;
   options.listen = wg2::ParseUdpEndpoint(args.listen, "--listen", true);
   if (!args.peer.empty()) options.peer = wg2::ParseUdpEndpoint(args.peer, "--peer", true);
-  if (!(args.timeout_ms > 0.0)) throw wg2::InputError("", 0, "--timeout-ms", "must be positive");
-  if (!(args.stats_interval > 0.0)) throw wg2::InputError("", 0, "--stats-interval", "must be positive");
-  if (args.duration < 0.0) throw wg2::InputError("", 0, "--duration", "must not be negative");
-  if (args.realtime_priority < 0 || args.realtime_priority > 99) {
-    throw wg2::InputError("", 0, "--realtime", "priority must be in 1..99");
-  }
+  // The numbers' ranges are checked by the options themselves (main()).
   options.timeout_seconds = args.timeout_ms * 1e-3;
   options.stats_interval_seconds = args.stats_interval;
   if (!args.form.empty()) {
@@ -145,17 +140,22 @@ int main(int argc, char** argv) {
                          "HOST:PORT of the only sender answered (port 0: any port of HOST); default: the first "
                          "valid sender is locked in");
   command_line.AddOption("--timeout-ms", args.timeout_ms, "silence after which the stream times out [ms]")
-      .ShowDefault();
+      .ShowDefault()
+      .Positive();
   command_line.AddOption("--stats", args.stats_path,
                          "append the statistics lines (JSON) to this file instead of stderr");
-  command_line.AddOption("--stats-interval", args.stats_interval, "statistics interval [s]").ShowDefault();
+  command_line.AddOption("--stats-interval", args.stats_interval, "statistics interval [s]").ShowDefault().Positive();
+  // Not given (0 inside): until stopped; given, a positive number of seconds (0 or nan would run forever).
   command_line.AddOption("--duration", args.duration,
-                         "stop after this many seconds (default: run until SIGINT/SIGTERM)");
+                         "stop after this many seconds (default: run until SIGINT/SIGTERM)")
+      .Positive();
   command_line.AddOption("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
   command_line.AddOption("--friction-placement", args.placement, "inside or after (default: the model's)");
   command_line.AddOption("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")
-      .ShowDefault();
+      .ShowDefault()
+      .Positive();
   command_line.AddOption("--realtime", args.realtime_priority,
-                         "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed");
+                         "lock memory and run under SCHED_FIFO at this priority (1-99); a warning if not allowed")
+      .Range(1, 99);
   return wg2::RunCommand("wg2-observer-udp", command_line, argc, argv, [&] { return Serve(args); });
 }

@@ -23,12 +23,9 @@ int main(int argc, char** argv) {
   command_line.AddOption("CERT", certificate_path, "certificate file (wg2-ndo-certificate/1 JSON)").Required();
   command_line.AddOption("--model", model_path, "robot model file (default: the built-in WG2)");
   command_line.AddFlag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
-  command_line.AddOption("--time-budget", budget, "bound on the proof work [s]");
+  command_line.AddOption("--time-budget", budget, "bound on the proof work [s]").Positive();
   command_line.AddFlag("--progress", progress, "progress lines on stderr");
   return wg2::RunCommand("wg2-verify-gains", command_line, argc, argv, [&] {
-    if (!std::isfinite(budget) || !(budget > 0.0)) {
-      throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
-    }
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     const wg2::Certificate certificate = wg2::LoadCertificateFile(certificate_path);
     if (certificate.dof() != model.dof()) {
