@@ -240,11 +240,16 @@ struct Context {
  private:
   static std::chrono::steady_clock::time_point Deadline(std::chrono::steady_clock::time_point start,
                                                         const VerifyOptions& options) {
+    using Clock = std::chrono::steady_clock;
     const double budget = std::isfinite(options.time_budget_seconds) && options.time_budget_seconds > 0
                               ? options.time_budget_seconds
                               : 0.0;
-    return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                       std::chrono::duration<double>(budget));
+    // The clock counts nanoseconds in 64 bits: a budget beyond what is left of its range (about
+    // 9.2e9 s) would wrap the deadline into the past and refute a valid certificate, so it means
+    // "no deadline" instead (the 1 s margin covers the rounding of the conversions).
+    const double left = std::chrono::duration<double>(Clock::time_point::max() - start).count();
+    if (!(budget < left - 1.0)) return Clock::time_point::max();
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
   }
 };
 
