@@ -28,6 +28,7 @@
 #include "drivers/simulated_robot.h"
 #include "drivers/udp_bridge.h"
 #include "drivers/udp_datagram.h"
+#include "observer/format.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
@@ -52,6 +53,31 @@ struct SoakOptions {
   double duration = 60.0, rate_hz = 1000.0, deadline_ms = 1.0;
   int realtime_priority = 0;
 };
+
+// The bounds of a soak run. The states are simulated and encoded before the clock starts (176 bytes
+// each, 24 more for their answers), so their count bounds the memory: at most an hour at 1 kHz
+// (about 720 MB). A loopback round trip takes tens of microseconds, so no schedule faster than
+// 100 kHz can be kept; the simulated robot runs at most 1e6 s.
+constexpr double kMaxSoakRateHz = 1e5;
+constexpr double kMaxSoakDuration = 1e6;  // [s]
+constexpr double kMaxSoakStates = 3.6e6;
+
+// Refuses a schedule that cannot run: one whose first period already outlasts the run (it would
+// send one state and sleep past --duration), or one of more states than kMaxSoakStates.
+void CheckSchedule(const SoakOptions& options) {
+  const double period = 1.0 / options.rate_hz;
+  if (period > options.duration) {
+    throw wg2::InputError("", 0, "--rate",
+                          "the period 1/rate = " + wg2::FormatNumber(period) + " s exceeds --duration " +
+                              wg2::FormatNumber(options.duration) + " s");
+  }
+  const double states = std::floor(options.duration * options.rate_hz) + 1.0;
+  if (states > kMaxSoakStates) {
+    throw wg2::InputError("", 0, "--duration",
+                          "--duration * --rate gives " + wg2::FormatNumber(states) + " states, more than " +
+                              wg2::FormatNumber(kMaxSoakStates) + " (an hour at 1 kHz): they are held in memory");
+  }
+}
 
 // The encoded state datagrams of one simulated run, all of one session.
 struct StateStream {
@@ -228,9 +254,7 @@ void PrintSummary(const SoakSummary& s, double rate_hz, double deadline_ms) {
 }
 
 int Soak(const SoakOptions& options) {
-  if (!(options.duration > 0.0) || !(options.rate_hz > 0.0) || !(options.deadline_ms > 0.0)) {
-    throw wg2::InputError("", 0, "--duration/--rate/--deadline-ms", "must be positive");
-  }
+  CheckSchedule(options);  // the options' own ranges are checked by the command line (main())
   const wg2::UdpEndpoint endpoint = wg2::ParseUdpEndpoint(options.connect, "--connect", false);
   const wg2::UdpPeer bridge = wg2::ResolveUdpEndpoint(endpoint, "--connect");
 
@@ -262,10 +286,15 @@ int main(int argc, char** argv) {
                                 "times and deadline misses."};
   SoakOptions options;
   command_line.AddOption("--connect", options.connect, "HOST:PORT of the bridge").ShowDefault();
-  command_line.AddOption("--duration", options.duration, "[s]").ShowDefault();
-  command_line.AddOption("--rate", options.rate_hz, "send rate [Hz] (the certificate's)").ShowDefault();
+  command_line.AddOption("--duration", options.duration, "[s]").ShowDefault().Positive().AtMost(kMaxSoakDuration);
+  command_line.AddOption("--rate", options.rate_hz, "send rate [Hz] (the certificate's)")
+      .ShowDefault()
+      .Positive()
+      .AtMost(kMaxSoakRateHz);
   command_line.AddOption("--deadline-ms", options.deadline_ms, "an answer later than this is a miss [ms]")
-      .ShowDefault();
-  command_line.AddOption("--realtime", options.realtime_priority, "SCHED_FIFO priority (1-99) and mlockall");
+      .ShowDefault()
+      .Positive();
+  command_line.AddOption("--realtime", options.realtime_priority, "SCHED_FIFO priority (1-99) and mlockall")
+      .Range(1, 99);
   return wg2::RunCommand("wg2-udp-soak", command_line, argc, argv, [&] { return Soak(options); });
 }
