@@ -84,10 +84,16 @@ int Check(const wg2::RobotModel& model, const std::string& source) {
   }
   std::printf("  total moving mass %g kg\n", total_mass);
   const wg2::MassMatrixRange range = wg2::SampleMassMatrixRange(model);
-  std::printf("  eig M(q) on a %d-state grid (%d per joint; M does not depend on q1): [%.6g, %.6g] kg*m^2,"
-              " ratio %.4g\n",
-              range.grid_points, range.points_per_joint, range.lambda_min, range.lambda_max,
-              range.lambda_max / range.lambda_min);
+  if (range.points_per_joint > 0) {
+    std::printf("  eig M(q) on a %d-state grid (%d per joint; M does not depend on q1): [%.6g, %.6g] kg*m^2,"
+                " ratio %.4g\n",
+                range.grid_points, range.points_per_joint, range.lambda_min, range.lambda_max,
+                range.lambda_max / range.lambda_min);
+  } else {
+    std::printf("  eig M(q) at %d random states (too many joints for a grid; M does not depend on q1):"
+                " [%.6g, %.6g] kg*m^2, ratio %.4g\n",
+                range.grid_points, range.lambda_min, range.lambda_max, range.lambda_max / range.lambda_min);
+  }
   return 0;
 }
 
