@@ -243,6 +243,15 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   } catch (const std::invalid_argument& e) {
     throw InputError("", 0, "", std::string("simulation option --") + e.what());
   }
+  // The log is held in memory and must read back within the limit of a log (kLogFile, 1024 MiB):
+  // an hour at 1 kHz is about 500 MiB, and a run of 1e6 s would exhaust the memory first.
+  constexpr long kMaxSimulatedSamples = 3600000;
+  if (robot->sample_count() > kMaxSimulatedSamples) {
+    throw InputError("", 0, "--duration",
+                     FormatNumber(options.duration) + " s at " + FormatNumber(rate) + " Hz is " +
+                         std::to_string(robot->sample_count()) + " samples, more than " +
+                         std::to_string(kMaxSimulatedSamples) + " (an hour at 1 kHz): the log could not be read back");
+  }
   const SimulatedRobotOptions& used = robot->options();
   out << "simulate: " << plant.name << " for " << used.duration << " s at " << rate << " Hz ("
       << robot->sample_count() << " samples, RK4 with " << used.substeps << " substeps), "

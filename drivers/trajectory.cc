@@ -1,5 +1,6 @@
 #include "drivers/trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -32,7 +33,59 @@ void Resolve(const std::string& field, int n, std::vector<double>* values,
   }
 }
 
+// The reference's envelope for joint i against the joint's limits: the simulated robot's PD loop
+// would drive the plant outside them without a word, and a log recorded there is of no robot. A
+// reference reaching a limit exactly (amplitude = half the travel) is allowed.
+void CheckWithinLimits(const JointSpec& joint, int i, const std::string& field, double low, double high,
+                       double peak_speed, const std::string& speed_field, const std::string& speed_text) {
+  const double slack = 1e-12 * std::max(1.0, std::abs(joint.q_max - joint.q_min));
+  if (low < joint.q_min - slack || high > joint.q_max + slack) {
+    Fail(field, i,
+         "the reference reaches [" + FormatNumber(low, 6) + ", " + FormatNumber(high, 6) +
+             "], beyond the position limits [" + FormatNumber(joint.q_min, 6) + ", " +
+             FormatNumber(joint.q_max, 6) + "] of joint '" + joint.name + "'");
+  }
+  if (peak_speed > joint.dq_max * (1.0 + 1e-12)) {
+    Fail(speed_field, i,
+         "the reference's peak speed " + speed_text + " = " + FormatNumber(peak_speed, 6) +
+             " exceeds the velocity limit " + FormatNumber(joint.dq_max, 6) + " of joint '" + joint.name + "'");
+  }
+}
+
 }  // namespace
+
+void ReferenceTrajectory::CheckLimits(const RobotModel& model) const {
+  const TrajectoryOptions& o = options_;
+  for (int i = 0; i < dof(); ++i) {
+    const JointSpec& joint = model.joints[i];
+    const double c = o.offset[i];
+    switch (o.kind) {
+      case TrajectoryKind::kHold:
+        CheckWithinLimits(joint, i, "offset", c, c, 0.0, "", "");
+        break;
+      case TrajectoryKind::kSinusoid: {
+        const double a = std::abs(o.amplitude[i]);
+        CheckWithinLimits(joint, i, "amplitude", c - a, c + a, a * 2.0 * kPi * o.frequency[i], "frequency",
+                          "amplitude * 2 pi frequency");
+        break;
+      }
+      case TrajectoryKind::kConstantVelocity: {
+        // A joint with velocity 0 holds its offset.
+        const double a = o.velocity[i] == 0.0 ? 0.0 : std::abs(o.amplitude[i]);
+        CheckWithinLimits(joint, i, "amplitude", c - a, c + a, std::abs(o.velocity[i]), "velocity", "|velocity|");
+        break;
+      }
+      case TrajectoryKind::kExciting: {
+        // Its peak velocity is scaled to 0.9 dq_max by construction; its reach is the sum of the
+        // harmonics' amplitudes.
+        double a = 0.0;
+        for (double ak : exciting_amplitude_[i]) a += std::abs(ak);
+        CheckWithinLimits(joint, i, "amplitude", c - a, c + a, 0.0, "", "");
+        break;
+      }
+    }
+  }
+}
 
 ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const TrajectoryOptions& options,
                                          std::uint64_t seed)
@@ -129,6 +182,7 @@ ReferenceTrajectory::ReferenceTrajectory(const RobotModel& model, const Trajecto
       for (int k = 0; k < o.harmonics; ++k) exciting_amplitude_[i][k] *= scale;
     }
   }
+  CheckLimits(model);
 }
 
 void ReferenceTrajectory::Evaluate(double t, Eigen::VectorXd* q, Eigen::VectorXd* dq) const {

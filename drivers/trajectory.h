@@ -50,7 +50,8 @@ struct TrajectoryOptions {
 class ReferenceTrajectory {
  public:
   // Fills the defaults for `model` and checks every value; throws std::invalid_argument naming the
-  // option (e.g. "amplitude[2]: ...") when one is unusable. `seed` draws the exciting phases.
+  // option (e.g. "amplitude[2]: ...") when one is unusable, including a reference that leaves the
+  // joint's position limits or exceeds its velocity limit. `seed` draws the exciting phases.
   ReferenceTrajectory(const RobotModel& model, const TrajectoryOptions& options, std::uint64_t seed);
 
   // q_ref(t), dq_ref(t) into vectors of size dof. No allocation.
@@ -61,6 +62,8 @@ class ReferenceTrajectory {
   int dof() const { return static_cast<int>(options_.offset.size()); }
 
  private:
+  void CheckLimits(const RobotModel& model) const;  // throws std::invalid_argument (above)
+
   TrajectoryOptions options_;
   std::vector<std::vector<double>> exciting_amplitude_, exciting_phase_;  // [joint][harmonic]
 };

@@ -113,7 +113,10 @@ TEST(SimulatedRobot, SaturatesTheMotorTorque) {
   options.kp = {500.0, 500.0};  // far too stiff: the step to the start of the sinusoid saturates
   options.trajectory.phase = {0.0, 0.0};
   options.trajectory.kind = TrajectoryKind::kSinusoid;
-  options.trajectory.frequency = {2.0, 2.0};
+  // At the joints' velocity limit (2 rad/s at the default amplitudes pi/4 and pi/6), not beyond (the
+  // reference stays within the model's limits), and the user pushes harder than the motors can hold.
+  options.trajectory.frequency = {2.0 / (2.0 * kPi * kPi / 4.0), 2.0 / (2.0 * kPi * kPi / 6.0)};
+  options.profile = TorqueProfile({0.0, 1.0}, Eigen::MatrixXd{{3.0, 3.0}, {1.5, 1.5}});
   const RecordedLog log = SimulateLog(model, options);
   for (int i = 0; i < 2; ++i) {
     const double limit = model.joints[i].torque_limit;
