@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +74,66 @@ TEST(DesignGainsCommand, BadInputExitsOne) {
 }
 
 bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "wg2_design_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// The WG2 model with its name made of bytes that are not UTF-8 (they would abort the JSON writer).
+std::string WriteModelNamedInLatin1() {
+  std::string yaml(wg2::kBuiltinWg2ModelYaml);
+  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe92\"");
+  const std::string path = TempPath("latin1.yaml");
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+// Numbers, paths and files refused before any work, with the option or file named, and nothing
+// written.
+TEST(DesignGainsCommand, RefusesBadNumbersEmptyPathsAndUnreadableModels) {
+  const std::string out = TempPath("never.json");
+  const std::string dir = TempPath("dir");
+  std::filesystem::create_directories(dir);
+  const std::string latin1 = WriteModelNamedInLatin1();
+  const std::vector<wg2::testing::Refusal> refusals = {
+      {"--time-budget nan", "--time-budget: 'nan' is not a decimal number"},
+      {"--time-budget inf", "--time-budget: 'inf' is not a decimal number"},
+      {"--time-budget 0", "--time-budget: must be > 0, got 0"},
+      {"--time-budget -1", "--time-budget: must be > 0, got -1"},
+      {"--time-budget 1e400", "--time-budget: '1e400' is beyond the range of a double"},
+      {"--tol 1", "--tol: must be in (0, 1), got 1"},
+      {"--tol nan", "--tol: 'nan' is not a decimal number"},
+      {"--omega-max 20,,20", "--omega-max: element 2 of '20,,20': empty"},
+      {"--omega-max 20,", "--omega-max: element 2 of '20,': empty"},
+      {"--omega-max 0x14", "--omega-max: '0x14' is not a decimal number"},
+      {"--omega-max ' 20'", "--omega-max: ' 20' is not a decimal number"},
+      {"--omega-max 20,inf", "--omega-max: element 2 of '20,inf': 'inf' is not a decimal number"},
+      {"--omega-max 0", "--omega-max: must be in (0, 1000000000], got 0"},
+      {"--omega-max 1e200", "--omega-max: must be in (0, 1000000000], got 1e200"},  // ran without end
+      {"--omega-max 1,2,3", "--omega-max: expected one value or 2 (one per joint), got 3"},
+      {"--emit-header ''", "--emit-header: must not be empty"},
+      {"--model ''", "--model: must not be empty"},
+      {"--model /dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a model"},
+      {"--model " + dir, dir + ": is a directory, not a model"},
+      {"--model " + latin1, latin1 + ":8: name: not valid UTF-8"},
+  };
+  for (const std::string& unmet :
+       wg2::testing::UnmetRefusals(WG2_DESIGN_GAINS_EXE, refusals, TempPath("refusal"), 30)) {
+    ADD_FAILURE() << unmet;
+  }
+  const wg2::testing::CommandRun run = RunDesign("--model /dev/zero --out " + out);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_FALSE(Exists(out));
+}
+
+// The steady clock counts nanoseconds in 64 bits: a budget beyond 9.2e9 s once wrapped the gate's
+// verification deadline into the past, and a valid design was refused.
+TEST(DesignGainsCommand, AHugeTimeBudgetStillCertifies) {
+  const std::string out = TempPath("huge_budget.json");
+  const wg2::testing::CommandRun run = RunDesign("--time-budget 1e10 --out " + out);
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_TRUE(Exists(out));
+}
 
 // "Certified" means the observer runs it: over bandwidth caps from 1 to 1e4 rad/s (one for every
 // joint and per joint) and loop rates from 100 Hz to 10 kHz, every run exits 0 with a certificate

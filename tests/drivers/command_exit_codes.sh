@@ -3,6 +3,7 @@
 # written by wg2-simulate replayed by wg2-replay to a byte-identical estimates file.
 #   command_exit_codes.sh BIN_DIR WORK_DIR
 set -uo pipefail
+model_yaml=$(cd "$(dirname "$0")/../../examples/wg2" && pwd)/wg2.yaml
 . "$(dirname "$0")/../testing/command_checks.sh" "$1" "$2"
 expect 0 "$bin/wg2-design-gains" --omega-max 20 --out gains.json
 printf 't,tau_int1,tau_int2\n0,0,0\n1,0,0\n1.01,0.2,-0.05\n' > profile.csv
@@ -45,4 +46,71 @@ grep -q "recommended: wg2-design-gains --omega-max 40,40" out.txt || { cat out.t
 [ -s tune.png ] || fail "tune-bandwidth: no plot"
 expect 1 "$bin/wg2-tune-bandwidth" --log rest.csv --noise-target 1,2,3
 grep -q -- "--noise-target" err.txt || fail "tune-bandwidth: bad --noise-target not named"
+
+# Numbers, paths and input files in options (issue 15): each refused with exit 1 before anything
+# runs, naming the option (and the bad element of a list) or the file and the reason.
+mkdir -p adir
+sed 's/^name: wg2$/name: "wg\xe92"/' "$model_yaml" > latin1.yaml  # Latin-1, not UTF-8
+{ cat "$model_yaml"; head -c 17000000 /dev/zero | tr '\0' '#'; } > big.yaml
+refuse "--q: element 2 of '0,,0': empty, not a number" "$bin/wg2-model" eval --q 0,,0 --dq 0,0
+refuse "--q: element 3 of '0,0,': empty, not a number" "$bin/wg2-model" eval --q 0,0, --dq 0,0
+refuse "--q: element 1 of '0x10,0': '0x10' is not a decimal number" "$bin/wg2-model" eval --q 0x10,0 --dq 0,0
+refuse "--q: element 1 of '1e,0': '1e' is not a decimal number" "$bin/wg2-model" eval --q 1e,0 --dq 0,0
+refuse "--dq: element 1 of ' 1,0': ' 1' is not a decimal number" "$bin/wg2-model" eval --q 0,0 --dq " 1,0"
+refuse "--dq: element 2 of '0,inf': 'inf' is not a decimal number" "$bin/wg2-model" eval --q 0,0 --dq 0,inf
+refuse "--q: needs 2 comma-separated values (one per joint), got 3" "$bin/wg2-model" eval --q 0,0,0 --dq 0,0
+refuse "--model: must not be empty" "$bin/wg2-model" check --model ""
+refuse "/dev/zero: is not a regular file (a device or a socket), not a model" "$bin/wg2-model" check --model /dev/zero
+refuse "adir: is a directory, not a model" "$bin/wg2-model" check --model adir
+refuse "big.yaml: larger than 16 MiB, the limit for a model" "$bin/wg2-model" check --model big.yaml
+refuse "latin1.yaml:8: name: not valid UTF-8" "$bin/wg2-model" check --model latin1.yaml
+# A 50-joint model is checked in a bounded time: M at a fixed number of random states, not a grid.
+{ sed '/^  - name: fe/,$d' "$model_yaml"
+  for k in $(seq 2 50); do sed -n '/^  - name: fe/,$p' "$model_yaml" | sed "s/- name: fe .*/- name: j$k/"; done
+} > joints50.yaml
+timeout 30 "$bin/wg2-model" check --model joints50.yaml > out.txt 2> err.txt
+code=$?
+[ "$code" -eq 0 ] || { cat err.txt >&2; fail "wg2-model check of 50 joints: exit $code (124: timed out)"; }
+grep -q "50 joints" out.txt && grep -q "eig M(q) at 4096 random states" out.txt || { cat out.txt >&2; fail "50 joints: no sampled eig M"; }
+
+refuse "--duration: 'nan' is not a decimal number" "$bin/wg2-simulate" --out never.csv --duration nan
+refuse "--duration: must lie in [0, 1e6] s, got 10000000" "$bin/wg2-simulate" --out never.csv --duration 1e7
+refuse "--duration: 3700 s at 1000 Hz is 3700001 samples, more than 3600000 (an hour at 1 kHz)" \
+  "$bin/wg2-simulate" --out never.csv --duration 3700
+refuse "--amplitude[1]: the reference reaches [-10, 10], beyond the position limits [-1.5708, 1.5708] of joint 'ps'" \
+  "$bin/wg2-simulate" --out never.csv --amplitude 10,10
+refuse "--frequency[1]: the reference's peak speed amplitude * 2 pi frequency = 24.674 exceeds the velocity limit 2 of joint 'ps'" \
+  "$bin/wg2-simulate" --out never.csv --frequency 5,0.1
+refuse "--velocity[1]: the reference's peak speed |velocity| = 5 exceeds the velocity limit 2 of joint 'ps'" \
+  "$bin/wg2-simulate" --out never.csv --trajectory constant-velocity --velocity 5,0
+refuse "--offset[2]: the reference reaches [2, 2], beyond the position limits [-1.0472, 1.0472] of joint 'fe'" \
+  "$bin/wg2-simulate" --out never.csv --trajectory hold --offset 0,2
+refuse "--harmonics: must be in [1, 50], got 0" "$bin/wg2-simulate" --out never.csv --harmonics 0
+refuse "--kp: element 2 of '1,,1': empty, not a number" "$bin/wg2-simulate" --out never.csv --kp 1,,1
+refuse "--seed: '-1' is not a whole decimal number of at least 0" "$bin/wg2-simulate" --out never.csv --seed -1
+refuse "--substeps: '1.5' is not a whole decimal number" "$bin/wg2-simulate" --out never.csv --substeps 1.5
+refuse "--pd-bandwidth: 'inf' is not a decimal number" "$bin/wg2-simulate" --out never.csv --pd-bandwidth inf
+refuse "--verify-budget: must be > 0, got 0" "$bin/wg2-simulate" --cert gains.json --out never.csv --verify-budget 0
+refuse "--verify-budget: 'nan' is not a decimal number" "$bin/wg2-simulate" --cert gains.json --out never.csv --verify-budget nan
+refuse "--cert: must not be empty" "$bin/wg2-simulate" --cert "" --out never.csv
+refuse "/dev/zero: is not a regular file (a device or a socket), not a torque profile" \
+  "$bin/wg2-simulate" --profile /dev/zero --out never.csv
+[ ! -e never.csv ] || fail "a log written for refused options"
+refuse "--verify-budget: must be > 0, got -1" "$bin/wg2-replay" --cert gains.json --log log.csv --out never.csv --verify-budget -1
+refuse "/dev/zero: is not a regular file (a device or a socket), not a log" \
+  "$bin/wg2-replay" --cert gains.json --log /dev/zero --out never.csv
+refuse "/dev/zero: is not a regular file (a device or a socket), not a certificate" \
+  "$bin/wg2-replay" --cert /dev/zero --log log.csv --out never.csv
+refuse "adir: is a directory, not a log" "$bin/wg2-replay" --cert gains.json --log adir --out never.csv
+[ ! -e never.csv ] || fail "estimates written for refused options"
+refuse "--filter-hz: 'nan' is not a decimal number" "$bin/wg2-validate-model" --log log.csv --filter-hz nan
+refuse "--log: must not be empty" "$bin/wg2-validate-model" --log ""
+refuse "--omega-grid: element 2 of '10,,40': empty, not a number" "$bin/wg2-tune-bandwidth" --log rest.csv --omega-grid 10,,40
+refuse "--omega-grid: element 2 of '10,1e200': must be in (0, 1000000000], got 1e200" \
+  "$bin/wg2-tune-bandwidth" --log rest.csv --omega-grid 10,1e200
+refuse "--frequency: must be > 0, got 0" "$bin/wg2-tune-bandwidth" --log rest.csv --frequency 0
+refuse "--noise-target: 'inf' is not a decimal number" "$bin/wg2-tune-bandwidth" --log rest.csv --noise-target inf
+refuse "--time-budget: 'nan' is not a decimal number" "$bin/wg2-tune-bandwidth" --log rest.csv --time-budget nan
+# A budget beyond the 64-bit nanosecond clock (9.2e9 s) once refused a valid certificate.
+expect 0 "$bin/wg2-replay" --cert gains.json --log log.csv --out huge_budget.csv --verify-budget 1e10
 echo "ok"

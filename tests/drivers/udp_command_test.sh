@@ -17,6 +17,32 @@ expect 1 "$bin/wg2-observer-udp" --cert gains10.json
 grep -q "discrete" err.txt || fail "refused certificate: hypothesis not named"
 expect 1 "$bin/wg2-observer-udp" --cert missing.json
 grep -q "missing.json" err.txt || fail "missing certificate not named"
+# Numbers in options (issue 15): refused with exit 1 naming the option, not served (--duration nan
+# or 0 once ran forever; --realtime 0 was accepted though the range is 1-99).
+refuse "--duration: 'nan' is not a decimal number" "$bin/wg2-observer-udp" --cert gains.json --duration nan
+refuse "--duration: must be > 0, got 0" "$bin/wg2-observer-udp" --cert gains.json --duration 0
+refuse "--duration: must be > 0, got -1" "$bin/wg2-observer-udp" --cert gains.json --duration -1
+refuse "--realtime: must be in [1, 99], got 0" "$bin/wg2-observer-udp" --cert gains.json --realtime 0
+refuse "--realtime: must be in [1, 99], got 100" "$bin/wg2-observer-udp" --cert gains.json --realtime 100
+refuse "--timeout-ms: 'nan' is not a decimal number" "$bin/wg2-observer-udp" --cert gains.json --timeout-ms nan
+refuse "--stats-interval: must be > 0, got 0" "$bin/wg2-observer-udp" --cert gains.json --stats-interval 0
+refuse "--verify-budget: must be > 0, got 0" "$bin/wg2-observer-udp" --cert gains.json --verify-budget 0
+refuse "--verify-budget: 'inf' is not a decimal number" "$bin/wg2-observer-udp" --cert gains.json --verify-budget inf
+refuse "--stats: must not be empty" "$bin/wg2-observer-udp" --cert gains.json --stats ""
+refuse "--listen: port ' 80' is not a number in 0..65535" "$bin/wg2-observer-udp" --cert gains.json --listen "127.0.0.1: 80"
+refuse "/dev/zero: is not a regular file (a device or a socket), not a certificate" \
+  "$bin/wg2-observer-udp" --cert /dev/zero
+# The soak client: a rate whose buffers would not fit (1e9 Hz once aborted with bad_alloc), one whose
+# period outlasts the run (1e-9 Hz once ignored --duration), and the other numbers.
+refuse "--rate: must be in (0, 100000], got 1e9" "$bin/wg2-udp-soak" --rate 1e9
+refuse "--rate: the period 1/rate = 1e+09 s exceeds --duration 60 s" "$bin/wg2-udp-soak" --rate 1e-9
+refuse "--rate: must be in (0, 100000], got 0" "$bin/wg2-udp-soak" --rate 0
+refuse "--duration: --duration * --rate gives 4e+06 states, more than 3.6e+06" "$bin/wg2-udp-soak" --duration 4000
+refuse "--duration: 'nan' is not a decimal number" "$bin/wg2-udp-soak" --duration nan
+refuse "--duration: must be in (0, 1000000], got 1e7" "$bin/wg2-udp-soak" --duration 1e7 --rate 0.1
+refuse "--deadline-ms: must be > 0, got 0" "$bin/wg2-udp-soak" --deadline-ms 0
+refuse "--realtime: must be in [1, 99], got 0" "$bin/wg2-udp-soak" --realtime 0
+refuse "--connect: port '0x50' is not a number in 1..65535" "$bin/wg2-udp-soak" --connect 127.0.0.1:0x50
 
 # Serve on a free port, read it from the start line, feed 1 s at 1 kHz (1001 states), stop with SIGTERM.
 pid=
@@ -40,7 +66,8 @@ stop() {
   pid=
   [ "$code" -eq 0 ] || fail "exit $code after SIGTERM (expected 0)"
 }
-serve --stats stats.jsonl --timeout-ms 5000
+# --verify-budget beyond the 64-bit nanosecond clock (9.2e9 s) once refused this valid certificate.
+serve --stats stats.jsonl --timeout-ms 5000 --verify-budget 1e10
 expect 0 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 1
 grep -q '"sent":1001,"answered":1001,"unanswered":0' out.txt || { cat out.txt >&2; fail "not every state answered"; }
 stop

@@ -20,4 +20,19 @@ CommandRun RunCommand(const std::string& executable, const std::string& args,
   return run;
 }
 
+std::vector<std::string> UnmetRefusals(const std::string& executable, const std::vector<Refusal>& refusals,
+                                       const std::string& capture_stem, int timeout_seconds) {
+  std::vector<std::string> unmet;
+  for (const Refusal& r : refusals) {
+    const CommandRun run =
+        RunCommand("timeout " + std::to_string(timeout_seconds) + " " + executable, r.args, capture_stem);
+    if (run.exit_code != 1 || run.err.find(r.named) == std::string::npos) {
+      unmet.push_back("'" + r.args + "': exit " + std::to_string(run.exit_code) +
+                      (run.exit_code == 124 ? " (timed out)" : "") + ", expected 1 naming '" + r.named +
+                      "'; stderr: " + run.err);
+    }
+  }
+  return unmet;
+}
+
 }  // namespace wg2::testing

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -186,6 +187,38 @@ TEST_F(CommandTest, RefusesACertificateForAnotherJointCount) {
   const CommandRun run = Execute(path);
   EXPECT_EQ(run.exit_code, kExitBadInput) << run.out << run.err;
   EXPECT_NE(run.err.find("workspace.q_min"), std::string::npos) << run.err;
+}
+
+// Every number of --time-budget that is not a positive decimal, and inputs that are not files of
+// their kind, are option or input errors (exit 1), not a certificate "refused" (exit 3).
+TEST_F(CommandTest, RefusesBadBudgetsAndUnreadableInputsAsBadInput) {
+  const std::string cert = WriteCertificate("good.json", good_);
+  std::string yaml = ReadTextFile(std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
+  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe92\"");  // Latin-1, not UTF-8
+  const std::string latin1 = Write("latin1.yaml", yaml);
+  const std::vector<Refusal> refusals = {
+      {cert + " --time-budget 0", "--time-budget: must be > 0, got 0"},
+      {cert + " --time-budget -1", "--time-budget: must be > 0, got -1"},
+      {cert + " --time-budget nan", "--time-budget: 'nan' is not a decimal number"},
+      {cert + " --time-budget inf", "--time-budget: 'inf' is not a decimal number"},
+      {cert + " --time-budget 0x10", "--time-budget: '0x10' is not a decimal number"},
+      {cert + " --time-budget ''", "--time-budget: empty, not a number"},
+      {"/dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a certificate"},
+      {dir_.string(), dir_.string() + ": is a directory, not a certificate"},
+      {cert + " --model /dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a model"},
+      {cert + " --model ''", "--model: must not be empty"},
+      {cert + " --model " + latin1, latin1 + ":8: name: not valid UTF-8"},
+  };
+  for (const std::string& unmet : UnmetRefusals(WG2_VERIFY_GAINS_EXE, refusals, (dir_ / "refusal").string())) {
+    ADD_FAILURE() << unmet;
+  }
+}
+
+// A budget beyond the 64-bit nanosecond clock's range (9.2e9 s) once wrapped the deadline into the
+// past: every search "ran out of time" and a valid certificate was not certified.
+TEST_F(CommandTest, AHugeTimeBudgetStillCertifies) {
+  const CommandRun run = Execute(WriteCertificate("good.json", good_) + " --time-budget 1e10");
+  EXPECT_EQ(run.exit_code, kExitCertified) << run.out << run.err;
 }
 
 TEST_F(CommandTest, RefusesBadOptionsAndFiles) {

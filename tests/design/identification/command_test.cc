@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -116,6 +117,41 @@ TEST(IdentifyFrictionCommand, BadLogsAreRefusedWithFileLineAndReason) {
   run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, "--log " + Dir() + "/short.csv --joint 2");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("log too short for friction identification"), std::string::npos) << run.err;
+}
+
+// Numbers and files in options (issue 15): refused before any fit, exit 1, naming the option (and
+// the bad element of a list) or the file and the reason.
+TEST(IdentificationCommands, RefuseBadNumbersEmptyPathsAndFilesThatAreNoLogOrModel) {
+  const std::string dir = Dir() + "/adir";
+  std::filesystem::create_directories(dir);
+  const std::string log = " --log " + Dir() + "/cv0.csv";
+  FrictionLogs();  // writes cv0.csv
+  const std::vector<testing::Refusal> friction = {
+      {log + " --joint 0x1", "--joint: '0x1' is not a whole decimal number"},
+      {log + " --joint 1.5", "--joint: '1.5' is not a whole decimal number"},
+      {log + " --joint 2 --breakpoints -0.1,,0.1", "--breakpoints: element 2 of '-0.1,,0.1': empty, not a number"},
+      {log + " --joint 2 --breakpoints 0,inf", "--breakpoints: element 2 of '0,inf': 'inf' is not a decimal number"},
+      {log + " --joint 2 --filter-hz nan", "--filter-hz: 'nan' is not a decimal number"},
+      {log + " --joint 2 --loss-scale 1e999", "--loss-scale: '1e999' is beyond the range of a double"},
+      {log + " --joint 2 --points ''", "--points: must not be empty"},
+      {log + " --joint 2 --update-model ''", "--update-model: must not be empty"},
+      {log + " --joint 2 --update-model /dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a model"},
+      {"--log /dev/zero --joint 2", "/dev/zero: is not a regular file (a device or a socket), not a log"},
+      {"--log " + dir + " --joint 2", dir + ": is a directory, not a log"},
+  };
+  for (const std::string& unmet : testing::UnmetRefusals(WG2_IDENTIFY_FRICTION_EXE, friction, Dir() + "/refusal")) {
+    ADD_FAILURE() << unmet;
+  }
+  const std::vector<testing::Refusal> inertia = {
+      {log + " --decimate 0x2", "--decimate: '0x2' is not a whole decimal number"},
+      {log + " --rest-speed inf", "--rest-speed: 'inf' is not a decimal number"},
+      {log + " --prior-weight ''", "--prior-weight: empty, not a number"},
+      {log + " --model /dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a model"},
+      {"--log " + dir, dir + ": is a directory, not a log"},
+  };
+  for (const std::string& unmet : testing::UnmetRefusals(WG2_IDENTIFY_INERTIA_EXE, inertia, Dir() + "/refusal")) {
+    ADD_FAILURE() << unmet;
+  }
 }
 
 // An exciting run of the perturbed WG2 as a file: the --log argument.
