@@ -36,7 +36,7 @@ wg2_target_defaults(wg2_interval_math)
 # File formats: robot model YAML, model hash, certificate JSON, CSV tables and the logs, estimates and
 # torque profiles made of them, the C gain header (its types are observer/io/wg2_gain_data.h,
 # embedded at build time so the header written and the header read cannot drift apart), atomic
-# writes, the built-in models.
+# writes and the transaction of a command's outputs, the built-in models.
 wg2_embed_text(${PROJECT_BINARY_DIR}/generated/builtin_wg2_model_text.cc kBuiltinWg2ModelYaml
                ${PROJECT_SOURCE_DIR}/examples/wg2/wg2.yaml)
 wg2_embed_text(${PROJECT_BINARY_DIR}/generated/gain_data_header_text.cc kGainDataHeaderText
@@ -47,6 +47,7 @@ add_library(wg2_io STATIC
   io/builtin_models.cc
   io/certificate_json.cc
   io/atomic_file.cc
+  io/output_files.cc
   io/csv.cc
   io/log_files.cc
   io/torque_profile.cc

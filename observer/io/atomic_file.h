@@ -15,6 +15,14 @@ std::string ReadTextFile(const std::string& path);
 // Throws InputError (file, reason) when the file cannot be written; the target is then unchanged.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
+// The halves of an atomic write that the transaction of a command's outputs (observer/io/output_files.h)
+// puts its rename after. A new, empty file next to `path` (named `path`.tmp.XXXXXX, with the
+// permissions of a file the user creates), or `contents` written there and flushed to disk; returns
+// its name. Throws InputError (path, field, reason) when it cannot be made; nothing is then left.
+std::string CreateTemporaryNextTo(const std::string& path, const std::string& field);
+std::string WriteTemporaryNextTo(const std::string& path, std::string_view contents,
+                                 const std::string& field);
+
 }  // namespace wg2
 
 #endif  // WG2_OBSERVER_IO_ATOMIC_FILE_H_
