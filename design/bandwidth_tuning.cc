@@ -229,12 +229,16 @@ std::string TuningSummary(const RobotModel& model, const BandwidthTuning& tuning
 }
 
 void PlotTuning(const RobotModel& model, const BandwidthTuning& tuning,
-                const BandwidthTuningOptions& options, const std::string& png_path) {
+                const BandwidthTuningOptions& options, const std::string& png_path,
+                OutputFiles* outputs) {
   std::vector<const CapTuning*> caps;
   for (const CapTuning& cap : tuning.grid) {
     if (cap.certified) caps.push_back(&cap);
   }
-  if (caps.empty()) throw InputError(png_path, 0, "", "no cap of the grid is certified: nothing to plot");
+  if (caps.empty()) {
+    throw InputError(png_path, 0, outputs->OptionOf(png_path),
+                     "no cap of the grid is certified: nothing to plot");
+  }
   // Slow to fast: the time constant 1 / omega_max grows to the right.
   std::sort(caps.begin(), caps.end(),
             [](const CapTuning* a, const CapTuning* b) { return a->omega_max[0] > b->omega_max[0]; });
@@ -260,7 +264,7 @@ void PlotTuning(const RobotModel& model, const BandwidthTuning& tuning,
     }
     spec.panels.push_back(std::move(panel));
   }
-  DrawPlot(spec, png_path);
+  DrawPlot(spec, png_path, outputs);
 }
 
 }  // namespace wg2

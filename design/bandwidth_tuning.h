@@ -25,6 +25,7 @@
 
 #include "design/gain_design.h"
 #include "observer/io/log_files.h"
+#include "observer/io/output_files.h"
 #include "observer/robot_model.h"
 #include "verify/verify_certificate.h"
 
@@ -84,9 +85,12 @@ std::string TuningSummary(const RobotModel& model, const BandwidthTuning& tuning
                           const BandwidthTuningOptions& options);
 
 // One panel per joint: noise rms and peak against the time constant 1 / omega_max of the certified
-// caps, with the target when there is one.
+// caps, with the target when there is one; staged in `outputs`, where png_path is a declared output
+// (observer/io/output_files.h). Throws InputError (png_path, its option, reason) as DrawPlot, and
+// when no cap is certified.
 void PlotTuning(const RobotModel& model, const BandwidthTuning& tuning,
-                const BandwidthTuningOptions& options, const std::string& png_path);
+                const BandwidthTuningOptions& options, const std::string& png_path,
+                OutputFiles* outputs);
 
 }  // namespace wg2
 

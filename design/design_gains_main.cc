@@ -4,8 +4,9 @@
 //   wg2-design-gains [--model FILE] [--omega-max W | w1,w2,...] [--objective rate|paper]
 //                    [--out FILE] [--emit-header FILE.h] [--tol T] [--time-budget S]
 //
-// Writes the certificate JSON atomically (default wg2-gains.json) and, with --emit-header, the same
-// gains as a self-contained C header (observer/io/gain_header.h); prints a summary on stdout;
+// Writes the certificate JSON (default wg2-gains.json) and, with --emit-header, the same gains as a
+// self-contained C header (observer/io/gain_header.h), both checked before the design and written
+// together or not at all (observer/io/output_files.h); prints a summary on stdout;
 // progress goes to stderr. Exit codes: 0 certified; 1 bad input or usage; 2 infeasible or not
 // certifiable (the message says which constraint blocks and the smallest omega_max that works).
 // "Certified" means the run-time will run the gains: before anything is written, the certificate
@@ -23,13 +24,13 @@
 
 #include "design/gain_design.h"
 #include "design/gated_design.h"
-#include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/command_main.h"
 #include "observer/io/gain_header.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_hash.h"
+#include "observer/io/output_files.h"
 #include "observer/format.h"
 #include "verify/certificate_gate.h"
 #include "verify/verify_certificate.h"
@@ -136,6 +137,11 @@ int main(int argc, char** argv) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
     }
     if (out.empty()) throw wg2::InputError("", 0, "--out", "must not be empty");
+    // Both outputs are checked before the design, and written together or not at all.
+    wg2::OutputFiles outputs;
+    outputs.Input("--model", model_path);
+    outputs.Output("--out", out);
+    outputs.Output("--emit-header", header);
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     wg2::DesignOptions options;
     options.omega_max = ParseOmega(omega_text, model.dof());
@@ -164,13 +170,16 @@ int main(int argc, char** argv) {
       return wg2::kExitInfeasibleDesign;
     }
     std::cout << "  gate: accepted (model SHA-256 and every hypothesis proven by verify)\n";
-    wg2::WriteCertificateFile(out, result.certificate);
-    std::cout << "  certificate: " << out << "\n";
+    const std::string certificate_text = wg2::CertificateToJson(result.certificate);
+    outputs.Write(out, certificate_text);
     if (!header.empty()) {
       // The header names the certificate by the SHA-256 of the file's bytes as written.
-      wg2::WriteGainHeader(header, model, result.certificate, wg2::Sha256Hex(wg2::ReadTextFile(out)));
-      std::cout << "  C header: " << header << "\n";
+      outputs.Write(header, wg2::GainHeaderText(model, result.certificate,
+                                                wg2::Sha256Hex(certificate_text), header));
     }
+    outputs.Commit();
+    std::cout << "  certificate: " << out << "\n";
+    if (!header.empty()) std::cout << "  C header: " << header << "\n";
     return wg2::kExitOk;
   });
 }

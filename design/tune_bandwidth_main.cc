@@ -19,6 +19,7 @@
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
 #include "observer/io/log_files.h"
+#include "observer/io/output_files.h"
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
@@ -44,6 +45,11 @@ int main(int argc, char** argv) {
     if (!(time_budget > 0.0) || !std::isfinite(time_budget)) {
       throw wg2::InputError("", 0, "--time-budget", "must be a positive number of seconds");
     }
+    // The plot's place is checked before the designs, and the plot is never drawn over a log.
+    wg2::OutputFiles outputs;
+    outputs.Input("--model", model_path);
+    for (const std::string& path : log_paths) outputs.Input("--log", path);
+    outputs.Output("--plot", plot_path);
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     std::string why;
     if (!options.IsValid(model.dof(), &why)) {
@@ -61,7 +67,8 @@ int main(int argc, char** argv) {
     const wg2::BandwidthTuning tuning = wg2::TuneBandwidth(model, logs, options);
     std::cout << wg2::TuningSummary(model, tuning, options);
     if (!plot_path.empty()) {
-      wg2::PlotTuning(model, tuning, options, plot_path);
+      wg2::PlotTuning(model, tuning, options, plot_path, &outputs);
+      outputs.Commit();
       std::cout << "wrote " << plot_path << "\n";
     }
     return wg2::kExitOk;

@@ -15,7 +15,7 @@
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/csv.h"
-#include "observer/io/atomic_file.h"
+#include "observer/io/output_files.h"
 #include "observer/io/input_error.h"
 #include "observer/ndo.h"
 
@@ -135,7 +135,7 @@ std::vector<double> RowValues(const Eigen::MatrixXd& m, int i) {
 }
 
 void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuantity quantity,
-                   const std::string& title, const std::string& png) {
+                   const std::string& title, const std::string& png, OutputFiles* outputs) {
   const Eigen::MatrixXd tau_int = ExtraGroup(log, "tau_int");
   const Eigen::MatrixXd tau_fri = ExtraGroup(log, "tau_fri");
   const bool truth = tau_int.size() > 0 || tau_fri.size() > 0;
@@ -168,25 +168,25 @@ void PlotEstimates(const RecordedLog& log, const EstimatesTable& est, PlotQuanti
                     ? (tau_int.size() > 0 ? ": interaction torque, estimate and truth"
                                           : ": estimated interaction torque (the log has no truth)")
                     : ": friction seen by the observer, no user torque");
-  DrawPlot(spec, png);
+  DrawPlot(spec, png, outputs);
 }
 
 RobotModel LoadModel(const std::string& path) { return LoadModelOrBuiltin(path); }
 
-// What an observer run produced: the estimates file and the plot (each when its path is given),
-// then the summary of the estimates against every reference the log has.
-void ReportEstimates(const ObserverRun& run, const std::string& estimates_path,
-                     const std::string& plot_path, PlotQuantity plot_quantity, const char* command,
-                     std::ostream& out) {
-  if (!estimates_path.empty()) {
-    WriteEstimates(estimates_path, run.estimates);
-    out << "wrote " << estimates_path << "\n";
+// What an observer run produced, staged in `outputs`: the estimates file and the plot (each when its
+// path is given).
+void StageEstimates(const ObserverRun& run, const std::string& estimates_path,
+                    const std::string& plot_path, PlotQuantity plot_quantity, const char* command,
+                    OutputFiles* outputs) {
+  if (!estimates_path.empty()) outputs->Write(estimates_path, EstimatesText(run.estimates));
+  if (!plot_path.empty()) PlotEstimates(run.log, run.estimates, plot_quantity, command, plot_path, outputs);
+}
+
+// Once every output is in place: one line per file written (the paths given, in order).
+void PrintWritten(const std::vector<std::string>& paths, std::ostream& out) {
+  for (const std::string& path : paths) {
+    if (!path.empty()) out << "wrote " << path << "\n";
   }
-  if (!plot_path.empty()) {
-    PlotEstimates(run.log, run.estimates, plot_quantity, command, plot_path);
-    out << "wrote " << plot_path << "\n";
-  }
-  Summarize(run.log, run.estimates, out);
 }
 
 // A value of `names` from an option's text, or InputError naming the option and the choices.
@@ -224,6 +224,15 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
   if (!observe && !args.plot_path.empty()) {
     throw InputError("", 0, "--plot", "needs --cert: it draws the observer's estimates");
   }
+  // Every output checked before the run, none over an input or another output.
+  OutputFiles outputs;
+  outputs.Input("--model", args.model_path);
+  outputs.Input("--plant-model", args.plant_model_path);
+  outputs.Input("--cert", args.observer.cert_path);
+  outputs.Input("--profile", args.profile_path);
+  outputs.Output("--out", args.out_path);
+  outputs.Output("--estimates", args.estimates_path);
+  outputs.Output("--plot", args.plot_path);
   const RobotModel model = LoadModel(args.model_path);
   const RobotModel plant = args.plant_model_path.empty() ? model : LoadModel(args.plant_model_path);
   if (plant.dof() != model.dof()) {
@@ -254,12 +263,14 @@ int RunSimulate(const SimulateArgs& args, std::ostream& out) {
       << ", seed " << used.seed << "\n";
 
   const ObserverRun run = RunObserver(robot.get(), ndo.get());
-  WriteRecordedLog(args.out_path, run.log);
-  out << "wrote " << args.out_path << "\n";
+  outputs.Write(args.out_path, RecordedLogText(run.log));
   if (observe) {
-    ReportEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity,
-                    "wg2-simulate", out);
+    StageEstimates(run, args.estimates_path, args.plot_path, args.plot_quantity, "wg2-simulate",
+                   &outputs);
   }
+  outputs.Commit();
+  PrintWritten({args.out_path, args.estimates_path, args.plot_path}, out);
+  if (observe) Summarize(run.log, run.estimates, out);
   return 0;
 }
 
@@ -267,6 +278,12 @@ int RunReplay(const ReplayArgs& args, std::ostream& out) {
   if (args.observer.cert_path.empty()) throw InputError("", 0, "--cert", "is required");
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
   if (args.out_path.empty()) throw InputError("", 0, "--out", "is required");
+  OutputFiles outputs;
+  outputs.Input("--model", args.model_path);
+  outputs.Input("--cert", args.observer.cert_path);
+  outputs.Input("--log", args.log_path);
+  outputs.Output("--out", args.out_path);
+  outputs.Output("--plot", args.plot_path);
   const RobotModel model = LoadModel(args.model_path);
   // The log and its timing are checked before the (slow) verification, so that a bad log is
   // reported at once; the observer then runs the same certificate, at the same rate.
@@ -278,12 +295,20 @@ int RunReplay(const ReplayArgs& args, std::ostream& out) {
       << replay.rate_hz() << " Hz\n"
       << "timing: " << replay.timing().Describe() << "\n";
   const ObserverRun run = RunObserver(&replay, ndo.get());
-  ReportEstimates(run, args.out_path, args.plot_path, args.plot_quantity, "wg2-replay", out);
+  StageEstimates(run, args.out_path, args.plot_path, args.plot_quantity, "wg2-replay", &outputs);
+  outputs.Commit();
+  PrintWritten({args.out_path, args.plot_path}, out);
+  Summarize(run.log, run.estimates, out);
   return 0;
 }
 
 int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
+  OutputFiles outputs;
+  outputs.Input("--model", args.model_path);
+  outputs.Input("--log", args.log_path);
+  outputs.Output("--out", args.out_path);
+  outputs.Output("--plot", args.plot_path);
   const RobotModel model = LoadModel(args.model_path);
   const RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
   // As the identification commands: the differentiation and the filter run on a fixed grid.
@@ -324,8 +349,7 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
       }
       csv.AddRow(row);
     }
-    WriteFileAtomically(args.out_path, csv.text());
-    out << "wrote " << args.out_path << "\n";
+    outputs.Write(args.out_path, csv.text());
   }
   if (!args.plot_path.empty()) {
     // The paper's Figure 5: one column per piecewise-linear friction form, one row per joint.
@@ -353,9 +377,10 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
         spec.panels.push_back(std::move(panel));
       }
     }
-    DrawPlot(spec, args.plot_path);
-    out << "wrote " << args.plot_path << "\n";
+    DrawPlot(spec, args.plot_path, &outputs);
   }
+  outputs.Commit();
+  PrintWritten({args.out_path, args.plot_path}, out);
   return 0;
 }
 

@@ -1,7 +1,9 @@
 // The library calls behind the commands wg2-simulate, wg2-replay and wg2-validate-model (their mains
 // only parse options into these structs). Each returns the exit code (0 ok) and throws InputError
 // for bad input (the mains print it and exit 1, docs/conventions.md section 8); std::invalid_argument from an
-// option value is turned into InputError naming the option.
+// option value is turned into InputError naming the option. The files written are checked before the
+// run (none may be an input or another output) and written together or not at all
+// (observer/io/output_files.h).
 //
 // Besides the files, each prints a summary to `out`, ending with stable machine-readable lines
 //   summary <quantity> joint<i> rms=<N*m> peak=<N*m> percent=<rms/peak in %>

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "observer/io/atomic_file.h"
+
 namespace wg2 {
 namespace {
 
@@ -61,17 +63,17 @@ ObserverRun RunObserver(RobotDriver* driver, NdoXd* ndo) {
   return run;
 }
 
-void WriteRecordedLog(const std::string& path, const RecordedLog& log) {
+std::string RecordedLogText(const RecordedLog& log) {
   RecordedLogWriter writer(log.dof, log.extra_columns);
   RobotSample sample;
   for (int k = 0; k < log.samples(); ++k) {
     log.GetSample(k, &sample);
     writer.Add(sample);
   }
-  writer.Write(path);
+  return writer.text();
 }
 
-void WriteEstimates(const std::string& path, const EstimatesTable& estimates) {
+std::string EstimatesText(const EstimatesTable& estimates) {
   const int n = static_cast<int>(estimates.tau_d_hat.rows());
   EstimatesWriter writer(n);
   NdoOutputXd out;
@@ -82,7 +84,15 @@ void WriteEstimates(const std::string& path, const EstimatesTable& estimates) {
     out.status = estimates.status[k];
     writer.Add(estimates.t[k], out);
   }
-  writer.Write(path);
+  return writer.text();
+}
+
+void WriteRecordedLog(const std::string& path, const RecordedLog& log) {
+  WriteFileAtomically(path, RecordedLogText(log));
+}
+
+void WriteEstimates(const std::string& path, const EstimatesTable& estimates) {
+  WriteFileAtomically(path, EstimatesText(estimates));
 }
 
 }  // namespace wg2

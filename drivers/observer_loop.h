@@ -3,6 +3,8 @@
 #ifndef WG2_DRIVERS_OBSERVER_LOOP_H_
 #define WG2_DRIVERS_OBSERVER_LOOP_H_
 
+#include <string>
+
 #include "observer/io/log_files.h"
 #include "drivers/robot_driver.h"
 #include "observer/ndo.h"
@@ -19,7 +21,9 @@ struct ObserverRun {
 // the output back to the driver, and records both. Not real-time (it records in memory).
 ObserverRun RunObserver(RobotDriver* driver, NdoXd* ndo);
 
-// The files of docs/conventions.md section 8 from a run (atomic writes).
+// The files of docs/conventions.md section 8 from a run: their text, or written atomically.
+std::string RecordedLogText(const RecordedLog& log);
+std::string EstimatesText(const EstimatesTable& estimates);
 void WriteRecordedLog(const std::string& path, const RecordedLog& log);
 void WriteEstimates(const std::string& path, const EstimatesTable& estimates);
 

@@ -28,6 +28,7 @@
 #include "observer/io/certificate_json.h"
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
+#include "observer/io/output_files.h"
 #include "verify/certificate_gate.h"
 
 namespace {
@@ -96,6 +97,12 @@ ServedObserver MakeBridge(const ServeArgs& args, const wg2::UdpBridgeOptions& op
 
 int Serve(const ServeArgs& args) {
   const wg2::UdpBridgeOptions options = BridgeOptions(args);
+  // The statistics file is appended to as the bridge runs: checked before the verification, and
+  // never one of the files the bridge reads.
+  wg2::OutputFiles files;
+  files.Input("--cert", args.cert_path);
+  files.Input("--model", args.model_path);
+  files.Append("--stats", args.stats_path);
   const ServedObserver served = MakeBridge(args, options);
   const wg2::CertifiedGains& gains = served.gains;
   wg2::UdpBridge* bridge = served.bridge.get();

@@ -10,8 +10,10 @@
 namespace wg2 {
 
 void DrawFrictionPlot(const std::vector<FrictionPoint>& points, const std::vector<FrictionCurve>& curves,
-                      const std::string& title, const std::string& png_path) {
-  auto fail = [&](const std::string& reason) { throw InputError(png_path, 0, "", reason); };
+                      const std::string& title, const std::string& png_path, OutputFiles* outputs) {
+  auto fail = [&](const std::string& reason) {
+    throw InputError(png_path, 0, outputs->OptionOf(png_path), reason);
+  };
   if (points.empty()) fail("no friction points to plot");
   const PlotScratchDir scratch;
   const std::string& dir = scratch.path();
@@ -63,7 +65,7 @@ void DrawFrictionPlot(const std::vector<FrictionPoint>& points, const std::vecto
             " using 1:2:3 skip 1 with yerrorbars pt 7 ps 0.8 lc rgb \"#1f77b4\""
             " title \"friction points (plateau mean, error bar +-1 s.d. over the plateau)\"";
   script += "\n";
-  RunGnuplotScript(script, scratch, png_path);
+  RunGnuplotScript(script, scratch, png_path, outputs);
 }
 
 }  // namespace wg2

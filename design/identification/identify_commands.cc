@@ -18,6 +18,7 @@
 #include "observer/io/csv.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_yaml.h"
+#include "observer/io/output_files.h"
 
 namespace wg2 {
 namespace {
@@ -95,13 +96,29 @@ void PrintFrictionPoints(const std::vector<FrictionPoint>& points, std::ostream&
   }
 }
 
-void WriteFrictionPoints(const std::vector<FrictionPoint>& points, const std::string& path) {
+std::string FrictionPointsCsv(const std::vector<FrictionPoint>& points) {
   CsvWriter csv({"velocity", "friction", "friction_sd", "t_begin", "t_end", "samples"});
   for (const FrictionPoint& p : points) {
     csv.AddRow({p.velocity, p.friction, p.friction_sd, p.t_begin, p.t_end,
                 static_cast<double>(p.samples)});
   }
-  WriteFileAtomically(path, csv.text());
+  return csv.text();
+}
+
+// The files of wg2-identify-friction, checked before the logs are read: the model it updates in
+// place may be the --model it starts from, and no output may be an input or another output.
+void DeclareFrictionFiles(const IdentifyFrictionArgs& args, OutputFiles* files) {
+  files->Input("--model", args.model_path);
+  for (const std::string& path : args.log_paths) files->Input("--log", path);
+  files->Update("--update-model", args.update_model_path, "--model");
+  files->Output("--points", args.points_path);
+  files->Output("--plot", args.plot_path);
+}
+
+// The updated model file's text, staged in `files` until every output is ready.
+void StageModelUpdate(const std::string& path, const RobotModel& updated, const ModelFields& fields,
+                      OutputFiles* files) {
+  files->Write(path, UpdateModelText(ReadTextFile(path), path, updated, fields));
 }
 
 // The fit of `form`; a piecewise form keeps the breakpoints of --breakpoints, else the model's.
@@ -127,7 +144,7 @@ void PrintModelLawOnPoints(const std::vector<FrictionPoint>& points, const Joint
 
 void PlotFrictionFit(const std::vector<FrictionPoint>& points, const FrictionFit& fit,
                      const JointFriction& before, bool have_before, FrictionForm form, int joint,
-                     const std::string& path) {
+                     const std::string& path, OutputFiles* files) {
   std::vector<FrictionCurve> curves;
   curves.push_back({std::string("fitted ") + ToString(form), [fit](double v) { return fit.Evaluate(v); }});
   if (have_before) {
@@ -137,7 +154,7 @@ void PlotFrictionFit(const std::vector<FrictionPoint>& points, const FrictionFit
   DrawFrictionPlot(points, curves,
                    "Joint " + std::to_string(joint) + " friction: points and " + ToString(form) +
                        " fit (paper Fig. 4)",
-                   path);
+                   path, files);
 }
 
 // The fitted law, rounded, as joint friction `f`'s law of `form`; marks that field to be written.
@@ -163,9 +180,11 @@ void StoreFittedLaw(const FrictionFit& fit, FrictionForm form, JointFriction* f,
   }
 }
 
-// --update-model: the fitted law of joint j into the model file; the exit code.
-int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionForm form,
-                     const FrictionFit& fit, std::ostream& out) {
+// --update-model: the fitted law of joint j into the model file, staged in `files`; the exit code.
+// What was updated goes to `*updated_report`, to be printed once the file is in place.
+int StageFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionForm form,
+                     const FrictionFit& fit, OutputFiles* files, std::string* updated_report,
+                     std::ostream& out) {
   RobotModel updated = LoadRobotModelFile(args.update_model_path);
   if (updated.dof() != n) {
     throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -185,12 +204,14 @@ int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionFor
         << problems.front().reason << "): the model file is left unchanged\n";
     return 2;
   }
-  UpdateModelFile(args.update_model_path, updated, fields);
-  out << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
+  StageModelUpdate(args.update_model_path, updated, fields, files);
+  std::ostringstream report;
+  report << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
   if (form != FrictionForm::kSmooth) {
-    out << " = " << Describe(form == FrictionForm::kOriginal ? f.original : f.simplified);
+    report << " = " << Describe(form == FrictionForm::kOriginal ? f.original : f.simplified);
   }
-  out << (args.select_form ? std::string(", friction.form = ") + ToString(form) : "") << "\n";
+  report << (args.select_form ? std::string(", friction.form = ") + ToString(form) : "") << "\n";
+  *updated_report = report.str();
   return 0;
 }
 
@@ -240,7 +261,8 @@ std::pair<double, double> InertiaPlotWindow(const std::vector<double>& window, c
 // sample) over the CAD and the identified models; beside it the residuals of both, the torque the
 // models leave unexplained. The RMS in the titles are over the whole log.
 void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& source,
-                    const std::pair<double, double>& window, const std::string& path) {
+                    const std::pair<double, double>& window, const std::string& path,
+                    OutputFiles* files) {
   constexpr const char* kCadColor = "#d62728";
   constexpr const char* kIdentifiedColor = "#2ca02c";
   constexpr const char* kDataColor = "#222222";
@@ -283,7 +305,7 @@ void PlotInertiaFit(const InertiaIdentification& id, int n, const std::string& s
     spec.panels.push_back(std::move(torque));
     spec.panels.push_back(std::move(residual));
   }
-  DrawPlot(spec, path);
+  DrawPlot(spec, path, files);
 }
 
 // Joint `identified`'s link, and with `refit_friction` its friction of `form`, rounded, into `joint`;
@@ -316,10 +338,12 @@ void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool r
   }
 }
 
-// --update-model: every link, and with `refit_friction` the friction of `form`, into the model file;
-// the exit code.
-int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
-                           bool refit_friction, int n, std::ostream& out) {
+// --update-model: every link, and with `refit_friction` the friction of `form`, into the model file,
+// staged in `files`; the exit code. What was updated goes to `*updated_report`, to be printed once
+// the file is in place.
+int StageIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
+                           bool refit_friction, int n, OutputFiles* files, std::string* updated_report,
+                           std::ostream& out) {
   RobotModel updated = LoadRobotModelFile(path);
   if (updated.dof() != n) {
     throw InputError(path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -336,15 +360,17 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
         << problems.front().reason << "): the model file is left unchanged\n";
     return 2;
   }
-  UpdateModelFile(path, updated, fields);
+  StageModelUpdate(path, updated, fields, files);
+  std::ostringstream report;
   if (refit_friction) {
-    out << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
-        << " friction of every joint (refit, --refit-friction)\n";
+    report << "updated " << path << ": every link's mass, com and inertia, and the " << ToString(form)
+           << " friction of every joint (refit, --refit-friction)\n";
   } else {
-    out << "updated " << path << ": every link's mass, com and inertia; the file's friction is kept (the "
-        << ToString(form) << " friction identified with the links is not written; --refit-friction writes it)\n";
+    report << "updated " << path << ": every link's mass, com and inertia; the file's friction is kept (the "
+           << ToString(form) << " friction identified with the links is not written; --refit-friction writes it)\n";
   }
-  out << "summary inertia update friction=" << (refit_friction ? "refit" : "kept") << "\n";
+  report << "summary inertia update friction=" << (refit_friction ? "refit" : "kept") << "\n";
+  *updated_report = report.str();
   return 0;
 }
 
@@ -352,6 +378,8 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
 
 int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   if (args.log_paths.empty()) throw InputError("", 0, "--log", "is required");
+  OutputFiles files;
+  DeclareFrictionFiles(args, &files);
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
   const int n = model.dof();
   if (args.joint < 1 || args.joint > n) {
@@ -366,8 +394,9 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
 
   const std::vector<FrictionPoint> points = CollectFrictionPoints(model, args, j, out);
   PrintFrictionPoints(points, out);
+  // "wrote": the file is complete, and appears with the other outputs at the end.
   if (!args.points_path.empty()) {
-    WriteFrictionPoints(points, args.points_path);
+    files.Write(args.points_path, FrictionPointsCsv(points));
     out << "wrote " << args.points_path << "\n";
   }
 
@@ -382,16 +411,23 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
       << " rms_near_zero=" << FormatFixed(fit.rms_near_zero, 6) << "\n";
 
   if (!args.plot_path.empty()) {
-    PlotFrictionFit(points, fit, before, have_before, form, args.joint, args.plot_path);
+    PlotFrictionFit(points, fit, before, have_before, form, args.joint, args.plot_path, &files);
     out << "wrote " << args.plot_path << "\n";
   }
 
+  // A fit that is not used still leaves its points and plot (to see why); the model file only
+  // changes with a converged fit that makes a valid model.
+  int code = 0;
+  std::string updated;
   if (!fit.converged) {
     out << "not converged: the model file is left unchanged\n";
-    return 2;
+    code = 2;
+  } else if (!args.update_model_path.empty()) {
+    code = StageFrictionFit(args, n, j, form, fit, &files, &updated, out);
   }
-  if (!args.update_model_path.empty()) return WriteFrictionFit(args, n, j, form, fit, out);
-  return 0;
+  files.Commit();
+  out << updated;
+  return code;
 }
 
 int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
@@ -400,6 +436,11 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
     throw InputError("", 0, "--refit-friction", "needs --update-model (it says what to write there)");
   }
   CheckPlotWindow(args.plot_window);
+  OutputFiles files;
+  files.Input("--model", args.model_path);
+  files.Input("--log", args.log_path);
+  files.Update("--update-model", args.update_model_path, "--model");
+  files.Output("--plot", args.plot_path);
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
   const int n = model.dof();
   InertiaIdentificationOptions options = args.options;
@@ -411,19 +452,22 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   out << DescribeIdentification(id);
   PrintInertiaSummary(id, n, out);
   if (!args.plot_path.empty()) {
-    PlotInertiaFit(id, n, log.source, InertiaPlotWindow(args.plot_window, id.t), args.plot_path);
+    PlotInertiaFit(id, n, log.source, InertiaPlotWindow(args.plot_window, id.t), args.plot_path, &files);
     out << "wrote " << args.plot_path << "\n";
   }
+  int code = 0;
+  std::string updated;
   if (!id.converged || !ValidateRobotModel(id.model).empty()) {
     out << "identification did not converge to a valid model (" << id.message
         << "): the model file is left unchanged\n";
-    return 2;
+    code = 2;
+  } else if (!args.update_model_path.empty()) {
+    code = StageIdentifiedInertia(args.update_model_path, id, options.friction_form, args.refit_friction, n,
+                                  &files, &updated, out);
   }
-  if (!args.update_model_path.empty()) {
-    return WriteIdentifiedInertia(args.update_model_path, id, options.friction_form, args.refit_friction, n,
-                                  out);
-  }
-  return 0;
+  files.Commit();
+  out << updated;
+  return code;
 }
 
 }  // namespace wg2

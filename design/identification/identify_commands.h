@@ -5,8 +5,11 @@
 // Bad input (files, options, logs) throws InputError, which the mains print and turn into exit 1.
 //
 // The model: --model FILE, else the --update-model FILE when given (the file being improved), else
-// the built-in WG2. --update-model FILE rewrites only the identified fields of FILE, in place and
-// atomically, and checks that the result reloads to the identified model (model_update.h).
+// the built-in WG2. --update-model FILE rewrites only the identified fields of FILE, in place, and
+// checks that the result reloads to the identified model (model_update.h). Every file written is
+// checked before the logs are read, and the files are written together at the end or not at all
+// (observer/io/output_files.h); a run that exits 2 leaves the model as it was, and still writes its
+// --points and --plot.
 #ifndef WG2_DESIGN_IDENTIFICATION_IDENTIFY_COMMANDS_H_
 #define WG2_DESIGN_IDENTIFICATION_IDENTIFY_COMMANDS_H_
 

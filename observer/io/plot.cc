@@ -124,27 +124,41 @@ PlotScratchDir::~PlotScratchDir() {
 }
 
 void RunGnuplotScript(const std::string& script, const PlotScratchDir& scratch,
-                      const std::string& png_path) {
-  auto fail = [&](const std::string& reason) { throw InputError(png_path, 0, "", reason); };
-  // gnuplot writes next to the target, then the finished file replaces it.
-  const std::string temp_png = png_path + ".tmp." + std::to_string(::getpid()) + ".png";
+                      const std::string& png_path, OutputFiles* outputs) {
+  auto fail = [&](const std::string& reason) {
+    outputs->Discard(png_path);
+    throw InputError(png_path, 0, outputs->OptionOf(png_path), reason);
+  };
+  // gnuplot draws next to the target; the finished file replaces it when every output is ready.
+  const std::string temp_png = outputs->Stage(png_path);
   const std::string script_path = scratch.path() + "/plot.gp";
-  WriteFileAtomically(script_path, "output_file = " + GnuplotString(temp_png) + "\n" + script);
+  try {
+    WriteFileAtomically(script_path, "output_file = " + GnuplotString(temp_png) + "\n" + script);
+  } catch (...) {
+    outputs->Discard(png_path);
+    throw;
+  }
   const int status = RunGnuplot(script_path);
   if (status != 0) {
-    std::remove(temp_png.c_str());
     fail(status < 0 ? "cannot run gnuplot (install Debian's gnuplot-nox)"
                     : "gnuplot failed with exit status " + std::to_string(status));
   }
-  if (std::rename(temp_png.c_str(), png_path.c_str()) != 0) {
-    const int error = errno;
-    std::remove(temp_png.c_str());
-    fail(std::string("cannot write: ") + std::strerror(error));
-  }
+  // The temporary exists from the start: a gnuplot that exits 0 without drawing leaves it empty.
+  std::error_code error;
+  if (std::filesystem::file_size(temp_png, error) == 0 || error) fail("gnuplot wrote no image");
 }
 
 void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
-  auto fail = [&](const std::string& reason) { throw InputError(png_path, 0, "", reason); };
+  OutputFiles outputs;
+  outputs.Output("", png_path);
+  DrawPlot(spec, png_path, &outputs);
+  outputs.Commit();
+}
+
+void DrawPlot(const PlotSpec& spec, const std::string& png_path, OutputFiles* outputs) {
+  auto fail = [&](const std::string& reason) {
+    throw InputError(png_path, 0, outputs->OptionOf(png_path), reason);
+  };
   if (spec.panels.empty()) fail("nothing to plot");
   if (spec.rows < 1 || spec.cols < 1 ||
       spec.rows * spec.cols < static_cast<int>(spec.panels.size())) {
@@ -213,7 +227,7 @@ void DrawPlot(const PlotSpec& spec, const std::string& png_path) {
   script += IntArray("series_dash", dashes);
   script += NumberArray("series_point_size", point_sizes);
   script += std::string(kPanelsPlotScript);
-  RunGnuplotScript(script, dir, png_path);
+  RunGnuplotScript(script, dir, png_path, outputs);
 }
 
 }  // namespace wg2

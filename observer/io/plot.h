@@ -1,12 +1,14 @@
 // Plots through gnuplot (Debian's gnuplot-nox, pngcairo terminal), drawn by the repository's script
 // observer/io/plot/panels.gp, which is built into the binaries (so an installed command needs no source
 // tree). The PNG is written atomically: gnuplot draws into a temporary file next to it, which then
-// replaces the target.
+// replaces the target, on its own or as one output of a command's transaction (observer/io/output_files.h).
 #ifndef WG2_OBSERVER_IO_PLOT_H_
 #define WG2_OBSERVER_IO_PLOT_H_
 
 #include <string>
 #include <vector>
+
+#include "observer/io/output_files.h"
 
 namespace wg2 {
 
@@ -39,8 +41,11 @@ struct PlotSpec {
   std::vector<PlotPanel> panels;
 };
 
-// Draws `spec` into `png_path`. Throws InputError (png_path, reason) when the spec is inconsistent,
-// gnuplot is missing or fails, or the file cannot be written.
+// Draws `spec` into `png_path`, staged in `outputs` (where png_path is a declared output) until
+// its Commit. Throws InputError (png_path, the option that declared it, reason) when the spec is
+// inconsistent, gnuplot is missing or fails, or the file cannot be written; nothing is then staged.
+void DrawPlot(const PlotSpec& spec, const std::string& png_path, OutputFiles* outputs);
+// The same, written at once (a transaction of its own).
 void DrawPlot(const PlotSpec& spec, const std::string& png_path);
 
 // For plots of other layouts (design/identification/friction_plot.h): the same runner.
@@ -63,11 +68,12 @@ class PlotScratchDir {
 std::string GnuplotString(const std::string& text);
 
 // Runs gnuplot on `script` (saved in `scratch`), which must draw into the file named by the
-// variable output_file (`set output output_file`), defined before the script's first line; the PNG
-// drawn there then replaces `png_path` atomically. Throws InputError (png_path, reason) when gnuplot
-// is missing or fails or the file cannot be written; `png_path` is then left as it was.
+// variable output_file (`set output output_file`), defined before the script's first line: a
+// temporary staged in `outputs` for `png_path` (a declared output), which replaces it at the Commit.
+// Throws InputError (png_path, its option, reason) when gnuplot is missing or fails or the file cannot
+// be written; nothing is then staged and `png_path` is left as it was.
 void RunGnuplotScript(const std::string& script, const PlotScratchDir& scratch,
-                      const std::string& png_path);
+                      const std::string& png_path, OutputFiles* outputs);
 
 }  // namespace wg2
 
