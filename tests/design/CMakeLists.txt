@@ -14,6 +14,7 @@ wg2_add_gtest(design_command_test
   LIBS wg2_testing wg2_gated_design wg2_drivers
   SUITES BandwidthTuningTest)
 target_compile_definitions(design_command_test PRIVATE
-  WG2_DESIGN_GAINS_EXE="$<TARGET_FILE:wg2-design-gains>")
-add_dependencies(design_command_test wg2-design-gains)
+  WG2_DESIGN_GAINS_EXE="$<TARGET_FILE:wg2-design-gains>"
+  WG2_TUNE_BANDWIDTH_EXE="$<TARGET_FILE:wg2-tune-bandwidth>")
+add_dependencies(design_command_test wg2-design-gains wg2-tune-bandwidth)
 add_subdirectory(identification)

@@ -1,18 +1,23 @@
 // wg2-design-gains as a command (docs/conventions.md section 8): exit codes, the infeasibility message and its
 // "smallest omega_max that would work" (checked by running just above and below it), the
-// certificate file and the summary; over caps and rates, only certificates the gate accepts.
+// certificate file and the summary; over caps and rates, only certificates the gate accepts; its
+// outputs and wg2-tune-bandwidth's never over an input or each other, checked first, all or nothing.
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "drivers/observer_loop.h"
+#include "drivers/simulated_robot.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/model_yaml.h"
 #include "tests/testing/command_run.h"
+#include "tests/testing/output_cases.h"
 #include "verify/certificate_gate.h"
 
 namespace {
@@ -120,5 +125,66 @@ INSTANTIATE_TEST_SUITE_P(Rates, DesignGainsSweep, ::testing::Values(100.0, 1000.
                          [](const ::testing::TestParamInfo<double>& info) {
                            return std::to_string(static_cast<int>(info.param)) + "Hz";
                          });
+
+// ---- What the commands write (issue 15): tests/testing/output_cases.h ----------------------------
+
+// Every case's folder: the model (and links to it), an earlier certificate, a log at rest, a folder.
+const wg2::testing::CaseFolder& OutputInputs() {
+  static const wg2::testing::CaseFolder folder = [] {
+    const wg2::RobotModel model = wg2::BuiltinWg2Model();
+    wg2::SimulatedRobotOptions options;
+    options.trajectory.kind = wg2::TrajectoryKind::kHold;
+    options.duration = 1.0;
+    wg2::SimulatedRobot robot(model, model.rate_hz, options);
+    wg2::testing::CaseFolder f;
+    f.files = {{"m.yaml", std::string(wg2::kBuiltinWg2ModelYaml)},
+               {"c.json", "a certificate written earlier\n"},
+               {"rest.csv", wg2::RecordedLogText(wg2::RunObserver(&robot, nullptr).log)}};
+    f.hard_links = {{"m_link.yaml", "m.yaml"}};
+    f.symlinks = {{"m_symlink.yaml", "m.yaml"}, {"here", "."}};
+    f.directories = {"adir"};
+    return f;
+  }();
+  return folder;
+}
+
+std::string RunOutputCase(const wg2::testing::OutputCase& c) {
+  static int cases = 0;
+  const std::string folder = ::testing::TempDir() + "wg2_design_outputs_" + std::to_string(::getpid()) +
+                             "_" + std::to_string(++cases);
+  return wg2::testing::RunRefusedOutputCase(c, OutputInputs(), folder);
+}
+
+const std::string kDesign = WG2_DESIGN_GAINS_EXE, kTune = WG2_TUNE_BANDWIDTH_EXE;
+
+TEST(DesignCommandOutputs, AnOutputOverAnInputOrAnotherOutputIsRefusedBeforeTheDesign) {
+  const std::string tune = "--log rest.csv --omega-grid 10 ";
+  const std::vector<wg2::testing::OutputCase> cases = {
+      {kDesign, "--model m.yaml --out m.yaml", {"--out: m.yaml is also the --model input; choose another path"}},
+      {kDesign, "--model m.yaml --out ./m.yaml", {"--out: ./m.yaml is the same file as m.yaml, the --model input"}},
+      {kDesign, "--model m.yaml --out here/m.yaml", {"--out: here/m.yaml is the same file as m.yaml"}},
+      {kDesign, "--model m.yaml --out m_link.yaml", {"--out: m_link.yaml is the same file as m.yaml"}},
+      {kDesign, "--model m_symlink.yaml --out m.yaml", {"--out: m.yaml is the same file as m_symlink.yaml"}},
+      {kDesign, "--model m.yaml --out c2.json --emit-header m.yaml", {"--emit-header: m.yaml is also the --model input"}},
+      {kDesign, "--out c.json --emit-header c.json", {"--emit-header: c.json is also the --out output"}},
+      {kTune, tune + "--plot rest.csv", {"--plot: rest.csv is also the --log input"}},
+      {kTune, tune + "--model m.yaml --plot m.yaml", {"--plot: m.yaml is also the --model input"}},
+  };
+  for (const wg2::testing::OutputCase& c : cases) EXPECT_EQ(RunOutputCase(c), "");
+}
+
+TEST(DesignCommandOutputs, EveryOutputIsCheckedBeforeTheDesignAndAFailedRunLeavesNone) {
+  const std::vector<wg2::testing::OutputCase> cases = {
+      {kDesign, "--out c2.json --emit-header /nonexistent/x.h",
+       {"/nonexistent/x.h: --emit-header: the directory /nonexistent does not exist"}},
+      {kDesign, "--out /nonexistent/c2.json --emit-header x.h",
+       {"/nonexistent/c2.json: --out: the directory /nonexistent does not exist"}},
+      {kDesign, "--out adir --emit-header x.h", {"adir: --out: is a directory"}},
+      {kDesign, "--out c2.json --emit-header adir/", {"adir/: --emit-header: names a directory, not a file"}},
+      {kTune, "--log rest.csv --omega-grid 10 --plot /nonexistent/t.png",
+       {"/nonexistent/t.png: --plot: the directory /nonexistent does not exist"}},
+  };
+  for (const wg2::testing::OutputCase& c : cases) EXPECT_EQ(RunOutputCase(c), "");
+}
 
 }  // namespace

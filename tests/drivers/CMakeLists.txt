@@ -4,10 +4,16 @@ wg2_add_gtest(drivers_test
   UNIT
   SOURCES simulated_robot_test.cc analysis_test.cc model_validation_test.cc
   LIBS wg2_drivers wg2_testing)
+# Not UNIT: commands_test.cc runs the built commands (their refusals of outputs that would lose data).
 wg2_add_gtest(drivers_commands_test
-  UNIT
-  SOURCES replay_test.cc
+  SOURCES replay_test.cc commands_test.cc
   LIBS wg2_driver_commands wg2_testing)
+target_compile_definitions(drivers_commands_test PRIVATE
+  WG2_SIMULATE_EXE="$<TARGET_FILE:wg2-simulate>"
+  WG2_REPLAY_EXE="$<TARGET_FILE:wg2-replay>"
+  WG2_VALIDATE_MODEL_EXE="$<TARGET_FILE:wg2-validate-model>"
+  WG2_OBSERVER_UDP_EXE="$<TARGET_FILE:wg2-observer-udp>")
+add_dependencies(drivers_commands_test wg2-simulate wg2-replay wg2-validate-model wg2-observer-udp)
 wg2_add_gtest(drivers_interaction_test
   UNIT
   SOURCES interaction_test.cc

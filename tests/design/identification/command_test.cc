@@ -1,9 +1,11 @@
 // wg2-identify-friction and wg2-identify-inertia as commands: exit codes, the model-file update
-// (only the identified lines change, the result reloads), the plot, and clear refusals of bad logs.
+// (only the identified lines change, the result reloads), the plot, clear refusals of bad logs, and
+// outputs never over an input or each other, checked first and written all or nothing.
 #include <unistd.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +15,7 @@
 #include "observer/io/model_yaml.h"
 #include "tests/design/identification/sim_logs.h"
 #include "tests/testing/command_run.h"
+#include "tests/testing/output_cases.h"
 
 namespace wg2 {
 namespace {
@@ -246,6 +249,88 @@ TEST(IdentifyFrictionCommand, TheReadmesRecipeGivesPlateausOfBothSignsAndAFit) {
   for (size_t k = 0; k < truth.intercepts.size(); ++k) {
     EXPECT_NEAR(f.intercepts[k], truth.intercepts[k], 0.02 * std::abs(truth.intercepts[k])) << k;
   }
+}
+
+
+// ---- What the commands write (issue 15): tests/testing/output_cases.h ----------------------------
+
+// Every case's folder: the model (and a hard link to it), one more constant-velocity log of joint 2
+// (with FrictionLogs(), enough for a fit), the exciting run, earlier points, a folder. With logs
+// that identify, the commands as they were wrote over their inputs; refused, they read no log.
+const testing::CaseFolder& OutputInputs() {
+  static const testing::CaseFolder folder = [] {
+    testing::CaseFolder f;
+    const RecordedLog log = testing::ConstantVelocityLog(BuiltinWg2Model(), 1, 0.4, TrueFriction::kOriginal,
+                                                         0.005, 3);
+    f.files = {{"m.yaml", std::string(kBuiltinWg2ModelYaml)},
+               {"log.csv", RecordedLogText(log)},
+               {"exciting.csv", ReadTextFile(ExcitingLogFile())},
+               {"pts.csv", "points of an earlier run\n"}};
+    f.hard_links = {{"m_link.yaml", "m.yaml"}};
+    f.directories = {"adir"};
+    return f;
+  }();
+  return folder;
+}
+
+std::string RunOutputCase(const testing::OutputCase& c) {
+  static int cases = 0;
+  return testing::RunRefusedOutputCase(c, OutputInputs(), Dir() + "/outputs" + std::to_string(++cases));
+}
+
+TEST(IdentificationCommandOutputs, AnOutputOverAnInputOrAnotherOutputIsRefusedBeforeTheLogsAreRead) {
+  const std::string friction = WG2_IDENTIFY_FRICTION_EXE, inertia = WG2_IDENTIFY_INERTIA_EXE;
+  const std::string joint2 = FrictionLogs() + " --log log.csv --joint 2 --form smooth ";
+  const std::vector<testing::OutputCase> cases = {
+      // --update-model rewrites its model in place: no other output may be that file.
+      {friction, joint2 + "--update-model m.yaml --points m.yaml",
+       {"--points: m.yaml is also the --update-model file, which it rewrites in place; choose another path"}},
+      {friction, joint2 + "--update-model m.yaml --plot m.yaml", {"--plot: m.yaml is also the --update-model file"}},
+      {friction, joint2 + "--update-model m_link.yaml --points m.yaml",
+       {"--points: m.yaml is the same file as m_link.yaml, the --update-model file"}},
+      {friction, joint2 + "--model m.yaml --points m.yaml", {"--points: m.yaml is also the --model input"}},
+      {friction, joint2 + "--points log.csv", {"--points: log.csv is also the --log input"}},
+      {friction, joint2 + "--plot log.csv", {"--plot: log.csv is also the --log input"}},
+      {friction, joint2 + "--points pts.csv --plot pts.csv", {"--plot: pts.csv is also the --points output"}},
+      {friction, joint2 + "--model m.yaml --update-model log.csv", {"--update-model: log.csv is also the --log input"}},
+      {inertia, "--log exciting.csv --update-model m.yaml --plot m.yaml",
+       {"--plot: m.yaml is also the --update-model file"}},
+      {inertia, "--log exciting.csv --model m.yaml --plot m.yaml", {"--plot: m.yaml is also the --model input"}},
+      {inertia, "--log exciting.csv --plot exciting.csv", {"--plot: exciting.csv is also the --log input"}},
+      {inertia, "--log exciting.csv --update-model exciting.csv",
+       {"--update-model: exciting.csv is also the --log input"}},
+  };
+  for (const testing::OutputCase& c : cases) EXPECT_EQ(RunOutputCase(c), "");
+}
+
+TEST(IdentificationCommandOutputs, EveryOutputIsCheckedFirstAndAFailedRunLeavesNone) {
+  const std::string friction = WG2_IDENTIFY_FRICTION_EXE, inertia = WG2_IDENTIFY_INERTIA_EXE;
+  const std::string joint2 = FrictionLogs() + " --joint 2 --form smooth ";
+  const std::vector<testing::OutputCase> cases = {
+      {friction, joint2 + "--points pts2.csv --plot /nonexistent/f.png",
+       {"/nonexistent/f.png: --plot: the directory /nonexistent does not exist"}},
+      {friction, joint2 + "--update-model m.yaml --plot /nonexistent/f.png",
+       {"/nonexistent/f.png: --plot: the directory /nonexistent does not exist"}},
+      {friction, joint2 + "--points adir", {"adir: --points: is a directory"}},
+      // No gnuplot: the plot fails after the fit, with the points ready and the model about to be
+      // updated; neither is written.
+      {"PATH=/nonexistent " + friction, joint2 + "--points pts2.csv --update-model m.yaml --plot f.png",
+       {"f.png: --plot: cannot run gnuplot"}},
+      {inertia, "--log exciting.csv --update-model m.yaml --plot /nonexistent/i.png",
+       {"/nonexistent/i.png: --plot: the directory /nonexistent does not exist"}},
+  };
+  for (const testing::OutputCase& c : cases) EXPECT_EQ(RunOutputCase(c), "");
+}
+
+TEST(IdentificationCommandOutputs, TheModelUpdatedMayBeTheModelItStartsFrom) {
+  const std::string model = Dir() + "/start_and_update.yaml";
+  WriteFileAtomically(model, kBuiltinWg2ModelYaml);
+  const CommandRun run = RunCommand(WG2_IDENTIFY_FRICTION_EXE, FrictionLogs() + " --joint 2 --form simplified "
+                                                                "--model " + model + " --update-model " +
+                                                                Dir() + "/./start_and_update.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(LoadRobotModelFile(model).joints[1].friction.simplified.intercepts,
+            BuiltinWg2Model().joints[1].friction.simplified.intercepts);
 }
 
 }  // namespace
