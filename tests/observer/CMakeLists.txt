@@ -1,5 +1,6 @@
 # Tests of observer/: the dynamics against KDL and its invariants, the interval scalar, the file
-# formats (model YAML, hash, certificate JSON, logs, plots), friction, the NDO and its allocation guard.
+# formats (model YAML, hash, certificate JSON, logs, plots, the outputs' transaction), friction, the
+# NDO and its allocation guard.
 wg2_add_gtest(observer_dynamics_test
   UNIT
   SOURCES dynamics_kdl_test.cc dynamics_invariants_test.cc dynamics_jet_test.cc
@@ -15,6 +16,7 @@ wg2_add_gtest(observer_interval_test
 wg2_add_gtest(observer_io_test
   UNIT
   SOURCES model_yaml_test.cc model_hash_test.cc certificate_json_test.cc log_files_test.cc plot_test.cc
+          output_files_test.cc
   LIBS wg2_testing wg2_plot wg2_drivers)
 wg2_add_gtest(observer_friction_test
   UNIT
