@@ -9,7 +9,6 @@
 // constant, attenuation at --frequency). With --noise-target, the largest certified cap per joint
 // within it, designed together and measured again, and the wg2-design-gains line to use. Exit codes:
 // 0 done; 1 bad input (a log at another rate than the model's, an option out of range).
-#include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
 #include "observer/io/log_files.h"
+#include "observer/io/output_files.h"
 
 int main(int argc, char** argv) {
   wg2::CommandLine command_line{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
@@ -46,6 +46,11 @@ int main(int argc, char** argv) {
   command_line.AddOption("--time-budget", time_budget, "time limit of each branch-and-bound [s] (default 60)")
       .Positive();
   return wg2::RunCommand("wg2-tune-bandwidth", command_line, argc, argv, [&] {
+    // The plot's place is checked before the designs, and the plot is never drawn over a log.
+    wg2::OutputFiles outputs;
+    outputs.Input("--model", model_path);
+    for (const std::string& path : log_paths) outputs.Input("--log", path);
+    outputs.Output("--plot", plot_path);
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);
     std::string why;
     if (!options.IsValid(model.dof(), &why)) {
@@ -63,7 +68,8 @@ int main(int argc, char** argv) {
     const wg2::BandwidthTuning tuning = wg2::TuneBandwidth(model, logs, options);
     std::cout << wg2::TuningSummary(model, tuning, options);
     if (!plot_path.empty()) {
-      wg2::PlotTuning(model, tuning, options, plot_path);
+      wg2::PlotTuning(model, tuning, options, plot_path, &outputs);
+      outputs.Commit();
       std::cout << "wrote " << plot_path << "\n";
     }
     return wg2::kExitOk;
