@@ -15,6 +15,12 @@
 namespace wg2 {
 
 std::string ReadTextFile(const std::string& path) {
+  // A directory opens as a stream and reads as empty, which each format then reports as a file
+  // without content ("must be a mapping", "no header line"): say what it is instead.
+  struct stat status {};
+  if (::stat(path.c_str(), &status) == 0 && S_ISDIR(status.st_mode)) {
+    throw InputError(path, 0, "", "is a directory, not a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", std::string("cannot open for reading: ") + std::strerror(errno));
   std::ostringstream text;

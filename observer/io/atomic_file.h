@@ -9,7 +9,7 @@
 
 namespace wg2 {
 
-// Throws InputError (file, reason) when the file cannot be read.
+// Throws InputError (file, reason) when the file cannot be read or is a directory.
 std::string ReadTextFile(const std::string& path);
 
 // Throws InputError (file, reason) when the file cannot be written; the target is then unchanged.

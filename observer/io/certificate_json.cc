@@ -3,7 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "observer/io/atomic_file.h"
 #include "observer/io/input_error.h"
@@ -204,6 +206,51 @@ int LineOfByte(std::string_view text, size_t byte) {
   return line;
 }
 
+// Refuses a key that appears twice in one object, at any depth. nlohmann keeps the last of
+// duplicated keys silently (RFC 8259 leaves them undefined), so a certificate with two "Y" would be
+// read as the second one while a reader of the file sees the first; the YAML model loader refuses
+// duplicates the same way ("appears twice"). The parser's callback sees every key before its value.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  Json::parser_callback_t Callback() {
+    return [this](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+      switch (event) {
+        case Json::parse_event_t::object_start:
+          objects_.push_back({{}, pending_key_});
+          break;
+        case Json::parse_event_t::object_end:
+          if (!objects_.empty()) objects_.pop_back();
+          break;
+        case Json::parse_event_t::key: {
+          if (objects_.empty()) break;
+          const std::string key = parsed.get<std::string>();
+          Object& object = objects_.back();
+          const std::string path = object.path.empty() ? key : object.path + "." + key;
+          if (!object.keys.insert(key).second) {
+            throw InputError(source_, 0, path, "appears twice (each key once per object)");
+          }
+          pending_key_ = path;
+          break;
+        }
+        default:
+          break;
+      }
+      return true;  // keep everything: the reader checks the fields
+    };
+  }
+
+ private:
+  struct Object {
+    std::set<std::string> keys;
+    std::string path;  // the dotted keys leading to this object ("" at the top)
+  };
+  std::string source_;
+  std::vector<Object> objects_;
+  std::string pending_key_;  // the path of the key just read: the next object's name
+};
+
 }  // namespace
 
 std::string CertificateToJson(const Certificate& c) {
@@ -234,8 +281,9 @@ std::string CertificateToJson(const Certificate& c) {
 
 Certificate ParseCertificateJson(std::string_view text, const std::string& source) {
   Json root;
+  DuplicateKeyCheck duplicates(source);
   try {
-    root = Json::parse(text.begin(), text.end());
+    root = Json::parse(text.begin(), text.end(), duplicates.Callback());
   } catch (const Json::parse_error& e) {
     throw InputError(source, LineOfByte(text, e.byte), "",
                      std::string("not valid JSON: ") + e.what());

@@ -1,6 +1,7 @@
 // The certificate file (JSON, "format": "wg2-ndo-certificate/1"; docs/conventions.md section 8). Matrices are
 // arrays of rows. The reader checks the format tag, every field's presence and type, matrix sizes
-// against the joint count, and finiteness, and refuses anything else with InputError
+// against the joint count, and finiteness, and a key that appears twice in one object (at any depth;
+// JSON parsers disagree on which one wins), and refuses anything else with InputError
 // "file: field: reason" (JSON has no line numbers once parsed; a syntax error names the byte).
 // Unknown top-level fields are ignored, so later versions can add figures.
 #ifndef WG2_OBSERVER_IO_CERTIFICATE_JSON_H_

@@ -135,6 +135,46 @@ TEST(CertificateJsonRefuses, BadWorkspaceHashAndSolver) {
   EXPECT_EQ(Field(Edited([](auto& j) { j["objective"] = "fastest"; })), "objective");
 }
 
+// Issue 15: with the last duplicate winning, a certificate could carry two Y and be certified on
+// the one a reader does not see. Refused at any depth, naming the key, as the YAML loader does.
+TEST(CertificateJsonRefuses, ADuplicatedKeyAtAnyDepth) {
+  const std::string text = CertificateToJson(SampleCertificate());
+  const auto with = [&text](const std::string& key, const std::string& insert) {
+    std::string edited = text;
+    edited.insert(edited.find(key), insert);
+    return edited;
+  };
+  EXPECT_EQ(Field(with("\"Y\"", "\"Y\": [[1, 0], [0, 1]], ")), "Y");
+  EXPECT_EQ(Field(with("\"rate_hz\"", "\"rate_hz\": 500, ")), "rate_hz");
+  EXPECT_EQ(Field(with("\"upper\"", "\"upper\": 1, ")), "zeta.upper");
+  EXPECT_EQ(Field(with("\"sha256\"", "\"sha256\": \"x\", ")), "model.sha256");
+  try {
+    ParseCertificateJson(with("\"Y\"", "\"Y\": 0, "), "cert.json");
+    ADD_FAILURE() << "accepted two Y";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cert.json: Y: appears twice (each key once per object)");
+  }
+  // The same key in different objects is no duplicate (both "name": model.name, solver.name).
+  EXPECT_NO_THROW(ParseCertificateJson(text, "cert.json"));
+}
+
+TEST(AtomicFile, ADirectoryIsNotReadAsAnEmptyFile) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  try {
+    ReadTextFile(dir);
+    FAIL() << "read a directory";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir);
+    EXPECT_NE(e.reason().find("is a directory"), std::string::npos) << e.what();
+  }
+  try {
+    LoadCertificateFile(dir);
+    FAIL() << "read a directory";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.reason().find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
 TEST(AtomicFile, ReplacesTheTargetAndLeavesNoTemporary) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "wg2_atomic_test";
   std::filesystem::remove_all(dir);

@@ -137,6 +137,15 @@ TEST(ModelYaml, MissingFileNamesThePath) {
   }
 }
 
+TEST(ModelYaml, ADirectoryIsNamedAsSuch) {
+  try {
+    LoadRobotModelFile(WG2_SOURCE_DIR);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), std::string(WG2_SOURCE_DIR) + ": is a directory, not a file");
+  }
+}
+
 TEST(ModelYamlRefuses, NonPositiveMass) {
   ExpectRefusedAt("mass: 0.216", "mass: 0", "joints[1].link.mass", "must be positive");
   ExpectRefusedAt("mass: 2.176", "mass: -2.176", "joints[0].link.mass", "must be positive");
