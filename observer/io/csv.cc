@@ -52,6 +52,26 @@ std::string Quote(std::string_view s) {
   return out + "'";
 }
 
+// The UTF-8 byte-order mark that spreadsheet programs put before the header: not part of the first
+// column's name.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+// Refuses a carriage return that does not end a CRLF line: a file with CR-only line ends (old Mac
+// OS) would otherwise read as one long header line, and the message would be about its columns.
+void CheckLineEnds(std::string_view text, const std::string& source) {
+  for (size_t cr = text.find('\r'); cr != std::string_view::npos; cr = text.find('\r', cr + 1)) {
+    if (cr + 1 < text.size() && text[cr + 1] == '\n') continue;
+    if (cr + 1 == text.size()) continue;  // a last CRLF cut short, or a final CR: harmless
+    int line = 1;
+    for (size_t k = 0; k < cr; ++k) line += text[k] == '\n';
+    if (text.find('\n') == std::string_view::npos) {
+      throw InputError(source, line, "", "line ends are CR only (old Mac); convert to LF");
+    }
+    throw InputError(source, line, "",
+                     "a carriage return (CR) inside the line; lines must end with LF or CRLF");
+  }
+}
+
 }  // namespace
 
 int CsvTable::FindColumn(std::string_view name) const {
@@ -72,6 +92,8 @@ int CsvTable::RequireColumn(std::string_view name) const {
 }
 
 CsvTable ParseCsv(std::string_view text, const std::string& source, const CsvReadOptions& options) {
+  if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
+  CheckLineEnds(text, source);
   CsvTable table;
   table.source = source;
   int line_number = 0;
@@ -94,6 +116,12 @@ CsvTable ParseCsv(std::string_view text, const std::string& source, const CsvRea
         if (name.empty()) {
           throw InputError(source, line_number, "header",
                            "column " + std::to_string(i + 1) + " has no name");
+        }
+        // Only the file's first bytes may be a byte-order mark (skipped above); one inside a name
+        // would make a column that no name typed by a person matches.
+        if (name.find(kUtf8Bom) != std::string::npos) {
+          throw InputError(source, line_number, "header",
+                           "column " + std::to_string(i + 1) + " contains a byte-order mark (U+FEFF)");
         }
         double ignored = 0.0;
         if (ParseNumber(fields[i], &ignored)) {

@@ -3,8 +3,9 @@
 // InputError "file:line: column: reason". Numbers are written in the shortest form that reads back
 // to the same double (std::to_chars), so a file written here and read back gives bit-identical values.
 //
-// Accepted: fields separated by ',', spaces around a field, CRLF line ends, blank lines and lines
-// starting with '#' (skipped). "nan", "inf", "-inf" are read only where a table allows them
+// Accepted: fields separated by ',', spaces around a field, LF or CRLF line ends, a UTF-8
+// byte-order mark before the header (skipped), blank lines and lines starting with '#' (skipped).
+// CR-only line ends (old Mac OS) are refused with a message that says so. "nan", "inf", "-inf" are read only where a table allows them
 // (CsvReadOptions::allow_non_finite): a recorded log may carry a sensor's NaN, which the observer
 // then flags; a torque profile may not.
 #ifndef WG2_OBSERVER_IO_CSV_H_

@@ -86,6 +86,26 @@ TEST(Csv, RefusesWithFileLineColumnAndReason) {
   EXPECT_TRUE(std::isnan(ParseCsv("a\nnan\n", "f.csv", {true}).at(0, 0)));
 }
 
+// Issue 15: a spreadsheet's byte-order mark made the first column "\xEF\xBB\xBFt" (missing column t),
+// and a CR-only file read as one header line.
+TEST(Csv, SkipsAByteOrderMarkAndRefusesCrOnlyLineEnds) {
+  const RecordedLog log = ParseRecordedLog("\xEF\xBB\xBF" + Log("0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0\n"), "bom.csv", 2);
+  EXPECT_EQ(log.samples(), 2);
+  EXPECT_TRUE(log.extra_columns.empty());
+  EXPECT_EQ(log.lines[0], 2);
+
+  InputError e = ErrorOf([] { ParseRecordedLog("t,q1,q2,dq1,dq2,tau1,tau2\r0,0,0,0,0,0,0\r", "mac.csv", 2); });
+  EXPECT_EQ(std::string(e.what()), "mac.csv:1: line ends are CR only (old Mac); convert to LF");
+  e = ErrorOf([] { ParseCsv("a,b\n1,2\n3\r,4\n", "f.csv"); });
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_NE(e.reason().find("carriage return"), std::string::npos) << e.what();
+  // A second mark is not skipped: it would hide in a column's name (found by the fuzzer).
+  e = ErrorOf([] { ParseCsv("\xEF\xBB\xBF\xEF\xBB\xBF" "a,b\n1,2\n", "f.csv"); });
+  EXPECT_NE(e.reason().find("byte-order mark"), std::string::npos) << e.what();
+  // CRLF stays accepted, also without a final line end.
+  EXPECT_EQ(ParseCsv("a,b\r\n1,2\r\n3,4", "f.csv").rows(), 2);
+}
+
 TEST(RecordedLog, FindsColumnsByNameAndKeepsTheRest) {
   const RecordedLog log = ParseRecordedLog(
       "tau_int1,t,dq1,q1,q2,dq2,tau1,tau2,extra\n"
