@@ -13,6 +13,15 @@ namespace wg2 {
 // 17 digits read back to the same double.
 std::string FormatNumber(double value, int significant_digits = 6);
 
+// a and b, each with the fewest significant digits (at least min_digits, at most 17) at which the
+// two print differently, so that a message comparing them shows the relation its words state:
+// "0.0012028912 exceeds 0.0012028907" rather than "0.00120289 exceeds 0.00120289" (issue 15).
+// Equal values print with min_digits.
+struct DistinctNumbers {
+  std::string a, b;
+};
+DistinctNumbers FormatDistinct(double a, double b, int min_digits = 6);
+
 // `value` with `decimals` digits after the point ("%.*f"): 19.0643 for (19.06431, 4).
 std::string FormatFixed(double value, int decimals);
 

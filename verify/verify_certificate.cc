@@ -337,8 +337,8 @@ XStage CheckX(const Context& ctx) {
               " <= " + FormatNumber(tol) + " (64 n cond(Y) eps)");
   } else if (res_lo > tol) {
     Refute(&h, -res_lo,
-           "the certificate is inconsistent: X is not Y^-1, max |XY - I| >= " + FormatNumber(res_lo) +
-               " > " + FormatNumber(tol) + " (sigma_min(X) ~ " + FormatNumber(sigma_estimate) +
+           "the certificate is inconsistent: X is not Y^-1, max |XY - I| >= " + FormatDistinct(res_lo, tol).a +
+               " > " + FormatDistinct(res_lo, tol).b + " (sigma_min(X) ~ " + FormatNumber(sigma_estimate) +
                " in double); the other hypotheses are checked for the gain Y the observer runs");
   } else {
     Undecide(&h, "could not prove sigma_min(X) > 0 (estimate " + FormatNumber(sigma_estimate) +
@@ -432,12 +432,13 @@ ZetaStage CheckZeta(const Context& ctx, verify::WorkspaceTree* tree) {
   const double zu = ctx.cert.zeta_upper, zl = ctx.cert.zeta_lower;
   if (s.lower > zu) {
     Refute(&h, zu - s.lower,
-           "zeta.upper = " + FormatNumber(zu) + " is below |dM/dt|_2 >= " + FormatNumber(s.lower) + " at " +
+           "zeta.upper = " + FormatDistinct(zu, s.lower).a + " is below |dM/dt|_2 >= " + FormatDistinct(zu, s.lower).b +
+               " at " +
                State(r.argmin_q, r.argmin_dq) + "; " + figures,
            r.argmin_q, r.argmin_dq);
   } else if (zl > s.upper || zl > zu) {
     Refute(&h, s.upper - zl,
-           "zeta.lower = " + FormatNumber(zl) + " exceeds the supremum (<= " + FormatNumber(s.upper) +
+           "zeta.lower = " + FormatDistinct(zl, s.upper).a + " exceeds the supremum (<= " + FormatDistinct(zl, s.upper).b +
                ") or zeta.upper: no state reaches it; " + figures);
   } else if (s.upper <= zu) {
     Prove(&h, zu - s.upper, "zeta.upper = " + FormatNumber(zu) + " >= " + FormatNumber(s.upper) + "; " + figures);
@@ -477,7 +478,8 @@ MassStage CheckMass(const Context& ctx, verify::WorkspaceTree* tree) {
            rs.argmin_q);
   } else if (rm.upper < cert.m_min) {
     Refute(&h, rm.upper - cert.m_min,
-           "m_min = " + FormatNumber(cert.m_min) + " exceeds lambda_min(M(q)) <= " + FormatNumber(rm.upper) +
+           "m_min = " + FormatDistinct(cert.m_min, rm.upper).a + " exceeds lambda_min(M(q)) <= " +
+               FormatDistinct(cert.m_min, rm.upper).b +
                " at q = " + Vec(rm.argmin_q) + "; " + figures,
            rm.argmin_q);
   } else if (!(cert.m_min > 0.0)) {
@@ -699,13 +701,14 @@ void DecideBandwidth(const Context& ctx, const BandwidthSearches& b, BandwidthSt
            cap.argmin_q);
   } else if (range.stated && fmax.upper < 1.0 / range.hi) {
     Refute(h, -1.0,
-           "at q = " + Vec(fmax.argmin_q) + " L has an eigenvalue >= " + FormatNumber(s->lambda_max_lower) +
-               " above the stated L_eigenvalues.max = " + FormatNumber(cert.L_eigenvalue_max) + "; " + figures,
+           "at q = " + Vec(fmax.argmin_q) + " L has an eigenvalue >= " +
+               FormatDistinct(s->lambda_max_lower, cert.L_eigenvalue_max).a + " above the stated L_eigenvalues.max = " +
+               FormatDistinct(s->lambda_max_lower, cert.L_eigenvalue_max).b + "; " + figures,
            fmax.argmin_q);
   } else if (range.stated && fmin.upper < range.lo) {
     Refute(h, -1.0,
-           "at q = " + Vec(fmin.argmin_q) + " L has an eigenvalue <= " + FormatNumber(fmin.upper) +
-               " below the stated L_eigenvalues.min = " + FormatNumber(cert.L_eigenvalue_min) + "; " + figures,
+           "at q = " + Vec(fmin.argmin_q) + " L has an eigenvalue <= " + FormatDistinct(fmin.upper, cert.L_eigenvalue_min).a +
+               " below the stated L_eigenvalues.min = " + FormatDistinct(fmin.upper, cert.L_eigenvalue_min).b + "; " + figures,
            fmin.argmin_q);
   } else if (cap.lower >= 1.0 && range_proven) {
     Prove(h, cap.lower - 1.0,
@@ -772,8 +775,8 @@ AlphaStage CheckAlpha(const Context& ctx, verify::WorkspaceTree* tree, const Zet
       (std::isfinite(s.lmi) ? FormatNumber(s.lmi) : std::string("not available (M_star unproven)"));
   if (cert.alpha > r.upper) {
     Refute(&h, r.upper - cert.alpha,
-           "alpha = " + FormatNumber(cert.alpha) + " is too good: at " + State(r.argmin_q, r.argmin_dq) +
-               " V decays at most at 2 x " + FormatNumber(r.upper) + " (e = Y u, u the worst direction); " +
+           "alpha = " + FormatDistinct(cert.alpha, r.upper).a + " is too good: at " + State(r.argmin_q, r.argmin_dq) +
+               " V decays at most at 2 x " + FormatDistinct(cert.alpha, r.upper).b + " (e = Y u, u the worst direction); " +
                figures,
            r.argmin_q, r.argmin_dq);
   } else if (cert.alpha <= s.proven) {
@@ -820,7 +823,8 @@ UltimateBoundStage CheckUltimateBound(const Context& ctx, verify::WorkspaceTree*
   } else if (Incomplete(pmin) || Incomplete(pmax) || Incomplete(alpha.search)) {
     Undecide(&h, "stated " + FormatNumber(claim) + " s; searches incomplete; " + figures);
   } else {
-    Refute(&h, claim - bound, "stated " + FormatNumber(claim) + " s is better than verify can prove: " + figures);
+    const DistinctNumbers shown = FormatDistinct(claim, bound);
+    Refute(&h, claim - bound, "stated " + shown.a + " s is better than verify can prove (" + shown.b + " s): " + figures);
   }
   return s;
 }
@@ -931,7 +935,9 @@ DiscreteStage CheckDiscrete(const Context& ctx, verify::WorkspaceTree* tree, con
   } else if (d.alpha_d_at < (1.0 - delta) * d.alpha_ref_lo) {
     Refute(&h, d.alpha_d_at / std::max(d.alpha_ref_lo, 1e-300) - (1.0 - delta),
            "at rate_hz = " + FormatNumber(cert.rate_hz) + " the observer at rest at q = " + Vec(r.argmin_q) +
-               " decays at " + FormatNumber(d.alpha_d_at) + " 1/s, below (1 - delta) x " + FormatNumber(d.alpha_ref_lo) +
+               " decays at " + FormatDistinct(d.alpha_d_at, (1.0 - delta) * d.alpha_ref_lo).a +
+               " 1/s, below (1 - delta) x " + FormatNumber(d.alpha_ref_lo) + " = " +
+               FormatDistinct(d.alpha_d_at, (1.0 - delta) * d.alpha_ref_lo).b +
                "; " + figures,
            r.argmin_q, Eigen::VectorXd::Zero(n));
   } else if (d.g_hi < 1.0 - delta) {

@@ -164,7 +164,8 @@ std::vector<FrictionPoint> ExtractFrictionPoints(const RobotModel& model, const 
   if (!(peak > options.min_speed)) {
     throw InputError(log.source, 0, dq_column,
                      "joint " + std::to_string(joint + 1) + " does not move: its peak speed " +
-                         FormatNumber(peak) + " rad/s is below --min-speed " + FormatNumber(options.min_speed));
+                         FormatDistinct(peak, options.min_speed).a + " rad/s is not above --min-speed " +
+                         FormatDistinct(peak, options.min_speed).b);
   }
 
   const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);

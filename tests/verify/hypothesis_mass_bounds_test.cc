@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "observer/io/builtin_models.h"
 #include "tests/testing/test_certificates.h"
@@ -58,6 +59,20 @@ TEST(HypothesisMassBounds, RefutedWhenMMinIsTooLarge) {
   const HypothesisResult& h = VerifyHypothesis(c, "mass_bounds");
   ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
   EXPECT_LT(LambdaMin(MassMatrix(BuiltinWg2Model(), h.counterexample_q)), c.m_min);
+}
+
+// Issue 15: "m_min = 0.00120289 exceeds lambda_min(M(q)) <= 0.00120289": the refutation prints as
+// many digits as it takes for its numbers to show the relation its words state.
+TEST(HypothesisMassBounds, ARefutationByAHairPrintsNumbersThatDiffer) {
+  Certificate c = Wg2Certificates().back().certificate;
+  c.m_min = Sample(c).m_min * (1.0 + 1e-6);
+  const HypothesisResult& h = VerifyHypothesis(c, "mass_bounds");
+  ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  const std::string& r = h.reason;
+  const std::size_t at = r.find("m_min = "), upper = r.find("lambda_min(M(q)) <= ");
+  ASSERT_TRUE(at != std::string::npos && upper != std::string::npos) << r;
+  const double stated = std::stod(r.substr(at + 8)), bound = std::stod(r.substr(upper + 20));
+  EXPECT_GT(stated, bound) << r;
 }
 
 TEST(HypothesisMassBounds, RefutedWhenMMinIsNotPositive) {
