@@ -23,6 +23,14 @@ class ProblemList {
     Add(field, "must be a finite number, got " + FormatNumber(v, 17));
     return false;
   }
+  // True when |v| <= bound; records a problem otherwise (v finite: Finite() reported the others).
+  bool Within(const std::string& field, double v, double bound, const char* unit) {
+    if (!std::isfinite(v) || std::abs(v) <= bound) return true;
+    const DistinctNumbers shown = FormatDistinct(std::abs(v), bound);
+    Add(field, (v < 0.0 ? "-" : "") + shown.a + " " + unit + " exceeds the bound |x| <= " + shown.b + " " + unit +
+                   " of a physical model (docs/conventions.md section 2a): beyond it M(q) may overflow");
+    return false;
+  }
   std::vector<ModelProblem> Take() { return std::move(problems_); }
 
  private:
@@ -41,6 +49,14 @@ void CheckInertia(const std::string& field, const LinkInertia& link, ProblemList
     finite &= problems->Finite(field + ".inertia." + name, value);
   }
   if (!finite) return;
+  bool bounded = problems->Within(field + ".mass", link.mass, kMaxLinkMass, "kg");
+  for (int k = 0; k < 3; ++k) {
+    bounded &= problems->Within(field + ".com[" + std::to_string(k) + "]", link.com[k], kMaxModelLength, "m");
+  }
+  for (const auto& [name, value] : entries) {
+    bounded &= problems->Within(field + ".inertia." + name, value, kMaxLinkInertia, "kg*m^2");
+  }
+  if (!bounded) return;
   if (!(link.mass > 0.0)) {
     problems->Add(field + ".mass", "must be positive, got " + FormatNumber(link.mass, 17) + " kg");
   }
@@ -118,7 +134,10 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
   if (problems.Finite("rate_hz", model.rate_hz) && !(model.rate_hz > 0.0)) {
     problems.Add("rate_hz", "must be positive, got " + FormatNumber(model.rate_hz, 17));
   }
-  for (int k = 0; k < 3; ++k) problems.Finite("gravity[" + std::to_string(k) + "]", model.gravity[k]);
+  for (int k = 0; k < 3; ++k) {
+    const std::string field = "gravity[" + std::to_string(k) + "]";
+    if (problems.Finite(field, model.gravity[k])) problems.Within(field, model.gravity[k], kMaxGravity, "m/s^2");
+  }
   if (model.joints.empty()) problems.Add("joints", "must list at least one joint");
 
   for (size_t i = 0; i < model.joints.size(); ++i) {
@@ -131,9 +150,9 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
                                           std::to_string(j) + "]");
       }
     }
-    problems.Finite(field + ".dh.a", joint.dh.a);
+    if (problems.Finite(field + ".dh.a", joint.dh.a)) problems.Within(field + ".dh.a", joint.dh.a, kMaxModelLength, "m");
     problems.Finite(field + ".dh.alpha", joint.dh.alpha);
-    problems.Finite(field + ".dh.d", joint.dh.d);
+    if (problems.Finite(field + ".dh.d", joint.dh.d)) problems.Within(field + ".dh.d", joint.dh.d, kMaxModelLength, "m");
     problems.Finite(field + ".dh.theta", joint.dh.theta);
     if (joint.direction != 1.0 && joint.direction != -1.0) {
       problems.Add(field + ".direction", "must be 1 or -1, got " + FormatNumber(joint.direction, 17));
@@ -144,6 +163,10 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
     // Both ends checked (and reported) whatever the first gives.
     const bool min_finite = problems.Finite(field + ".position_limits[0]", joint.q_min);
     const bool max_finite = problems.Finite(field + ".position_limits[1]", joint.q_max);
+    if (joint.type == JointType::kPrismatic) {  // a prismatic joint's travel is a length
+      problems.Within(field + ".position_limits[0]", joint.q_min, kMaxModelLength, "m");
+      problems.Within(field + ".position_limits[1]", joint.q_max, kMaxModelLength, "m");
+    }
     if (min_finite && max_finite && !(joint.q_min < joint.q_max)) {
       problems.Add(field + ".position_limits", "must be an increasing range [min, max], got [" +
                                                    FormatNumber(joint.q_min, 17) + ", " + FormatNumber(joint.q_max, 17) + "]");
@@ -151,6 +174,7 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
     if (problems.Finite(field + ".velocity_limit", joint.dq_max) && !(joint.dq_max > 0.0)) {
       problems.Add(field + ".velocity_limit", "must be positive, got " + FormatNumber(joint.dq_max, 17));
     }
+    problems.Within(field + ".velocity_limit", joint.dq_max, kMaxJointVelocity, joint.type == JointType::kRevolute ? "rad/s" : "m/s");
     if (problems.Finite(field + ".torque_limit", joint.torque_limit) &&
         !(joint.torque_limit > 0.0)) {
       problems.Add(field + ".torque_limit", "must be positive, got " + FormatNumber(joint.torque_limit, 17));

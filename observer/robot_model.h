@@ -103,6 +103,16 @@ struct RobotModel {
   int dof() const { return static_cast<int>(joints.size()); }
 };
 
+// Bounds of a physical model (docs/conventions.md section 2a): far beyond any robot arm, but small
+// enough that M(q), C(q, dq) dq, G(q) and dM/dt stay finite over the workspace for any joint count
+// a model file can hold (with these, |M| < 1e20 kg*m^2 for a thousand joints). A model beyond them
+// (e.g. dh.a = 1e300) would be "valid" with an infinite M and NaN eigenvalues.
+inline constexpr double kMaxModelLength = 1e3;    // [m]: |dh.a|, |dh.d|, |com|, prismatic |limits|
+inline constexpr double kMaxLinkMass = 1e6;       // [kg]
+inline constexpr double kMaxLinkInertia = 1e12;   // [kg*m^2]: |inertia entries| (1e6 kg at 1e3 m)
+inline constexpr double kMaxJointVelocity = 1e6;  // [rad/s or m/s]: velocity_limit
+inline constexpr double kMaxGravity = 1e3;        // [m/s^2]: |gravity[k]| (about 100 g)
+
 // One reason a model is not physical or not usable, with the field it concerns as a path such as
 // "joints[1].link.inertia" (the YAML loader turns the path into file:line).
 struct ModelProblem {
@@ -113,7 +123,8 @@ struct ModelProblem {
 // Checks everything a model must satisfy: finite numbers, positive mass, inertia about the COM
 // positive definite and obeying the triangle inequality of its principal moments, direction +-1,
 // non-empty position and velocity ranges, increasing friction breakpoints with matching lengths,
-// positive rate and gear ratios. Returns all problems found (empty when the model is valid).
+// positive rate and gear ratios, lengths, masses, inertias, velocity limits and gravity within the
+// bounds above. Returns all problems found (empty when the model is valid).
 std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model);
 
 const char* ToString(JointType type);

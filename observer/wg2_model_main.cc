@@ -5,6 +5,7 @@
 //
 // `eval` prints the JSON of docs/conventions.md section 8: {"M", "C", "C_dq", "G", "Mdot", "tau_fri"}, with
 // tau_fri the model's friction torque at dq in its selected form. Exit codes: 0 ok, 1 bad input.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/format.h"
 #include "observer/friction.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/command_main.h"
@@ -49,6 +51,34 @@ Eigen::VectorXd ToVector(const std::vector<double>& values, int n, const std::st
   return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
 }
 
+bool AllFinite(const wg2::DynamicsData<double, Eigen::Dynamic>& data, const Eigen::VectorXd& tau_fri) {
+  return data.M.allFinite() && data.C.allFinite() && data.C_dq.allFinite() && data.G.allFinite() &&
+         data.Mdot.allFinite() && tau_fri.allFinite();
+}
+
+// A state whose terms overflow a double (e.g. dq = 1e300: C dq ~ dq^2) is refused naming the option
+// that carries it, instead of printing JSON null: the model's numbers are bounded
+// (docs/conventions.md section 2a), so the overflow is the state's.
+[[noreturn]] void RefuseOverflow(const wg2::RobotModel& model, const wg2::ChainXd& chain, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& dq) {
+  const int n = model.dof();
+  wg2::DynamicsData<double, Eigen::Dynamic> at_rest(n);
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(n);
+  wg2::ComputeDynamics(chain, q, rest, &at_rest);
+  const bool q_overflows = !(at_rest.M.allFinite() && at_rest.G.allFinite());
+  const Eigen::VectorXd& x = q_overflows ? q : dq;
+  std::string limits;
+  for (int i = 0; i < n; ++i) {
+    const wg2::JointSpec& j = model.joints[i];
+    limits += (i ? ", " : "") + (q_overflows ? "[" + wg2::FormatNumber(j.q_min, 6) + ", " + wg2::FormatNumber(j.q_max, 6) + "]"
+                                              : "+-" + wg2::FormatNumber(j.dq_max, 6));
+  }
+  throw wg2::InputError("", 0, q_overflows ? "--q" : "--dq",
+                        "the dynamics overflow at this state (M, C, C dq, G, dM/dt or tau_fri not finite): |" +
+                            std::string(q_overflows ? "q" : "dq") + "| up to " + wg2::FormatNumber(x.cwiseAbs().maxCoeff(), 6) +
+                            "; the model's " + (q_overflows ? "position limits are " : "velocity limits are ") + limits);
+}
+
 int Eval(const wg2::RobotModel& model, const std::vector<double>& q_values,
          const std::vector<double>& dq_values) {
   const int n = model.dof();
@@ -59,6 +89,7 @@ int Eval(const wg2::RobotModel& model, const std::vector<double>& q_values,
   wg2::ComputeDynamics(chain, q, dq, &data);
   Eigen::VectorXd tau_fri(n);
   wg2::ComputeFrictionTorques(model, model.friction_form, dq, &tau_fri);
+  if (!AllFinite(data, tau_fri)) RefuseOverflow(model, chain, q, dq);
   const nlohmann::json out = {{"M", MatrixJson(data.M)},       {"C", MatrixJson(data.C)},
                               {"C_dq", VectorJson(data.C_dq)}, {"G", VectorJson(data.G)},
                               {"Mdot", MatrixJson(data.Mdot)}, {"tau_fri", VectorJson(tau_fri)}};
@@ -84,6 +115,11 @@ int Check(const wg2::RobotModel& model, const std::string& source) {
   }
   std::printf("  total moving mass %g kg\n", total_mass);
   const wg2::MassMatrixRange range = wg2::SampleMassMatrixRange(model);
+  // The loader's bounds keep M finite (docs/conventions.md section 2a); should a model built around
+  // them still overflow, say so rather than print "[inf, -inf], ratio -nan".
+  if (!std::isfinite(range.lambda_min) || !std::isfinite(range.lambda_max)) {
+    throw wg2::InputError(source, 0, "", "M(q) is not finite on the workspace grid: the model is not physical");
+  }
   std::printf("  eig M(q) on a %d-state grid (%d per joint; M does not depend on q1): [%.6g, %.6g] kg*m^2,"
               " ratio %.4g\n",
               range.grid_points, range.points_per_joint, range.lambda_min, range.lambda_max,

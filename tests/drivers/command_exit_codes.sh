@@ -36,6 +36,22 @@ grep -q "kp" err.txt || fail "bad --kp not named"
 expect 1 "$bin/wg2-validate-model" --log missing.csv
 expect 0 "$bin/wg2-validate-model" --log log.csv
 grep -q "summary model_simplified joint1" out.txt || fail "validate-model summary"
+# Issue 15: a model whose numbers overflow M, a state that overflows the dynamics, and a directory
+# given as a file are refused by name, never printed as inf, nan or null.
+sed 's/dh: {a: 0.05,/dh: {a: 1e300,/' "$(dirname "$0")/../../examples/wg2/wg2.yaml" > huge.yaml
+grep -q "a: 1e300" huge.yaml || fail "could not edit the model"
+expect 1 "$bin/wg2-model" check --model huge.yaml
+grep -q "huge.yaml:[0-9]*: joints\[1\].dh.a: 1e+300 m exceeds the bound |x| <= 1000 m" err.txt ||
+  fail "dh.a = 1e300 not refused by its bound: $(cat err.txt)"
+grep -qi "inf\|nan" out.txt && fail "non-finite figures printed: $(cat out.txt)"
+expect 1 "$bin/wg2-model" eval --q 0.1,-0.3 --dq 0.5,1e300
+grep -q -- "--dq: the dynamics overflow at this state" err.txt || fail "dq = 1e300 not refused: $(cat err.txt)"
+grep -q "null" out.txt && fail "null printed for an overflow: $(cat out.txt)"
+mkdir -p adir
+expect 1 "$bin/wg2-model" check --model adir
+grep -q "adir: is a directory" err.txt || fail "a directory as the model: $(cat err.txt)"
+expect 1 "$bin/wg2-validate-model" --log adir
+grep -q "adir: is a directory" err.txt || fail "a directory as the log: $(cat err.txt)"
 # Choosing the bandwidth on a log at rest: every row names the joints, and the recommendation is a
 # wg2-design-gains line with one cap per joint.
 expect 0 "$bin/wg2-simulate" --trajectory hold --duration 2 --torque-noise 0.002 --out rest.csv

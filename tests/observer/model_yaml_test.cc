@@ -181,6 +181,21 @@ TEST(ModelYamlRefuses, NanAndInfinity) {
   ExpectRefusedAt("gravity: [0, -9.81, 0]", "gravity: [0, -inf, 0]", "gravity[1]", "finite");
 }
 
+// Issue 15: dh.a = 1e300 loaded as "valid" and gave M = inf (eigenvalues [inf, -inf], ratio -nan).
+// The bounds of docs/conventions.md section 2a are refused at the field's line, naming the bound.
+TEST(ModelYamlRefuses, NumbersBeyondThePhysicalBounds) {
+  ExpectRefusedAt("a: 0.05", "a: 1e300", "joints[1].dh.a", "exceeds the bound |x| <= 1000 m");
+  ExpectRefusedAt("mass: 0.216", "mass: 2e6", "joints[1].link.mass", "exceeds the bound |x| <= 1e+06 kg");
+  ExpectRefusedAt("xx: 0.0009", "xx: 1e13", "joints[1].link.inertia.xx", "exceeds the bound |x| <= 1e+12 kg*m^2");
+  ExpectRefusedAt("velocity_limit: 2.0             # docs/conventions.md section 4:",
+                  "velocity_limit: 1e300           # docs/conventions.md section 4:", "joints[0].velocity_limit",
+                  "exceeds the bound |x| <= 1e+06 rad/s");
+  ExpectRefusedAt("gravity: [0, -9.81, 0]", "gravity: [0, -1e200, 0]", "gravity[1]", "section 2a");
+  const Refusal r = ExpectRefused(Mutate("a: 0.05", "a: 1e300"));
+  EXPECT_NE(r.message.find("1e+300 m exceeds the bound |x| <= 1000 m of a physical model"), std::string::npos)
+      << r.message;
+}
+
 TEST(ModelYamlRefuses, EmptyOrInvertedRanges) {
   ExpectRefusedAt("position_limits: [-pi/3, pi/3]", "position_limits: [pi/3, -pi/3]",
                   "joints[1].position_limits", "increasing range");
