@@ -286,6 +286,7 @@ int RunValidateModel(const ValidateModelArgs& args, std::ostream& out) {
   const RecordedLog log = ReadRecordedLog(args.log_path, model.dof());
   // As the identification commands: the differentiation and the filter run on a fixed grid.
   RequireRegularSteps(log, kRegularStepTolerance, "model validation (ddq by central difference, zero-phase low-pass)");
+  RequireSaneSamples(log, model, "model validation (an RMS over the log)");
   ModelTorqueOptions options;
   options.acceleration_filter_hz = args.acceleration_filter_hz;
   const ModelTorquePrediction prediction = PredictMotorTorque(model, log, options);

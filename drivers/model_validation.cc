@@ -4,6 +4,7 @@
 
 #include "observer/chain.h"
 #include "observer/dynamics.h"
+#include "observer/format.h"
 #include "observer/friction.h"
 #include "observer/io/input_error.h"
 #include "observer/math/constants.h"
@@ -60,6 +61,13 @@ ModelTorquePrediction PredictMotorTorque(const RobotModel& model, const Recorded
   for (int k = 0; k < count; ++k) {
     ComputeDynamics(chain, Eigen::VectorXd(log.q.col(k)), Eigen::VectorXd(log.dq.col(k)), &data);
     out.tau_rigid.col(k) = data.M * out.ddq.col(k) + data.C_dq + data.G;
+    // The log's values are within the sanity limits (RequireSaneSamples) and the model's within its
+    // bounds (docs/conventions.md section 2a); should the sum still overflow, name the row, not an RMS of inf.
+    if (!out.tau_rigid.col(k).allFinite()) {
+      throw InputError(log.source, log.lines[k], "",
+                       "M ddq + C dq + G is not finite at this sample (ddq " + FormatNumber(out.ddq.col(k).cwiseAbs().maxCoeff()) +
+                           "): the model's prediction needs finite torques");
+    }
   }
   std::vector<FrictionForm> forms = {FrictionForm::kOriginal, FrictionForm::kSimplified};
   bool smooth = true;

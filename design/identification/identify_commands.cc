@@ -13,6 +13,7 @@
 #include "observer/friction.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/csv.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_yaml.h"
@@ -76,6 +77,7 @@ std::vector<FrictionPoint> CollectFrictionPoints(const RobotModel& model,
   std::vector<FrictionPoint> points;
   for (const std::string& path : args.log_paths) {
     const RecordedLog log = ReadRecordedLog(path, model.dof());
+    RequireSaneSamples(log, model, "friction identification");
     const std::vector<FrictionPoint> p = ExtractFrictionPoints(model, log, j, args.segments);
     out << path << ": " << p.size() << " constant-velocity segments of joint " << args.joint << "\n";
     points.insert(points.end(), p.begin(), p.end());
@@ -163,7 +165,7 @@ void StoreFittedLaw(const FrictionFit& fit, FrictionForm form, JointFriction* f,
 
 // --update-model: the fitted law of joint j into the model file; the exit code.
 int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionForm form,
-                     const FrictionFit& fit, std::ostream& out) {
+                     const FrictionFit& fit, std::ostream& out, std::ostream& err) {
   RobotModel updated = LoadRobotModelFile(args.update_model_path);
   if (updated.dof() != n) {
     throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -179,9 +181,9 @@ int WriteFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionFor
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
-    out << "the fitted law does not make a valid model (" << problems.front().field << ": "
-        << problems.front().reason << "): the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-friction: " << args.update_model_path << ": the fitted law does not make a valid model ("
+        << problems.front().field << ": " << problems.front().reason << "): the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
   UpdateModelFile(args.update_model_path, updated, fields);
   out << "updated " << args.update_model_path << ": joints[" << j << "].friction." << ToString(form);
@@ -270,7 +272,7 @@ void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool r
 // --update-model: every link, and with `refit_friction` the friction of `form`, into the model file;
 // the exit code.
 int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
-                           bool refit_friction, int n, std::ostream& out) {
+                           bool refit_friction, int n, std::ostream& out, std::ostream& err) {
   RobotModel updated = LoadRobotModelFile(path);
   if (updated.dof() != n) {
     throw InputError(path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -283,9 +285,9 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
-    out << "the identified model is not valid once rounded (" << problems.front().field << ": "
-        << problems.front().reason << "): the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-inertia: " << path << ": the identified model is not valid once rounded ("
+        << problems.front().field << ": " << problems.front().reason << "): the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
   UpdateModelFile(path, updated, fields);
   if (refit_friction) {
@@ -301,7 +303,7 @@ int WriteIdentifiedInertia(const std::string& path, const InertiaIdentification&
 
 }  // namespace
 
-int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
+int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out, std::ostream& err) {
   if (args.log_paths.empty()) throw InputError("", 0, "--log", "is required");
   const RobotModel model = LoadStartingModel(args.model_path, args.update_model_path);
   const int n = model.dof();
@@ -338,14 +340,15 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   }
 
   if (!fit.converged) {
-    out << "not converged: the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-friction: joint " << args.joint << ": the " << ToString(form)
+        << " fit did not converge: the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
-  if (!args.update_model_path.empty()) return WriteFrictionFit(args, n, j, form, fit, out);
+  if (!args.update_model_path.empty()) return WriteFrictionFit(args, n, j, form, fit, out, err);
   return 0;
 }
 
-int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
+int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out, std::ostream& err) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
   if (args.refit_friction && args.update_model_path.empty()) {
     throw InputError("", 0, "--refit-friction", "needs --update-model (it says what to write there)");
@@ -357,6 +360,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
                               ? model.friction_form
                               : ParseFrictionForm(args.friction_form, "--friction-form");
   const RecordedLog log = ReadRecordedLog(args.log_path, n);
+  RequireSaneSamples(log, model, "inertia identification");
   const InertiaIdentification id = IdentifyInertia(model, log, options);
   out << DescribeIdentification(id);
   PrintInertiaSummary(id, n, out);
@@ -365,13 +369,13 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
     out << "wrote " << args.plot_path << "\n";
   }
   if (!id.converged || !ValidateRobotModel(id.model).empty()) {
-    out << "identification did not converge to a valid model (" << id.message
-        << "): the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-inertia: " << args.log_path << ": identification did not converge to a valid model ("
+        << id.message << "): the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
   if (!args.update_model_path.empty()) {
     return WriteIdentifiedInertia(args.update_model_path, id, options.friction_form, args.refit_friction, n,
-                                  out);
+                                  out, err);
   }
   return 0;
 }

@@ -1,8 +1,11 @@
 // The library calls behind wg2-identify-friction and wg2-identify-inertia (their mains only parse
-// options into these structs). Each prints a report to `out` and returns the exit code:
+// options into these structs). Each prints a report to `out` and returns the exit code
+// (observer/io/command_main.h, README.md "Commands"):
 //   0  identified (and the model file updated when asked);
-//   2  the fit did not converge or gave a model that does not validate: nothing written.
-// Bad input (files, options, logs) throws InputError, which the mains print and turn into exit 1.
+//   2  kExitNotIdentified: the fit did not converge or gave a model that does not validate; nothing
+//      written, the reason on `err` ("wg2-identify-...: file: reason", as every command's errors).
+// Bad input (files, options, logs, among them a log with a sample beyond the observer's sanity
+// limits, RequireSaneSamples) throws InputError, which the mains print and turn into exit 1.
 //
 // The model: --model FILE, else the --update-model FILE when given (the file being improved), else
 // the built-in WG2. --update-model FILE rewrites only the identified fields of FILE, in place and
@@ -36,7 +39,7 @@ struct IdentifyFrictionArgs {
   SegmentOptions segments;
   FrictionFitOptions fit;
 };
-int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out);
+int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out, std::ostream& err);
 
 struct IdentifyInertiaArgs {
   std::string log_path;                // --log
@@ -49,7 +52,7 @@ struct IdentifyInertiaArgs {
   std::string plot_path;               // --plot: measured against CAD and identified torques
   InertiaIdentificationOptions options;
 };
-int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out);
+int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace wg2
 

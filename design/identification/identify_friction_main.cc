@@ -5,7 +5,8 @@
 //   wg2-identify-friction --log LOG [--log LOG2 ...] --joint J [--form original|simplified|smooth]
 //       [--model FILE] [--update-model FILE] [--select-form] [--breakpoints a,b,..] [--fit-breakpoints]
 //       [--plot PNG] [--points CSV]
-// Exit codes: 0 identified, 1 bad input, 2 the fit did not converge (nothing written).
+// Exit codes: 0 identified, 1 bad input (an unusable log among them), 2 the fit did not converge
+// (nothing written; the reason on stderr).
 #include <iostream>
 
 #include "design/identification/identify_commands.h"
@@ -36,6 +37,6 @@ int main(int argc, char** argv) {
   command_line.AddFlag("!--no-robust", args.fit.robust, "plain least squares instead of the Huber loss");
   return wg2::RunCommand("wg2-identify-friction", command_line, argc, argv, [&] {
     if (!breakpoints.empty()) args.breakpoints = breakpoints;
-    return wg2::RunIdentifyFriction(args, std::cout);
+    return wg2::RunIdentifyFriction(args, std::cout, std::cerr);
   });
 }

@@ -7,7 +7,8 @@
 //       [--friction-form original|simplified|smooth] [--filter-hz F] [--rest-speed V] [--plot PNG]
 // --update-model writes the links; the file's friction (e.g. a wg2-identify-friction fit) is kept
 // unless --refit-friction asks for the friction identified here.
-// Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
+// Exit codes: 0 identified, 1 bad input (an unusable log among them), 2 no valid converged model
+// (nothing written; the reason on stderr).
 #include <iostream>
 
 #include "design/identification/identify_commands.h"
@@ -41,5 +42,5 @@ int main(int argc, char** argv) {
       .ShowDefault();
   command_line.AddOption("--plot", args.plot_path, "PNG of the filtered torque against the CAD and identified models");
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
-                         [&] { return wg2::RunIdentifyInertia(args, std::cout); });
+                         [&] { return wg2::RunIdentifyInertia(args, std::cout, std::cerr); });
 }

@@ -26,6 +26,7 @@ enum ExitCode : int {
   kExitOk = 0,              // done (also --help)
   kExitBadInput = 1,        // bad input or usage: file, line, field and reason on stderr
   kExitInfeasibleDesign = 2,  // wg2-design-gains: no certified design (the blocking constraint named)
+  kExitNotIdentified = 2,   // wg2-identify-friction/-inertia: no valid converged fit (nothing written)
   kExitNotCertified = 3,    // wg2-verify-gains: a hypothesis is refuted or undecided
   kExitInternalError = 4,   // a bug or an exhausted resource (out of memory): the message says what
 };

@@ -186,6 +186,42 @@ double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::
   return 1.0 / h;
 }
 
+void RequireSaneSamples(const RecordedLog& log, const RobotModel& model, const std::string& purpose) {
+  const NdoOptions limits;  // the observer's defaults: what it calls a sensor fault
+  const int n = std::min(log.dof, model.dof());
+  for (int k = 0; k < log.samples(); ++k) {
+    const int line = k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0;
+    for (int i = 0; i < n; ++i) {
+      const JointSpec& joint = model.joints[i];
+      const double width = joint.q_max - joint.q_min;
+      const double q_lo = joint.q_min - limits.position_sanity_margin * width;
+      const double q_hi = joint.q_max + limits.position_sanity_margin * width;
+      const double dq_max = limits.velocity_sanity_factor * joint.dq_max;
+      const double tau_max = limits.torque_sanity_factor * joint.torque_limit;
+      const double q = log.q(i, k), dq = log.dq(i, k), tau = log.tau(i, k);
+      std::string column, reason;
+      if (std::isfinite(q) && (q < q_lo || q > q_hi)) {
+        column = Indexed("q", i);
+        reason = FormatNumber(q, 9) + " is outside [" + FormatNumber(q_lo, 9) + ", " + FormatNumber(q_hi, 9) +
+                 "] (position_limits widened by " + FormatNumber(limits.position_sanity_margin) + " width)";
+      } else if (std::isfinite(dq) && std::abs(dq) > dq_max) {
+        column = Indexed("dq", i);
+        reason = FormatNumber(dq, 9) + " exceeds +-" + FormatDistinct(std::abs(dq), dq_max, 9).b + " (" +
+                 FormatNumber(limits.velocity_sanity_factor) + " x velocity_limit)";
+      } else if (std::isfinite(tau) && std::abs(tau) > tau_max) {
+        column = Indexed("tau", i);
+        reason = FormatNumber(tau, 9) + " exceeds +-" + FormatDistinct(std::abs(tau), tau_max, 9).b + " (" +
+                 FormatNumber(limits.torque_sanity_factor) + " x torque_limit)";
+      }
+      if (!column.empty()) {
+        throw InputError(log.source, line, column,
+                         reason + ", the observer's sanity limit (docs/conventions.md section 9): a sensor fault, not "
+                                  "a state; " + purpose + " needs every sample (cut the log around it)");
+      }
+    }
+  }
+}
+
 RecordedLogWriter::RecordedLogWriter(int dof, const std::vector<std::string>& extra_columns)
     : dof_(dof),
       extra_(static_cast<int>(extra_columns.size())),

@@ -17,6 +17,7 @@
 #include "observer/io/torque_profile.h"
 #include "observer/io/csv.h"
 #include "observer/ndo.h"
+#include "observer/robot_model.h"
 #include "observer/robot_sample.h"
 
 namespace wg2 {
@@ -81,6 +82,14 @@ inline constexpr double kRegularStepTolerance = 0.01;
 // step. Throws InputError naming the first row whose step differs from the median step by more than
 // `tolerance` (relative), e.g. a dropped row, with `purpose` (e.g. "model validation") in the reason.
 double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::string& purpose);
+
+// Refuses the first sample beyond the observer's sanity limits for `model` (NdoOptions' defaults,
+// docs/conventions.md section 9): |dq_i| > 10 velocity_limit_i, |tau_i| > 10 torque_limit_i, q_i more
+// than one range width outside position_limits_i. The observer holds through such a sample (a sensor
+// fault, not a state); a computation over the whole log (a fit, an RMS) would be ruled by it (one dq
+// of 1e200 makes the RMS inf). InputError names the file, the line and the column, with `purpose`.
+// Non-finite values are left to the caller's own check.
+void RequireSaneSamples(const RecordedLog& log, const RobotModel& model, const std::string& purpose);
 
 // Accumulates a log, then writes it atomically.
 class RecordedLogWriter {

@@ -247,6 +247,35 @@ TEST_F(CommandFiles, ValidateModelRefusesAGappedOrJitteredLogWithTheRow) {
   EXPECT_NE(e.reason().find("irregular"), std::string::npos) << e.what();
 }
 
+// Issue 15: one absurd velocity made every RMS inf. The row is refused, naming file:line: column.
+TEST_F(CommandFiles, ValidateModelRefusesARowBeyondTheSanityLimits) {
+  std::ostringstream out;
+  SimulateArgs sim = Simulate();
+  sim.observer.cert_path.clear();
+  sim.estimates_path.clear();
+  ASSERT_EQ(RunSimulate(sim, out), 0) << out.str();
+  const RecordedLog log = ReadRecordedLog(Path("log.csv"), 2);
+  RecordedLogWriter writer(2, log.extra_columns);
+  RobotSample s;
+  for (int k = 0; k < log.samples(); ++k) {
+    log.GetSample(k, &s);
+    if (k == 500) s.dq(1) = 1e200;
+    writer.Add(s);
+  }
+  writer.Write(Path("absurd.csv"));
+  ValidateModelArgs args;
+  args.log_path = Path("absurd.csv");
+  try {
+    RunValidateModel(args, out);
+    ADD_FAILURE() << "validated a log with dq2 = 1e200:\n" << out.str();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), Path("absurd.csv"));
+    EXPECT_EQ(e.line(), 502);
+    EXPECT_EQ(e.field(), "dq2");
+    EXPECT_NE(e.reason().find("sanity limit"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(CommandFiles, SimulateNeedsACertificateForEstimates) {
   SimulateArgs args = Simulate();
   args.observer.cert_path.clear();

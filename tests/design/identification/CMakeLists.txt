@@ -26,7 +26,7 @@ wg2_add_gtest(identification_model_update_test
   LIBS wg2_identification wg2_io)
 wg2_add_gtest(identification_command_test
   SOURCES command_test.cc
-  LIBS wg2_identification_testing wg2_testing)
+  LIBS wg2_identification wg2_identification_testing wg2_testing)
 # The README's friction recipe runs as written, with the commands' folder first on PATH.
 target_compile_definitions(identification_command_test PRIVATE
   WG2_IDENTIFY_FRICTION_EXE="$<TARGET_FILE:wg2-identify-friction>"

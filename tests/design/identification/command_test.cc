@@ -3,13 +3,16 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "design/identification/identify_commands.h"
 #include "drivers/observer_loop.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/model_yaml.h"
 #include "tests/design/identification/sim_logs.h"
 #include "tests/testing/command_run.h"
@@ -157,6 +160,30 @@ TEST(IdentifyInertiaCommand, UpdatesTheLinksAndRefusesALogWhereAJointStandsStill
   EXPECT_NE(run.err.find("hold.csv: q2: joint 2 does not move enough for inertia identification"),
             std::string::npos)
       << run.err;
+}
+
+// Issue 15: one absurd torque in an exciting log was fitted (exit 0, with pages of Ceres on stderr);
+// a fit that does not converge exited 2 with its reason on stdout. Now: the log is unusable (exit 1,
+// file:line: column), and a fit without a valid model is the documented exit 2 with the reason on
+// stderr (README "Commands").
+TEST(IdentifyInertiaCommand, AnUnusableLogIsExitOneAndNoModelIsExitTwoOnStderr) {
+  RecordedLog log = ReadRecordedLog(ExcitingLogFile(), 2);
+  log.tau(0, 5000) = 1e300;
+  const std::string absurd = Dir() + "/absurd_tau.csv";
+  WriteRecordedLog(absurd, log);
+  CommandRun run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + absurd);
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("absurd_tau.csv:5002: tau1: 1e+300 exceeds"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
+
+  IdentifyInertiaArgs args;
+  args.log_path = ExcitingLogFile();
+  args.options.max_iterations = 1;  // Ceres stops before it converges
+  std::ostringstream out, err;
+  EXPECT_EQ(RunIdentifyInertia(args, out, err), kExitNotIdentified);
+  EXPECT_EQ(err.str().rfind("wg2-identify-inertia: " + ExcitingLogFile() + ": identification did not converge", 0), 0u)
+      << err.str();
+  EXPECT_EQ(out.str().find("did not converge"), std::string::npos) << out.str();
 }
 
 TEST(IdentifyInertiaCommand, KeepsTheFilesFrictionFitUnlessAskedToRefitIt) {
