@@ -221,7 +221,10 @@ class NdoTpl {
   // reference stays valid (and is overwritten by the next call) for the observer's lifetime.
   const Output& Step(const Vector& q, const Vector& dq, const Vector& tau) noexcept;
   // The same with the sample's timestamp t [s], whose step from the previous timestamped sample is
-  // checked against h (kTimeStepMismatch).
+  // checked against h (kTimeStepMismatch). A time that is not after the last valid one (repeated or
+  // going back) is a mismatch and does not become the reference; a non-finite t is kNonFiniteInput
+  // and leaves the reference in place, so that the next sample must still come after it (its step
+  // size is not checked: how many samples the unknown time stood for is unknown).
   const Output& Step(double t, const Vector& q, const Vector& dq, const Vector& tau) noexcept;
 
   // Re-initialisation: the next valid sample sets z so that tau_d_hat there equals tau_d_hat0
@@ -258,7 +261,8 @@ class NdoTpl {
   // State between samples.
   Vector initial_tau_d_hat_;
   bool initialised_ = false;
-  bool has_time_ = false;
+  bool has_time_ = false;    // t_prev_ is the last valid timestamp of this run
+  bool step_known_ = false;  // the previous sample's time was valid: the step to this one is h
   double t_prev_ = 0.0;
   // Scratch and output.
   Vector tau_fri_hat_, p_, r_, estimate_;
@@ -360,15 +364,20 @@ const NdoOutputTpl<N>& NdoTpl<N>::Step(double t, const Vector& q, const Vector& 
                                        const Vector& tau) noexcept {
   std::uint32_t status = NdoStatus::kOk;
   if (!std::isfinite(t)) {
-    // Unknown time: the next finite timestamp starts the step checks afresh.
+    // Unknown time: held; the last valid time stays the reference, so that a time going back
+    // right after it is still caught (issue 15: it was answered as a good sample).
     status |= NdoStatus::kNonFiniteInput;
-    has_time_ = false;
+    step_known_ = false;
+  } else if (has_time_ && !(t > t_prev_)) {
+    // Repeated or earlier: a clock fault, not a new reference for the samples after it.
+    status |= NdoStatus::kTimeStepMismatch;
   } else {
-    if (has_time_ && !(std::abs((t - t_prev_) - h_) <= time_step_tolerance_ * h_)) {
+    if (has_time_ && step_known_ && !(std::abs((t - t_prev_) - h_) <= time_step_tolerance_ * h_)) {
       status |= NdoStatus::kTimeStepMismatch;
     }
     t_prev_ = t;
     has_time_ = true;
+    step_known_ = true;
   }
   return StepChecked(q, dq, tau, status);
 }

@@ -187,6 +187,30 @@ TEST(UdpBridgeCore, NonFiniteInputIsAnsweredWithTheFaultBitAndTheHeldEstimate) {
   EXPECT_EQ(c.last.tau_int_hat, before.tau_int_hat);
 }
 
+// Issue 15: a NaN time, and a time going back right after it, are each flagged in their own answer
+// (the second was answered with status 0, and only the answer after it carried the flag).
+TEST(UdpBridgeCore, ANanOrBackwardsTimestampIsFlaggedInItsOwnAnswer) {
+  Core c;
+  for (std::uint32_t k = 0; k < 20; ++k) ASSERT_TRUE(c.Send(1, k, k * kH, kRobot, 0.3));
+  const UdpEstimateDatagram before = c.last;
+  const auto answer = [&c](std::uint32_t sequence, double t) {
+    const UdpStateBytes b = StateBytes(1, sequence, t, 0.1, -0.2, 0.3, -0.1, 0.3, 0.01);
+    EXPECT_TRUE(c.Answer(b.data(), b.size(), kRobot, sequence * kH));
+    return c.last;
+  };
+  UdpEstimateDatagram e = answer(20, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NE(e.status & NdoStatus::kNonFiniteInput, 0u);
+  e = answer(21, 5 * kH);
+  EXPECT_NE(e.status & NdoStatus::kTimeStepMismatch, 0u);
+  EXPECT_EQ(e.tau_d_hat, before.tau_d_hat);  // held
+  e = answer(22, 22 * kH);
+  EXPECT_EQ(e.status & NdoStatus::kFaultMask, 0u);
+  e = answer(23, 10 * kH);  // back in time without a NaN before it
+  EXPECT_NE(e.status & NdoStatus::kTimeStepMismatch, 0u);
+  e = answer(24, 23 * kH);  // 23 follows the last valid time, 22 h, by h
+  EXPECT_EQ(e.status & NdoStatus::kFaultMask, 0u);
+}
+
 TEST(UdpBridgeCore, AStateOfAnotherJointCountIsMalformed) {
   Core c;
   UdpStateDatagram s;

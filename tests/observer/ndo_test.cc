@@ -366,6 +366,28 @@ TEST_F(NdoStatusTest, LateSampleIsATimeStepFault) {
   EXPECT_EQ(ndo_.Step(s12.t, s12.q, s12.dq, s12.tau).status, NdoStatus::kOk);
 }
 
+// Issue 15: after a NaN timestamp the next time was not checked, so a time going back right after
+// it was integrated as a good sample (status 0), and only the sample after that was flagged.
+TEST_F(NdoStatusTest, ATimeGoingBackIsAFaultAlsoRightAfterANanTime) {
+  Feed(0, 10);
+  const Ndo2::Output before = ndo_.output();
+  const Sample& s = samples_[10];
+  EXPECT_TRUE(ndo_.Step(kNan, s.q, s.dq, s.tau).status & NdoStatus::kNonFiniteInput);
+  const Sample& s11 = samples_[11];
+  const Ndo2::Output& back = ndo_.Step(samples_[3].t, s11.q, s11.dq, s11.tau);
+  EXPECT_TRUE(back.status & NdoStatus::kTimeStepMismatch);
+  EXPECT_EQ(back.tau_int_hat, before.tau_int_hat);  // held
+  // The same time again is no step either; the next time after the last valid one resumes (its
+  // step is not checked: the NaN sample's time is unknown).
+  EXPECT_TRUE(ndo_.Step(samples_[9].t, s11.q, s11.dq, s11.tau).status & NdoStatus::kTimeStepMismatch);
+  const Sample& s12 = samples_[12];
+  EXPECT_EQ(ndo_.Step(s12.t, s12.q, s12.dq, s12.tau).status, NdoStatus::kOk);
+  // A time going back is not the reference for the next sample: 13 follows 12 by h and is good.
+  EXPECT_TRUE(ndo_.Step(samples_[5].t, s12.q, s12.dq, s12.tau).status & NdoStatus::kTimeStepMismatch);
+  const Sample& s13 = samples_[13];
+  EXPECT_EQ(ndo_.Step(s13.t, s13.q, s13.dq, s13.tau).status, NdoStatus::kOk);
+}
+
 TEST_F(NdoStatusTest, SampleWithinTheTimeToleranceIsAccepted) {
   Feed(0, 10);
   const Sample& s = samples_[10];
