@@ -7,7 +7,8 @@
 //   wg2-udp-soak [--connect HOST:PORT] [--duration S] [--rate HZ] [--deadline-ms MS] [--realtime PRIO]
 //
 // Prints a summary and one JSON line: sent, answered, RTT p50/p99/p99.9/max [us], deadline misses,
-// unanswered, and the send-schedule lateness p99/max [us].
+// unanswered, and the send-schedule lateness p99/max [us]. Exits 1 (naming --connect) when not one
+// state was answered: nothing listens there, or not a bridge for this joint count.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -251,7 +252,14 @@ int Soak(const SoakOptions& options) {
   const Answers answers = RunSchedule(fd, stream, options.rate_hz);
   ::close(fd);
 
-  PrintSummary(Summarize(answers, options.deadline_ms), options.rate_hz, options.deadline_ms);
+  const SoakSummary summary = Summarize(answers, options.deadline_ms);
+  if (summary.answered == 0) {
+    // Round-trip figures of no answers would read as a perfect run ("RTT p50 0.0 us").
+    throw wg2::InputError("", 0, "--connect",
+                          "no answer came from " + endpoint.ToString() + " to any of the " + std::to_string(n) +
+                              " states sent: is wg2-observer-udp listening there, for a 2-joint certificate?");
+  }
+  PrintSummary(summary, options.rate_hz, options.deadline_ms);
   return 0;
 }
 

@@ -50,10 +50,16 @@ echo "$last" | grep -q '"received":1001,"answered":1001' || fail "final counts: 
 echo "$last" | grep -q '"streams":1' || fail "final counts: $last"
 grep -q "locked in" bridge.log || fail "the locked-in peer was not logged"
 
-# With --peer set to another port of loopback, the soak client is a stray sender: nothing answered.
+# With --peer set to another port of loopback, the soak client is a stray sender: nothing answered,
+# which the client reports as an error (issue 15: it printed "RTT p50 0.0 us" and exited 0).
 serve --peer 127.0.0.1:9 --stats stats2.jsonl
-expect 0 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 0.2
-grep -q '"answered":0' out.txt || { cat out.txt >&2; fail "a stray sender was answered"; }
+expect 1 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 0.2
+grep -q -- "--connect: no answer came from 127.0.0.1:$port to any of the 201 states" err.txt ||
+  fail "a soak without answers not reported: $(cat err.txt)"
+grep -q "RTT" out.txt && fail "round-trip figures printed without answers: $(cat out.txt)"
 stop
 tail -n 1 stats2.jsonl | grep -q '"wrong_peer":201' || fail "stray datagrams not counted: $(tail -n 1 stats2.jsonl)"
+# The same port with nothing listening any more.
+expect 1 "$bin/wg2-udp-soak" --connect "127.0.0.1:$port" --duration 0.1
+grep -q -- "--connect: no answer came" err.txt || fail "a soak against no listener not reported: $(cat err.txt)"
 echo "udp command test: ok"
