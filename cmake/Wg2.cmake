@@ -111,6 +111,41 @@ function(wg2_add_gtest name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A libFuzzer target and its bounded ctest run (tests/testing/run_fuzz.cmake): built only where the
+# compiler is clang (libFuzzer ships with it; g++ has none), which is the Asan build of bootstrap.sh,
+# so the target is also under AddressSanitizer + UndefinedBehaviorSanitizer. `-fsanitize=fuzzer`
+# applies to this target alone: it compiles SOURCES, the harness and the code under test, itself, so
+# that the parser's branches are instrumented for libFuzzer's coverage feedback (a library of the
+# ordinary build is not), and links only LIBS (external libraries). FOLDERS: the source folders the
+# sources include from. The run starts from a copy of CORPUS (the source tree is never written),
+# with DICT when given, for SECONDS seconds, and fails on any crash, leak, timeout or sanitizer report.
+function(wg2_add_fuzz_test name)
+  cmake_parse_arguments(ARG "" "CORPUS;DICT;SECONDS;MAX_LEN" "SOURCES;LIBS;FOLDERS;LABELS" ${ARGN})
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  wg2_target_defaults(${name})
+  foreach(folder IN LISTS ARG_FOLDERS)
+    target_include_directories(${name} PRIVATE ${PROJECT_BINARY_DIR}/include_roots/${folder})
+  endforeach()
+  # The sources come from several folders, whose anonymous namespaces may share names.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  if(NOT ARG_MAX_LEN)
+    set(ARG_MAX_LEN 16384)
+  endif()
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND}
+             -DFUZZER=$<TARGET_FILE:${name}> -DNAME=${name} -DCORPUS=${ARG_CORPUS} -DDICT=${ARG_DICT}
+             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-run -DSECONDS=${ARG_SECONDS}
+             -DMAX_LEN=${ARG_MAX_LEN}
+             -P ${PROJECT_SOURCE_DIR}/tests/testing/run_fuzz.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "fuzz;${ARG_LABELS}" TIMEOUT 300)
+endfunction()
+
 # Embeds a text file into a C++ source as a std::string_view constant `symbol` in namespace wg2.
 function(wg2_embed_text out_cc symbol input)
   file(READ ${input} WG2_EMBED_TEXT)

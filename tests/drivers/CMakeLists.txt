@@ -81,3 +81,16 @@ wg2_add_gtest(drivers_gain_header_test
   SOURCES gain_header_test.cc
   LIBS wg2_ndo_c wg2_drivers wg2_testing)
 target_include_directories(drivers_gain_header_test PRIVATE ${WG2_TEST_GAINS_DIR})
+
+# The UDP datagram decoder under libFuzzer (cmake/Wg2.cmake: clang builds only, i.e. the Asan build).
+wg2_add_fuzz_test(drivers_udp_datagram_fuzz
+  SOURCES
+    fuzz/udp_datagram_fuzz.cc
+    ${PROJECT_SOURCE_DIR}/drivers/udp_datagram.cc
+  LIBS ZLIB::ZLIB
+  FOLDERS drivers
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/datagram_corpus
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/datagram.dict
+  SECONDS 10
+  MAX_LEN 512
+  LABELS drivers)

@@ -28,3 +28,33 @@ wg2_add_gtest(observer_ndo_test
 wg2_add_gtest(observer_ndo_allocation_test
   SOURCES ndo_allocation_test.cc
   LIBS wg2_testing wg2_allocation_counter)
+
+# The model loader and the CSV readers under libFuzzer (cmake/Wg2.cmake: clang builds only, i.e. the
+# Asan build), each compiling the code it fuzzes; seed corpora and dictionaries in fuzz/.
+wg2_add_fuzz_test(observer_model_yaml_fuzz
+  SOURCES
+    fuzz/model_yaml_fuzz.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/model_yaml.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/atomic_file.cc
+    ${PROJECT_SOURCE_DIR}/observer/robot_model.cc
+    ${PROJECT_SOURCE_DIR}/observer/format.cc
+  LIBS Eigen3::Eigen yaml-cpp
+  FOLDERS observer
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/model_corpus
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/model.dict
+  SECONDS 15
+  LABELS observer)
+wg2_add_fuzz_test(observer_log_reader_fuzz
+  SOURCES
+    fuzz/log_reader_fuzz.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/csv.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/log_files.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/torque_profile.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/atomic_file.cc
+    ${PROJECT_SOURCE_DIR}/observer/format.cc
+  LIBS Eigen3::Eigen
+  FOLDERS observer
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/log_corpus
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/log.dict
+  SECONDS 15
+  LABELS observer)

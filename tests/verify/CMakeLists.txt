@@ -51,20 +51,17 @@ target_compile_definitions(verify_command_test PRIVATE
   WG2_VERIFY_GAINS_EXE="$<TARGET_FILE:wg2-verify-gains>")
 add_dependencies(verify_command_test wg2-verify-gains)
 
-# libFuzzer needs clang (g++ has none): the fuzz target is built in its own CMake configuration
-# by the test itself (fuzz/run_fuzz.cmake) and run for a bounded time. That configuration carries its
-# own sanitizers whatever this build's type, so it is registered in the Release build only: running it
-# again from the Asan build would repeat the same run.
-find_program(WG2_CLANGXX NAMES clang++ clang++-14)
-set(WG2_FUZZ_SECONDS 20 CACHE STRING "Duration of the certificate-parser fuzz test [s]")
-if(WG2_CLANGXX AND NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
-  add_test(NAME verify.certificate_parser_fuzz
-           COMMAND ${CMAKE_COMMAND}
-             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-             -DFUZZ_DIR=${CMAKE_CURRENT_SOURCE_DIR}/fuzz
-             -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz-build
-             -DCLANGXX=${WG2_CLANGXX}
-             -DSECONDS=${WG2_FUZZ_SECONDS}
-             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
-  set_tests_properties(verify.certificate_parser_fuzz PROPERTIES LABELS "verify;fuzz" TIMEOUT 600)
-endif()
+# The certificate parser under libFuzzer (cmake/Wg2.cmake: clang builds only, i.e. the Asan build),
+# as the model, log and datagram decoders are (tests/observer, tests/drivers). The fuzz runs share
+# CI's budget (README "Tests and CI"): about a minute in all, in parallel with the other tests.
+wg2_add_fuzz_test(verify_certificate_parser_fuzz
+  SOURCES
+    fuzz/certificate_parser_fuzz.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/certificate_json.cc
+    ${PROJECT_SOURCE_DIR}/observer/io/atomic_file.cc
+  LIBS Eigen3::Eigen nlohmann_json::nlohmann_json
+  FOLDERS observer
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/certificate.dict
+  SECONDS 15
+  LABELS verify)
