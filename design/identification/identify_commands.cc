@@ -15,6 +15,7 @@
 #include "observer/friction.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/csv.h"
 #include "observer/io/input_error.h"
 #include "observer/io/model_yaml.h"
@@ -79,6 +80,7 @@ std::vector<FrictionPoint> CollectFrictionPoints(const RobotModel& model,
   std::vector<FrictionPoint> points;
   for (const std::string& path : args.log_paths) {
     const RecordedLog log = ReadRecordedLog(path, model.dof());
+    RequireSaneSamples(log, model, "friction identification");
     const std::vector<FrictionPoint> p = ExtractFrictionPoints(model, log, j, args.segments);
     out << path << ": " << p.size() << " constant-velocity segments of joint " << args.joint << "\n";
     points.insert(points.end(), p.begin(), p.end());
@@ -184,7 +186,7 @@ void StoreFittedLaw(const FrictionFit& fit, FrictionForm form, JointFriction* f,
 // What was updated goes to `*updated_report`, to be printed once the file is in place.
 int StageFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionForm form,
                      const FrictionFit& fit, OutputFiles* files, std::string* updated_report,
-                     std::ostream& out) {
+                     std::ostream& err) {
   RobotModel updated = LoadRobotModelFile(args.update_model_path);
   if (updated.dof() != n) {
     throw InputError(args.update_model_path, 0, "joints", "has " + std::to_string(updated.dof()) +
@@ -200,9 +202,9 @@ int StageFrictionFit(const IdentifyFrictionArgs& args, int n, int j, FrictionFor
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
-    out << "the fitted law does not make a valid model (" << problems.front().field << ": "
-        << problems.front().reason << "): the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-friction: " << args.update_model_path << ": the fitted law does not make a valid model ("
+        << problems.front().field << ": " << problems.front().reason << "): the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
   StageModelUpdate(args.update_model_path, updated, fields, files);
   std::ostringstream report;
@@ -352,7 +354,7 @@ void StoreIdentifiedJoint(const JointSpec& identified, FrictionForm form, bool r
 // the file is in place.
 int StageIdentifiedInertia(const std::string& path, const InertiaIdentification& id, FrictionForm form,
                            bool refit_friction, int n, OutputFiles* files, std::string* updated_report,
-                           std::ostream& out) {
+                           std::ostream& err) {
   const bool armature = id.options.identify_armature;
   RobotModel updated = LoadRobotModelFile(path);
   if (updated.dof() != n) {
@@ -367,9 +369,9 @@ int StageIdentifiedInertia(const std::string& path, const InertiaIdentification&
   }
   const std::vector<ModelProblem> problems = ValidateRobotModel(updated);
   if (!problems.empty()) {
-    out << "the identified model is not valid once rounded (" << problems.front().field << ": "
-        << problems.front().reason << "): the model file is left unchanged\n";
-    return 2;
+    err << "wg2-identify-inertia: " << path << ": the identified model is not valid once rounded ("
+        << problems.front().field << ": " << problems.front().reason << "): the model file is left unchanged\n";
+    return kExitNotIdentified;
   }
   StageModelUpdate(path, updated, fields, files);
   const char* links = armature ? "every link's mass, com and inertia and every joint's armature"
@@ -389,7 +391,7 @@ int StageIdentifiedInertia(const std::string& path, const InertiaIdentification&
 
 }  // namespace
 
-int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
+int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out, std::ostream& err) {
   if (args.log_paths.empty()) throw InputError("", 0, "--log", "is required");
   OutputFiles files;
   DeclareFrictionFiles(args, &files);
@@ -433,17 +435,18 @@ int RunIdentifyFriction(const IdentifyFrictionArgs& args, std::ostream& out) {
   int code = 0;
   std::string updated;
   if (!fit.converged) {
-    out << "not converged: the model file is left unchanged\n";
-    code = 2;
+    err << "wg2-identify-friction: joint " << args.joint << ": the " << ToString(form)
+        << " fit did not converge: the model file is left unchanged\n";
+    code = kExitNotIdentified;
   } else if (!args.update_model_path.empty()) {
-    code = StageFrictionFit(args, n, j, form, fit, &files, &updated, out);
+    code = StageFrictionFit(args, n, j, form, fit, &files, &updated, err);
   }
   files.Commit();
   out << updated;
   return code;
 }
 
-int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
+int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out, std::ostream& err) {
   if (args.log_path.empty()) throw InputError("", 0, "--log", "is required");
   if (args.refit_friction && args.update_model_path.empty()) {
     throw InputError("", 0, "--refit-friction", "needs --update-model (it says what to write there)");
@@ -461,6 +464,7 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
                               ? model.friction_form
                               : ParseFrictionForm(args.friction_form, "--friction-form");
   const RecordedLog log = ReadRecordedLog(args.log_path, n);
+  RequireSaneSamples(log, model, "inertia identification");
   const InertiaIdentification id = IdentifyInertia(model, log, options);
   out << DescribeIdentification(id);
   PrintInertiaSummary(id, n, out);
@@ -471,12 +475,12 @@ int RunIdentifyInertia(const IdentifyInertiaArgs& args, std::ostream& out) {
   int code = 0;
   std::string updated;
   if (!id.converged || !ValidateRobotModel(id.model).empty()) {
-    out << "identification did not converge to a valid model (" << id.message
-        << "): the model file is left unchanged\n";
-    code = 2;
+    err << "wg2-identify-inertia: " << args.log_path << ": identification did not converge to a valid model ("
+        << id.message << "): the model file is left unchanged\n";
+    code = kExitNotIdentified;
   } else if (!args.update_model_path.empty()) {
     code = StageIdentifiedInertia(args.update_model_path, id, options.friction_form, args.refit_friction, n,
-                                  &files, &updated, out);
+                                  &files, &updated, err);
   }
   files.Commit();
   out << updated;

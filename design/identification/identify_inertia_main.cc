@@ -8,7 +8,8 @@
 //       [--plot PNG [--plot-window START,END]]
 // --update-model writes the links; the file's friction (e.g. a wg2-identify-friction fit) is kept
 // unless --refit-friction asks for the friction identified here.
-// Exit codes: 0 identified, 1 bad input, 2 no valid converged model (nothing written).
+// Exit codes: 0 identified, 1 bad input (an unusable log among them), 2 no valid converged model
+// (nothing written; the reason on stderr).
 #include <iostream>
 
 #include "design/identification/identify_commands.h"
@@ -47,5 +48,5 @@ int main(int argc, char** argv) {
   command_line.AddOption("--plot-window", args.plot_window, "START,END [s]: the part of the log the plot shows "
                          "(default: its first 10 s)").Delimiter(',');
   return wg2::RunCommand("wg2-identify-inertia", command_line, argc, argv,
-                         [&] { return wg2::RunIdentifyInertia(args, std::cout); });
+                         [&] { return wg2::RunIdentifyInertia(args, std::cout, std::cerr); });
 }

@@ -6,6 +6,7 @@
 #define WG2_OBSERVER_IO_PLOT_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "observer/io/output_files.h"
@@ -20,6 +21,11 @@ enum class PlotStyle {
 };
 
 struct PlotSeries {
+  PlotSeries() = default;
+  PlotSeries(std::string name_, std::vector<double> y_, PlotStyle style_ = PlotStyle::kLine,
+             std::string color_ = {})
+      : name(std::move(name_)), y(std::move(y_)), style(style_), color(std::move(color_)) {}
+
   std::string name;       // legend
   std::vector<double> y;  // one value per time (NaN: no point there)
   PlotStyle style = PlotStyle::kLine;

@@ -4,14 +4,17 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "design/identification/identify_commands.h"
 #include "drivers/observer_loop.h"
 #include "observer/io/atomic_file.h"
 #include "observer/io/builtin_models.h"
+#include "observer/io/command_main.h"
 #include "observer/io/model_yaml.h"
 #include "tests/design/identification/sim_logs.h"
 #include "tests/testing/command_run.h"
@@ -137,7 +140,8 @@ TEST(IdentificationCommands, RefuseBadNumbersEmptyPathsAndFilesThatAreNoLogOrMod
       {log + " --joint 2 --loss-scale 1e999", "--loss-scale: '1e999' is beyond the range of a double"},
       {log + " --joint 2 --points ''", "--points: must not be empty"},
       {log + " --joint 2 --update-model ''", "--update-model: must not be empty"},
-      {log + " --joint 2 --update-model /dev/zero", "/dev/zero: is not a regular file (a device or a socket), not a model"},
+      // Refused as an output before it is read as the model to start from.
+      {log + " --joint 2 --update-model /dev/zero", "/dev/zero: --update-model: is not a regular file"},
       {"--log /dev/zero --joint 2", "/dev/zero: is not a regular file (a device or a socket), not a log"},
       {"--log " + dir + " --joint 2", dir + ": is a directory, not a log"},
   };
@@ -217,6 +221,30 @@ TEST(IdentifyInertiaCommand, PlotsAWindowOfTheLogThatHoldsSamples) {
   run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + log + " --plot " + png + " --plot-window 2,6");
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
   EXPECT_GT(std::filesystem::file_size(png), 10000u);
+}
+
+// Issue 15: one absurd torque in an exciting log was fitted (exit 0, with pages of Ceres on stderr);
+// a fit that does not converge exited 2 with its reason on stdout. Now: the log is unusable (exit 1,
+// file:line: column), and a fit without a valid model is the documented exit 2 with the reason on
+// stderr (README "Commands").
+TEST(IdentifyInertiaCommand, AnUnusableLogIsExitOneAndNoModelIsExitTwoOnStderr) {
+  RecordedLog log = ReadRecordedLog(ExcitingLogFile(), 2);
+  log.tau(0, 5000) = 1e300;
+  const std::string absurd = Dir() + "/absurd_tau.csv";
+  WriteRecordedLog(absurd, log);
+  CommandRun run = RunCommand(WG2_IDENTIFY_INERTIA_EXE, "--log " + absurd);
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("absurd_tau.csv:5002: tau1: 1e+300 exceeds"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
+
+  IdentifyInertiaArgs args;
+  args.log_path = ExcitingLogFile();
+  args.options.max_iterations = 1;  // Ceres stops before it converges
+  std::ostringstream out, err;
+  EXPECT_EQ(RunIdentifyInertia(args, out, err), kExitNotIdentified);
+  EXPECT_EQ(err.str().rfind("wg2-identify-inertia: " + ExcitingLogFile() + ": identification did not converge", 0), 0u)
+      << err.str();
+  EXPECT_EQ(out.str().find("did not converge"), std::string::npos) << out.str();
 }
 
 TEST(IdentifyInertiaCommand, KeepsTheFilesFrictionFitUnlessAskedToRefitIt) {
