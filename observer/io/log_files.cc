@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "observer/format.h"
@@ -137,6 +138,10 @@ std::string LogTiming::Describe() const {
   return s.str();
 }
 
+// A step of k h counts as k - 1 missing rows up to this k; a longer pause is not a dropped row but
+// an irregular step (and k stays far inside int: a fuzzed log had a step of 5e302 h).
+constexpr double kMaxGapRows = 1e6;
+
 LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz) {
   LogTiming timing;
   const double h = timing.h = 1.0 / rate_hz;
@@ -156,9 +161,12 @@ LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz) {
     if (jitter <= kTimeStepTolerance) {
       ++timing.regular_steps;
       timing.max_jitter = std::max(timing.max_jitter, jitter);
-    } else if (multiple >= 2.0 && std::abs(step - multiple * h) <= kTimeStepTolerance * h) {
+    } else if (multiple >= 2.0 && multiple <= kMaxGapRows &&
+               std::abs(step - multiple * h) <= kTimeStepTolerance * h) {
       if (timing.gaps++ == 0) timing.first_gap_line = line;
-      timing.missing_rows += static_cast<int>(multiple) - 1;
+      // Saturated: a log of many long gaps must not wrap the count.
+      timing.missing_rows = static_cast<int>(
+          std::min<double>(std::numeric_limits<int>::max(), timing.missing_rows + multiple - 1.0));
     } else if (timing.irregular_steps++ == 0) {
       timing.first_irregular_line = line;
     }
@@ -174,7 +182,7 @@ double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::
     if (!(std::abs(step - h) <= tolerance * h)) {
       const double multiple = std::round(step / h);
       const std::string what =
-          multiple >= 2.0 && std::abs(step - multiple * h) <= tolerance * h
+          multiple >= 2.0 && multiple <= kMaxGapRows && std::abs(step - multiple * h) <= tolerance * h
               ? std::to_string(static_cast<int>(multiple) - 1) + (multiple == 2.0 ? " row" : " rows") + " missing"
               : "an irregular step";
       throw InputError(log.source, k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0, "t",

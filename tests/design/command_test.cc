@@ -86,7 +86,7 @@ std::string TempPath(const std::string& name) {
 // The WG2 model with its name made of bytes that are not UTF-8 (they would abort the JSON writer).
 std::string WriteModelNamedInLatin1() {
   std::string yaml(wg2::kBuiltinWg2ModelYaml);
-  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe92\"");
+  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe9" "2\"");
   const std::string path = TempPath("latin1.yaml");
   std::ofstream(path) << yaml;
   return path;

@@ -178,6 +178,24 @@ TEST(LogTiming, ADroppedRowIsAGapNamedByItsLine) {
   EXPECT_EQ(more.first_irregular_line, 7);
 }
 
+// A pause of 1e300 steps is no dropped row: an irregular step (the fuzzer's input once converted
+// the multiple to int, undefined behaviour); a regular-grid check names it so too.
+TEST(LogTiming, AnAbsurdlyLongPauseIsAnIrregularStepNotAGap) {
+  std::string rows;
+  for (int k = 0; k < 10; ++k) rows += std::to_string(k * 1e-3) + ",0,0,0,0,0,0\n";
+  const RecordedLog log = ParseRecordedLog(Log(rows + "1e297,0,0,0,0,0,0\n"), "pause.csv", 2);
+  const LogTiming timing = CheckLogTiming(log, 1000.0);
+  EXPECT_EQ(timing.gaps, 0);
+  EXPECT_EQ(timing.missing_rows, 0);
+  EXPECT_GE(timing.irregular_steps, 1);
+  try {
+    RequireRegularSteps(log, kTimeStepTolerance, "the test");
+    FAIL() << "no refusal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("an irregular step"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LogTiming, JitterWithinTheToleranceIsRegular) {
   // +-20 us on a 1 ms step (2%), as a real logger's clock gives; then one step 8% late.
   std::vector<double> times;

@@ -194,7 +194,7 @@ TEST_F(CommandTest, RefusesACertificateForAnotherJointCount) {
 TEST_F(CommandTest, RefusesBadBudgetsAndUnreadableInputsAsBadInput) {
   const std::string cert = WriteCertificate("good.json", good_);
   std::string yaml = ReadTextFile(std::string(WG2_SOURCE_DIR) + "/examples/wg2/wg2.yaml");
-  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe92\"");  // Latin-1, not UTF-8
+  yaml.replace(yaml.find("name: wg2"), 9, "name: \"wg\xe9" "2\"");  // Latin-1, not UTF-8
   const std::string latin1 = Write("latin1.yaml", yaml);
   const std::vector<Refusal> refusals = {
       {cert + " --time-budget 0", "--time-budget: must be > 0, got 0"},
