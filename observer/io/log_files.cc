@@ -138,9 +138,19 @@ std::string LogTiming::Describe() const {
   return s.str();
 }
 
-// A step of k h counts as k - 1 missing rows up to this k; a longer pause is not a dropped row but
-// an irregular step (and k stays far inside int: a fuzzed log had a step of 5e302 h).
-constexpr double kMaxGapRows = 1e6;
+namespace {
+
+// The rows a step of about k h (k >= 2, within tolerance h) dropped, k - 1; 0 for any other step.
+// Up to k = 1e6: a longer pause is not a dropped row but an irregular step (and k stays far inside
+// int: a fuzzed log had a step of 5e302 h).
+int MissingRowsOfStep(double step, double h, double tolerance) {
+  constexpr double kMaxGapRows = 1e6;
+  const double multiple = std::round(step / h);
+  if (!(multiple >= 2.0 && multiple <= kMaxGapRows && std::abs(step - multiple * h) <= tolerance * h)) return 0;
+  return static_cast<int>(multiple) - 1;
+}
+
+}  // namespace
 
 LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz) {
   LogTiming timing;
@@ -156,17 +166,16 @@ LogTiming CheckLogTiming(const RecordedLog& log, double rate_hz) {
   for (int k = 1; k < log.samples(); ++k) {
     const double step = log.t[k] - log.t[k - 1];
     const double jitter = std::abs(step - h) / h;
-    const double multiple = std::round(step / h);
     const int line = k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0;
     if (jitter <= kTimeStepTolerance) {
       ++timing.regular_steps;
       timing.max_jitter = std::max(timing.max_jitter, jitter);
-    } else if (multiple >= 2.0 && multiple <= kMaxGapRows &&
-               std::abs(step - multiple * h) <= kTimeStepTolerance * h) {
+    } else if (const int missing = MissingRowsOfStep(step, h, kTimeStepTolerance); missing > 0) {
       if (timing.gaps++ == 0) timing.first_gap_line = line;
       // Saturated: a log of many long gaps must not wrap the count.
-      timing.missing_rows = static_cast<int>(
-          std::min<double>(std::numeric_limits<int>::max(), timing.missing_rows + multiple - 1.0));
+      timing.missing_rows = std::numeric_limits<int>::max() - timing.missing_rows < missing
+                                ? std::numeric_limits<int>::max()
+                                : timing.missing_rows + missing;
     } else if (timing.irregular_steps++ == 0) {
       timing.first_irregular_line = line;
     }
@@ -180,11 +189,9 @@ double RequireRegularSteps(const RecordedLog& log, double tolerance, const std::
   for (int k = 1; k < log.samples(); ++k) {
     const double step = log.t[k] - log.t[k - 1];
     if (!(std::abs(step - h) <= tolerance * h)) {
-      const double multiple = std::round(step / h);
-      const std::string what =
-          multiple >= 2.0 && multiple <= kMaxGapRows && std::abs(step - multiple * h) <= tolerance * h
-              ? std::to_string(static_cast<int>(multiple) - 1) + (multiple == 2.0 ? " row" : " rows") + " missing"
-              : "an irregular step";
+      const int missing = MissingRowsOfStep(step, h, tolerance);
+      const std::string what = missing > 0 ? std::to_string(missing) + (missing == 1 ? " row" : " rows") + " missing"
+                                           : "an irregular step";
       throw InputError(log.source, k < static_cast<int>(log.lines.size()) ? log.lines[k] : 0, "t",
                        "time step " + FormatNumber(step, 9) + " s from the previous row (" + what +
                            "; the log's step is " + FormatNumber(h, 9) + " s): " + purpose +
