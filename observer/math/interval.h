@@ -146,12 +146,11 @@ struct RoundedArithWidenedTrig : bi::rounded_arith_opp<double> {
   // rint rounds in the current (upward) mode: ceil.
   double int_down(const double& x) { return -Store(std::rint(-Load(x))); }
   double int_up(const double& x) { return Store(std::rint(Load(x))); }
-  double median(const double& x, const double& y) {
-    this->to_nearest();
-    const double m = Store((Load(x) + Load(y)) / 2);
-    this->upward();
-    return m;
-  }
+  // A midpoint, not a bound, so it need not be the nearest one: x/2 + y/2 at upward rounding (the
+  // halves are exact but for subnormals; the sum lies in [x, y] and cannot overflow). No mode
+  // switch: inside an UpwardRoundingScope two fesetround per midpoint were a fifth of a search's
+  // time, and outside one the policy has set upward already, so the value is the same either way.
+  double median(const double& x, const double& y) { return Store(Load(x) / 2 + Load(y) / 2); }
 
   // The 1-ulp bound of the file comment is glibc's round-to-nearest one.
   double sin_down(const double& x) { return WidenDown(InMode(&to_nearest, Sin, x)); }
@@ -221,7 +220,7 @@ using Policies = bi::policies<SaveStateUnlessScoped<RoundedArithWidenedTrig>, bi
 
 // The FPU rounds upward from construction to destruction, and the interval operations in between
 // neither switch nor restore it (each primitive leaves it upward: those that need another mode, sqrt
-// down, sin, cos, the midpoint, switch back before they return), which makes a kernel of interval
+// down, sin and cos, switch back before they return), which makes a kernel of interval
 // arithmetic several times faster. Sound only for code that does nothing but interval arithmetic:
 // a double computed inside rounds upward. Double code called from inside (an eigen-solver choosing
 // a shift) goes in a NearestRoundingSection. Scopes nest; the outermost restores the caller's mode.
@@ -300,7 +299,8 @@ class Interval {
 
   double lower() const { return base_.lower(); }
   double upper() const { return base_.upper(); }
-  // Midpoint, at round-to-nearest (not a bound: for choosing a branch or a sample point only).
+  // A midpoint within an ulp of the exact one (not a bound: for choosing a branch, a sample point or
+  // the centre of a radius only), the same inside and outside an UpwardRoundingScope.
   // NaN for the whole line, +-inf for a half-infinite interval.
   double mid() const { return boost::numeric::median(base_); }
   // A radius, rounded upward, such that [mid() - rad(), mid() + rad()] contains the interval
