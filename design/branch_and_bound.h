@@ -35,14 +35,13 @@
 #include <Eigen/Core>
 
 #include "design/matrix_family.h"
+#include "observer/parallel_for.h"  // kMaxThreads
 
 namespace wg2 {
 
 inline constexpr int kMaxVertexDims = 8;
 // Open boxes bisected per round of the search (fixed: the result must not depend on `threads`).
 inline constexpr int kBatchBoxes = 8;
-// The most threads a search takes.
-inline constexpr int kMaxThreads = 256;
 
 struct BranchAndBoundOptions {
   double rel_tol = 1e-4;  // stop when upper - lower <= rel_tol * max(|lower|, scale)

@@ -20,10 +20,8 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "design/branch_and_bound.h"
 #include "design/gain_design.h"
 #include "design/gated_design.h"
 #include "observer/io/builtin_models.h"
@@ -34,6 +32,7 @@
 #include "observer/io/model_hash.h"
 #include "observer/io/output_files.h"
 #include "observer/format.h"
+#include "observer/parallel_for.h"
 #include "verify/certificate_gate.h"
 #include "verify/verify_certificate.h"
 
@@ -103,7 +102,7 @@ int main(int argc, char** argv) {
   std::string model_path, objective = "rate", form = "card", out = "wg2-gains.json", header;
   std::vector<double> omega_max = {20.0};
   double tol = 1e-4, time_budget = 60.0;
-  int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()), wg2::kMaxThreads));
+  int threads = wg2::DefaultThreads();
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
   command_line.AddOption("--omega-max", omega_max,
                          "bandwidth cap [rad/s]: one value, or one per joint (w1,w2,...); default 20")

@@ -227,7 +227,9 @@ bool DesignOptions::IsValid(int dof, std::string* why) const {
     if (!(w > 0.0 && w <= kMaxOmegaMax)) return fail("omega_max: every value must be positive and at most 1e9 rad/s");
   }
   if (!(tol > 0.0 && tol < 1.0)) return fail("tol: must be in (0, 1)");
-  if (!(threads >= 1 && threads <= kMaxThreads)) return fail("threads: must be in [1, 256]");
+  if (!(threads >= 1 && threads <= kMaxThreads)) {
+    return fail("threads: must be in [1, " + std::to_string(kMaxThreads) + "]");
+  }
   if (form == DesignForm::kDirect && objective != DesignObjective::kRate) {
     return fail("form: 'direct' is designed with the objective 'rate' (maximize alpha)");
   }
@@ -351,12 +353,10 @@ std::vector<Eigen::VectorXd> InitialSamples(const WorkspaceBounds& bounds) {
   return samples;
 }
 
-// Certified sup_q lambda_max(Y - W M(q) W) over the q-box, and the worst q found.
-BranchAndBoundResult SearchCapViolation(const RobotModel& model, const WorkspaceBounds& bounds,
-                                        const Eigen::VectorXd& omega, const Eigen::MatrixXd& Y,
-                                        double y_scale, const DesignOptions& options,
-                                        double rel_tol) {
-  AffineMassFamily family(model, Y, -1.0, omega);
+// The options of a search for the violation of a condition `lambda_max(...) <= 0` at Y's scale: it
+// stops once the condition is proven (upper < 0) or the violation is pinned down to rel_tol.
+BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, const DesignOptions& options,
+                                             double rel_tol) {
   BranchAndBoundOptions o;
   o.rel_tol = rel_tol;
   o.scale = kCapSearchScale * y_scale;
@@ -364,9 +364,19 @@ BranchAndBoundResult SearchCapViolation(const RobotModel& model, const Workspace
   o.time_budget_seconds = options.time_budget_seconds;
   o.progress = false;
   o.threads = options.threads;
-  o.label = "cap";
+  o.label = label;
   o.local_starts = 2;
-  return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent, o);
+  return o;
+}
+
+// Certified sup_q lambda_max(Y - W M(q) W) over the q-box, and the worst q found.
+BranchAndBoundResult SearchCapViolation(const RobotModel& model, const WorkspaceBounds& bounds,
+                                        const Eigen::VectorXd& omega, const Eigen::MatrixXd& Y,
+                                        double y_scale, const DesignOptions& options,
+                                        double rel_tol) {
+  AffineMassFamily family(model, Y, -1.0, omega);
+  return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent,
+                           ViolationSearchOptions("cap", y_scale, options, rel_tol));
 }
 
 // The direct form's decay condition fails where lambda_max(dM/dt(q, v) + 2 alpha M(q) - (Y + Y^T))
@@ -385,16 +395,8 @@ BranchAndBoundResult SearchDecayViolation(const RobotModel& model, const Workspa
     family = std::make_unique<SumFamily>(std::make_unique<MdotFamily>(model, bounds.dependent),
                                          std::move(mass));
   }
-  BranchAndBoundOptions o;
-  o.rel_tol = rel_tol;
-  o.scale = kCapSearchScale * y_scale;
-  o.prove_below = 0.0;
-  o.time_budget_seconds = options.time_budget_seconds;
-  o.progress = false;
-  o.threads = options.threads;
-  o.label = "decay";
-  o.local_starts = 2;
-  return MaximizeLambdaMax(*family, bounds.q_lo, bounds.q_hi, bounds.dependent, o);
+  return MaximizeLambdaMax(*family, bounds.q_lo, bounds.q_hi, bounds.dependent,
+                           ViolationSearchOptions("decay", y_scale, options, rel_tol));
 }
 
 // dM/dt(q, v) at every vertex v of the velocity box (the members of MdotFamily: +-v over half of them).
@@ -475,9 +477,12 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     if (options.objective == DesignObjective::kRate) {
       result.rate = SolveRateStages(result.input, IpoptWithin(options, start));
       result.iterations += result.rate.stage1.iterations + result.rate.stage2.iterations;
-      result.status = result.rate.stage2.ok ? result.rate.stage2.status : result.rate.stage1.status;
+      // The status of the stage that ended the solve: stage 2 runs only after stage 1 succeeded.
+      const bool in_stage2 = result.rate.stage1.ok;
+      result.status = in_stage2 ? result.rate.stage2.status : result.rate.stage1.status;
       if (!result.rate.ok) {
-        result.message = "Ipopt did not solve the SDP (" + result.status + ")";
+        result.message = std::string("Ipopt did not solve the SDP (") + (in_stage2 ? "stage 2" : "stage 1") +
+                         ", " + result.status + ")";
         break;
       }
       result.Y = result.rate.Y;

@@ -27,6 +27,24 @@ bool CertainlyZero(const IntervalMatrix& m) {
   return true;
 }
 
+// The enclosures of a one-member family A(q) = value(M(q)) whose slopes are slope(dM/dq_k), for an
+// affine map `value` with linear part `slope` (AffineMassFamily, CongruentMassFamily). Both return
+// an IntervalMatrix (not an Eigen expression, which would refer to their temporaries).
+template <typename Value, typename Slope>
+FamilyEnclosure EncloseAffineInMass(MassMatrixInterval& enclose, const PositionBox& box,
+                                    const std::vector<int>& split, const Value& value, const Slope& slope) {
+  const UpwardRoundingScope upward;  // interval arithmetic only (observer/math/interval.h)
+  IntervalMatrix M_c;
+  enclose.Enclose(PointBox(box.centre), &M_c, nullptr);
+  std::vector<IntervalMatrix> dM;
+  enclose.Enclose(Box(box.lo, box.hi), nullptr, &dM);
+  FamilyEnclosure out;
+  out.at_centre.assign(1, value(M_c));
+  out.slopes.assign(1, std::vector<IntervalMatrix>(split.size()));
+  for (std::size_t s = 0; s < split.size(); ++s) out.slopes[0][s] = slope(dM[split[s]]);
+  return out;
+}
+
 }  // namespace
 
 std::vector<int> DependentCoordinates(const RobotModel& model) {
@@ -150,16 +168,10 @@ IntervalMatrix AffineMassFamily::Weighted(const IntervalMatrix& m) const {
 }
 
 FamilyEnclosure AffineMassFamily::Enclose(const PositionBox& box, const std::vector<int>& split) {
-  const UpwardRoundingScope upward;  // interval arithmetic only (observer/math/interval.h)
-  IntervalMatrix M_c;
-  enclose_.Enclose(PointBox(box.centre), &M_c, nullptr);
-  std::vector<IntervalMatrix> dM;
-  enclose_.Enclose(Box(box.lo, box.hi), nullptr, &dM);
-  FamilyEnclosure out;
-  out.at_centre.assign(1, ToInterval(K_) + Weighted(M_c));
-  out.slopes.assign(1, std::vector<IntervalMatrix>(split.size()));
-  for (std::size_t s = 0; s < split.size(); ++s) out.slopes[0][s] = Weighted(dM[split[s]]);
-  return out;
+  const IntervalMatrix K = ToInterval(K_);
+  return EncloseAffineInMass(
+      enclose_, box, split, [&](const IntervalMatrix& M) -> IntervalMatrix { return K + Weighted(M); },
+      [&](const IntervalMatrix& dM) -> IntervalMatrix { return Weighted(dM); });
 }
 
 FamilyValues AffineMassFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,
@@ -220,16 +232,8 @@ IntervalMatrix CongruentMassFamily::Congruent(const IntervalMatrix& m) const {
 }
 
 FamilyEnclosure CongruentMassFamily::Enclose(const PositionBox& box, const std::vector<int>& split) {
-  const UpwardRoundingScope upward;  // interval arithmetic only (observer/math/interval.h)
-  IntervalMatrix M_c;
-  enclose_.Enclose(PointBox(box.centre), &M_c, nullptr);
-  std::vector<IntervalMatrix> dM;
-  enclose_.Enclose(Box(box.lo, box.hi), nullptr, &dM);
-  FamilyEnclosure out;
-  out.at_centre.assign(1, Congruent(M_c));
-  out.slopes.assign(1, std::vector<IntervalMatrix>(split.size()));
-  for (std::size_t s = 0; s < split.size(); ++s) out.slopes[0][s] = Congruent(dM[split[s]]);
-  return out;
+  auto congruent = [&](const IntervalMatrix& m) -> IntervalMatrix { return Congruent(m); };
+  return EncloseAffineInMass(enclose_, box, split, congruent, congruent);
 }
 
 FamilyValues CongruentMassFamily::Evaluate(const Eigen::VectorXd& q, const std::vector<int>& split,

@@ -19,6 +19,14 @@ namespace wg2 {
 // depend on the choice.
 inline constexpr double kMinParallelRoundSeconds = 5e-4;
 
+// The most threads a search of design/ or verify/ takes (their --threads option's range is 1..this).
+inline constexpr int kMaxThreads = 256;
+
+// The default of the commands' --threads: the machine's cores (1 when the library cannot tell).
+inline int DefaultThreads() {
+  return std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()), kMaxThreads));
+}
+
 // The number of workers ParallelFor uses for `count` items on `threads` threads.
 inline int ParallelWorkers(int count, int threads) { return std::max(1, std::min(threads, count)); }
 

@@ -95,7 +95,7 @@ struct HypothesisResult {
 struct VerifyOptions {
   double time_budget_seconds = 120.0;  // overall bound on the branch-and-bound work
   bool progress = false;               // progress lines on stderr
-  int threads = 1;                     // of the searches (1..256); the report does not depend on it
+  int threads = 1;                     // of the searches (1..kMaxThreads); the report does not depend on it
 };
 
 // Verify's own figures (rigorous bounds unless said otherwise), for reports and tests.

@@ -8,12 +8,12 @@
 #include <exception>
 #include <iostream>
 #include <string>
-#include <thread>
 
 #include "observer/io/builtin_models.h"
 #include "observer/io/certificate_json.h"
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"
+#include "observer/parallel_for.h"
 #include "verify/report_json.h"
 #include "verify/verify_certificate.h"
 
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   std::string certificate_path, model_path;
   bool json = false, progress = false;
   double budget = wg2::VerifyOptions{}.time_budget_seconds;
-  int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()), 256));
+  int threads = wg2::DefaultThreads();
   command_line.AddOption("CERT", certificate_path, "certificate file (wg2-ndo-certificate/1 JSON)").Required();
   command_line.AddOption("--model", model_path, "robot model file (default: the built-in WG2)");
   command_line.AddFlag("--json", json, "print the report as JSON (wg2-verify-report/1) on stdout");
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   command_line.AddOption("--threads", threads,
                          "threads of the searches (default: the machine's cores); the report is the same for any count")
       .Positive()
-      .AtMost(256);
+      .AtMost(wg2::kMaxThreads);
   command_line.AddFlag("--progress", progress, "progress lines on stderr");
   return wg2::RunCommand("wg2-verify-gains", command_line, argc, argv, [&] {
     const wg2::RobotModel model = wg2::LoadModelOrBuiltin(model_path);

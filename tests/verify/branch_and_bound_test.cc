@@ -25,16 +25,19 @@ struct Case {
   Eigen::VectorXd lo, hi, dq_max;
 };
 
-Case Wg2Case() {
-  const RobotModel& m = BuiltinWg2Model();
-  Case c{m, Eigen::VectorXd(2), Eigen::VectorXd(2), Eigen::VectorXd(2)};
-  for (int i = 0; i < 2; ++i) {
+// The model's workspace: its position limits and velocity limits.
+Case WorkspaceOf(const RobotModel& m) {
+  const int n = m.dof();
+  Case c{m, Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  for (int i = 0; i < n; ++i) {
     c.lo(i) = m.joints[i].q_min;
     c.hi(i) = m.joints[i].q_max;
     c.dq_max(i) = m.joints[i].dq_max;
   }
   return c;
 }
+
+Case Wg2Case() { return WorkspaceOf(BuiltinWg2Model()); }
 
 // min over q of lambda_min(M(q)) and max of |dM/dt|_2 over the vertices, sampled in double.
 double SampledMinLambdaM(const Case& c) {
@@ -133,19 +136,14 @@ TEST(BranchAndBound, AnExhaustedBudgetStillGivesAValidBound) {
 }
 
 TEST(BranchAndBound, WorksForThreeJointsWithAPrismaticOne) {
-  const RobotModel model = testing::ThreeDofPrismaticArm();
-  Eigen::VectorXd lo(3), hi(3), dq(3);
-  for (int i = 0; i < 3; ++i) {
-    lo(i) = model.joints[i].q_min;
-    hi(i) = model.joints[i].q_max;
-    dq(i) = model.joints[i].dq_max;
-  }
-  WorkspaceTree tree(model, lo, hi);
+  const Case c = WorkspaceOf(testing::ThreeDofPrismaticArm());
+  const RobotModel& model = c.model;
+  WorkspaceTree tree(model, c.lo, c.hi);
   AffineMatrixFunction minus_mdot;
   minus_mdot.mdot_coefficient = -1.0;
   SearchOptions options;
   options.rel_gap = 1e-4;
-  const SearchResult r = Minimize(&tree, AffineObjective(minus_mdot, true), dq, options);
+  const SearchResult r = Minimize(&tree, AffineObjective(minus_mdot, true), c.dq_max, options);
   double sampled = 0.0;
   testing::TestCertificateOptions cert_options;
   cert_options.grid = 41;
@@ -163,22 +161,16 @@ TEST(BranchAndBound, WorksForThreeJointsWithAPrismaticOne) {
 // so 1 and 2 threads give the same bounds, states and cell counts, and a verification the same
 // report but for its wall time.
 TEST(BranchAndBound, ThreadCountsGiveTheSameSearchAndReport) {
-  const RobotModel model = testing::ThreeDofPrismaticArm();
-  Eigen::VectorXd lo(3), hi(3), dq(3);
-  for (int i = 0; i < 3; ++i) {
-    lo(i) = model.joints[i].q_min;
-    hi(i) = model.joints[i].q_max;
-    dq(i) = model.joints[i].dq_max;
-  }
+  const Case c = WorkspaceOf(testing::ThreeDofPrismaticArm());
   AffineMatrixFunction minus_mdot;
   minus_mdot.mdot_coefficient = -1.0;
   std::vector<SearchResult> results;
   for (const int threads : {1, 2}) {
-    WorkspaceTree tree(model, lo, hi);
+    WorkspaceTree tree(c.model, c.lo, c.hi);
     SearchOptions options;
     options.rel_gap = 1e-4;
     options.threads = threads;
-    results.push_back(Minimize(&tree, AffineObjective(minus_mdot, true), dq, options));
+    results.push_back(Minimize(&tree, AffineObjective(minus_mdot, true), c.dq_max, options));
   }
   EXPECT_EQ(results[0].lower, results[1].lower);
   EXPECT_EQ(results[0].upper, results[1].upper);
