@@ -31,6 +31,7 @@
 #include "observer/math/dense_eigen.h"
 #include "observer/math/interval_matrix.h"
 #include "observer/ndo.h"
+#include "observer/parallel_for.h"
 #include "verify/branch_and_bound.h"
 #include "verify/interval_linalg.h"
 #include "verify/workspace_tree.h"
@@ -472,14 +473,31 @@ MassStage CheckMass(const Context& ctx, verify::WorkspaceTree* tree) {
   star_minus_m.constant = Sym(ToInterval(cert.M_star));
   star_minus_m.mass_coefficient = -1.0;
   const SearchResult rs = Search(ctx, tree, AffineObjective(star_minus_m, true), {0.0}, kFigureGap);
-  AffineMatrixFunction mass;
-  mass.mass_coefficient = 1.0;
-  const SearchResult rm = Search(ctx, tree, AffineObjective(mass, true), {cert.m_min}, kFigureGap);
+  // M(q) = diag(armature) + a positive semidefinite sum over the links when every link's inertia is
+  // (observer/robot_model.h), so lambda_min(M(q)) >= the least armature everywhere: a proof from the
+  // model alone. When it covers m_min the search is not needed (interval bounds of M over a geared
+  // 6-DOF arm's box are loose by orders of magnitude; the floor is within 0.4% on the PUMA 560).
+  const double armature_floor = ArmatureLowerBound(ctx.model);
+  const bool floor_covers = cert.m_min > 0.0 && armature_floor >= cert.m_min;
+  SearchResult rm;
+  std::string m_figures;
+  if (floor_covers) {
+    rm.lower = armature_floor;
+    m_figures = "lambda_min(M(q)) >= " + FormatNumber(armature_floor) +
+                ", the least armature (M = diag(armature) + the links' positive semidefinite terms)";
+  } else {
+    AffineMatrixFunction mass;
+    mass.mass_coefficient = 1.0;
+    rm = Search(ctx, tree, AffineObjective(mass, true), {cert.m_min}, kFigureGap);
+    rm.lower = std::max(rm.lower, armature_floor);
+    m_figures = "lambda_min(M(q)) in [" + FormatNumber(rm.lower) + ", " + FormatNumber(rm.upper) + "] (" +
+                SearchNote(rm) + (armature_floor > 0.0 ? "; the least armature " + FormatNumber(armature_floor) : "") +
+                ")";
+  }
   s.m_lower = rm.lower;
   s.m_star_proven = rs.lower >= 0.0;
-  const std::string figures = "lambda_min(M_star - M(q)) >= " + FormatNumber(rs.lower) + " (" + SearchNote(rs) +
-                              "); lambda_min(M(q)) in [" + FormatNumber(rm.lower) + ", " + FormatNumber(rm.upper) +
-                              "] (" + SearchNote(rm) + ")";
+  const std::string figures =
+      "lambda_min(M_star - M(q)) >= " + FormatNumber(rs.lower) + " (" + SearchNote(rs) + "); " + m_figures;
   const double m_margin = SubDown(rm.lower, cert.m_min);
   if (rs.upper < 0.0) {
     Refute(&h, rs.upper, "M_star >= M(q) fails at q = " + Vec(rs.argmin_q) +
@@ -563,7 +581,7 @@ LmiStage CheckLmi(const Context& ctx, const ZetaStage& zeta) {
 // alpha), the second this hypothesis. By congruence with Y (X = Y^-1, hypothesis x_invertible)
 // Gamma <= 2 alpha X^T M X is 2 alpha M(q) - Y^T Gamma Y >= 0, affine in M: proven over the q-box.
 // It takes the place of hypothesis lmi in the report; eq 8 is proven directly all the same.
-LmiStage CheckDirect(const Context& ctx, verify::WorkspaceTree* tree) {
+LmiStage CheckDirect(const Context& ctx, verify::WorkspaceTree* tree, const MassStage& mass) {
   LmiStage s;
   s.hypothesis = Make("direct", kTitleDirect);
   HypothesisResult& h = s.hypothesis;
@@ -573,8 +591,21 @@ LmiStage CheckDirect(const Context& ctx, verify::WorkspaceTree* tree) {
                            "cannot hold for a positive definite Gamma");
     return s;
   }
+  const IntervalMatrix YtGY = Sym(ctx.Yi.transpose().lazyProduct(ToInterval(cert.Gamma).lazyProduct(ctx.Yi)));
+  // Weyl: lambda_min(2 alpha M(q) - Y^T Gamma Y) >= 2 alpha inf lambda_min(M) - lambda_max(Y^T Gamma Y),
+  // with the proven lower bound of hypothesis mass_bounds. It decides the usual Gamma = 2 alpha X^T
+  // M_lo X (M_lo a multiple of I below m_min) without a search over the q-box.
+  const double weyl =
+      (Interval(2.0 * cert.alpha) * Interval(mass.m_lower) - Interval(verify::LambdaMaxUpperBound(YtGY))).lower();
+  if (weyl > 0.0) {
+    Prove(&h, weyl, "lambda_min(2 alpha M(q) - Y^T Gamma Y) >= 2 alpha inf lambda_min(M) - lambda_max(Y^T Gamma Y) "
+                    ">= " + FormatNumber(weyl) + " (Weyl, with inf lambda_min(M) >= " + FormatNumber(mass.m_lower) +
+                    " of mass_bounds); with claim alpha this gives eq 8");
+    s.margin = weyl;
+    return s;
+  }
   AffineMatrixFunction f;
-  f.constant = -Sym(ctx.Yi.transpose().lazyProduct(ToInterval(cert.Gamma).lazyProduct(ctx.Yi)));
+  f.constant = -YtGY;
   f.mass_coefficient = 2.0 * cert.alpha;  // exact: a power-of-two multiple
   const SearchResult r = Search(ctx, tree, AffineObjective(f, true), {0.0}, kFigureGap);
   const std::string figures = "lambda_min(2 alpha M(q) - Y^T Gamma Y) in [" + FormatNumber(r.lower) + ", " +
@@ -1037,7 +1068,7 @@ VerifyReport Run(const Context& ctx) {
   Add(ctx, zeta.hypothesis, &report);
   const MassStage mass = CheckMass(ctx, &tree);
   Add(ctx, mass.hypothesis, &report);
-  const LmiStage lmi = ctx.cert.form == "direct" ? CheckDirect(ctx, &tree) : CheckLmi(ctx, zeta);
+  const LmiStage lmi = ctx.cert.form == "direct" ? CheckDirect(ctx, &tree, mass) : CheckLmi(ctx, zeta);
   Add(ctx, lmi.hypothesis, &report);
   const Eq8Stage eq8 = CheckEq8(ctx, &tree);
   Add(ctx, eq8.hypothesis, &report);
@@ -1121,8 +1152,9 @@ double MaxStepBandwidth() {
 
 VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
                                const VerifyOptions& options) {
-  if (!(options.threads >= 1 && options.threads <= 256)) {
-    throw std::invalid_argument("VerifyOptions::threads: must be in [1, 256], got " + std::to_string(options.threads));
+  if (!(options.threads >= 1 && options.threads <= kMaxThreads)) {
+    throw std::invalid_argument("VerifyOptions::threads: must be in [1, " + std::to_string(kMaxThreads) +
+                                "], got " + std::to_string(options.threads));
   }
   ValidateInputs(model, certificate);
   const Context ctx(model, certificate, options);

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "observer/io/builtin_models.h"
+#include "observer/robot_model.h"
 #include "tests/testing/test_certificates.h"
+#include "tests/testing/test_models.h"
 #include "tests/verify/verify_test_support.h"
 
 namespace wg2::testing {
@@ -79,6 +81,46 @@ TEST(HypothesisMassBounds, RefutedWhenMMinIsNotPositive) {
   Certificate c = Wg2Certificates().back().certificate;
   c.m_min = 0.0;
   EXPECT_EQ(VerifyHypothesis(c, "mass_bounds").status, HypothesisStatus::kRefuted);
+}
+
+// A geared arm (the PUMA 560's joints 1-3, with armature): M(q) = diag(armature) + the links' PSD
+// terms, so lambda_min(M) >= the least armature. An m_min at that floor is proven from the model
+// alone (no search; the dense sampling confirms the floor), one between the floor and the sampled
+// minimum by the search, one above the sampled minimum is refuted all the same.
+TEST(HypothesisMassBounds, TheLeastArmatureProvesMMinOfAGearedArm) {
+  const RobotModel arm = Puma560ArmExample();
+  const double floor = ArmatureLowerBound(arm);
+  ASSERT_GT(floor, 0.0);
+  Certificate c = BuildTestCertificate(arm);
+  // A sub-box of the workspace keeps the searches short (only mass_bounds is looked at here).
+  for (int k = 1; k < 3; ++k) {
+    const double centre = 0.5 * (c.q_min[k] + c.q_max[k]);
+    c.q_min[k] = centre - 0.3;
+    c.q_max[k] = centre + 0.3;
+  }
+  double sampled = 1e300;
+  for (const Eigen::VectorXd& q : QGrid(c, 31)) sampled = std::min(sampled, LambdaMin(MassMatrix(arm, q)));
+  ASSERT_GT(sampled, floor * 1.05);  // the floor is 14% below the minimum on this arm
+
+  c.m_min = floor;
+  VerifyReport report = Verify(arm, c);
+  HypothesisResult h = Result(report, "mass_bounds");
+  EXPECT_EQ(h.status, HypothesisStatus::kProven) << h.reason;
+  EXPECT_NE(h.reason.find("the least armature"), std::string::npos) << h.reason;
+  EXPECT_EQ(report.figures.m_lower, floor);
+
+  c.m_min = 0.5 * (floor + sampled);
+  report = Verify(arm, c);
+  h = Result(report, "mass_bounds");
+  EXPECT_EQ(h.status, HypothesisStatus::kProven) << h.reason;
+  EXPECT_NE(h.reason.find("] ("), std::string::npos) << h.reason;  // the searched bracket
+  EXPECT_GE(report.figures.m_lower, c.m_min);
+  EXPECT_LE(report.figures.m_lower, sampled);
+
+  c.m_min = sampled * (1.0 + 1e-3);
+  h = Result(Verify(arm, c), "mass_bounds");
+  ASSERT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  EXPECT_LT(LambdaMin(MassMatrix(arm, h.counterexample_q)), c.m_min);
 }
 
 }  // namespace

@@ -131,6 +131,8 @@ TEST_F(DirectFormMutation, TheGoodCertificateIsProvenWithoutTheCardsLmi) {
   EXPECT_NE(report.Find("direct"), nullptr);
   EXPECT_EQ(report.Find("lmi"), nullptr);
   EXPECT_GE(report.figures.alpha_direct, Good().alpha);
+  // Gamma = 2 alpha X^T M_lo X with M_lo = 0.99 m_min I: decided by Weyl from mass_bounds' m_min.
+  EXPECT_NE(Result(report, "direct").reason.find("Weyl"), std::string::npos) << Result(report, "direct").reason;
 }
 
 TEST_F(DirectFormMutation, GammaAboveTwoAlphaXtMXBreaksExactlyDirect) {
