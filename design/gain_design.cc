@@ -246,7 +246,9 @@ RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) 
   Sdp stage1 = RateSdp(in, s, -1.0);
   const Eigen::VectorXd interior = RateInterior(in, s);
   stage1.x0 = interior;
-  out.stage1 = SolveSdpWithIpopt(stage1, options);
+  IpoptOptions stage_options = options;
+  stage_options.label = "stage 1 (maximize alpha)";
+  out.stage1 = SolveSdpWithIpopt(stage1, stage_options);
   if (!out.stage1.ok) return out;
   const double alpha_star = out.stage1.x(p);
   out.alpha_star = alpha_star * s.alpha;
@@ -261,7 +263,8 @@ RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) 
     // alpha* <= 0: nothing to widen; stage 2 keeps stage 1's point.
     out.stage2 = out.stage1;
   } else {
-    out.stage2 = SolveSdpWithIpopt(stage2, options);
+    stage_options.label = "stage 2 (widen the bandwidth at that alpha)";
+    out.stage2 = SolveSdpWithIpopt(stage2, stage_options);
   }
   if (!out.stage2.ok) return out;
   out.Y = Sym(SymmetricFrom(out.stage2.x, 0, n) * s.y);
@@ -474,8 +477,22 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       for (int l : members[k]) chosen.push_back(all[l]);
       result.input.Mdot_samples.push_back(std::move(chosen));
     }
+    IpoptOptions ipopt = IpoptWithin(options, start);
+    if (options.progress) {
+      std::size_t decay_blocks = 0;
+      for (const auto& at_sample : result.input.Mdot_samples) decay_blocks += at_sample.size();
+      const std::string rate_blocks =
+          direct ? std::to_string(decay_blocks) + " decay blocks (samples x velocity vertices)"
+                 : (options.objective == DesignObjective::kRate ? "the card's rate block" : "the card's LMI");
+      std::fprintf(stderr, "[sdp] round %d: Ipopt on %zu samples: %zu cap blocks, %s\n", round,
+                   result.samples.size(), result.samples.size(), rate_blocks.c_str());
+      ipopt.on_progress = [round](const SdpIteration& it) {
+        std::fprintf(stderr, "[sdp] round %d, %s: Ipopt iteration %d, objective %.6g, infeasibility %.2g, %.1f s\n",
+                     round, it.label.c_str(), it.iteration, it.objective, it.infeasibility, it.seconds);
+      };
+    }
     if (options.objective == DesignObjective::kRate) {
-      result.rate = SolveRateStages(result.input, IpoptWithin(options, start));
+      result.rate = SolveRateStages(result.input, ipopt);
       result.iterations += result.rate.stage1.iterations + result.rate.stage2.iterations;
       // The status of the stage that ended the solve: stage 2 runs only after stage 1 succeeded.
       const bool in_stage2 = result.rate.stage1.ok;
@@ -487,7 +504,8 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       }
       result.Y = result.rate.Y;
     } else {
-      result.paper = SolvePaperStage(result.input, IpoptWithin(options, start));
+      ipopt.label = "the paper's objective";
+      result.paper = SolvePaperStage(result.input, ipopt);
       result.iterations += result.paper.solution.iterations;
       result.status = result.paper.solution.status;
       if (!result.paper.ok) {

@@ -52,7 +52,8 @@ const char* StatusName(Ipopt::ApplicationReturnStatus status) {
 // one slack for m = 1). Constraints: per block, (F_b(x) - L L^T)_ij = 0 for i >= j.
 class LmiNlp : public Ipopt::TNLP {
  public:
-  explicit LmiNlp(const Sdp& sdp) : sdp_(sdp) {
+  LmiNlp(const Sdp& sdp, const IpoptOptions& options)
+      : sdp_(sdp), options_(options), start_(std::chrono::steady_clock::now()), last_progress_(start_) {
     int var = sdp.num_vars();
     int con = 0;
     for (const LmiBlock& block : sdp.blocks) {
@@ -230,6 +231,20 @@ class LmiNlp : public Ipopt::TNLP {
     objective_ = obj_value;
   }
 
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr, Number,
+                             Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (!options_.on_progress) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress_).count() < options_.progress_interval_seconds) {
+      return true;
+    }
+    last_progress_ = now;
+    options_.on_progress(SdpIteration{options_.label, static_cast<int>(iter), obj_value, inf_pr,
+                                      std::chrono::duration<double>(now - start_).count()});
+    return true;
+  }
+
   const Eigen::VectorXd& x() const { return x_; }
   double objective() const { return objective_; }
 
@@ -259,6 +274,8 @@ class LmiNlp : public Ipopt::TNLP {
   }
 
   const Sdp& sdp_;
+  const IpoptOptions& options_;
+  std::chrono::steady_clock::time_point start_, last_progress_;
   std::vector<int> var_offset_, con_offset_;
   std::vector<std::vector<std::vector<std::pair<int, double>>>> linear_;
   std::vector<JacEntry> jac_;
@@ -304,7 +321,7 @@ SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
     solution.status = StatusName(status);
     return solution;
   }
-  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(sdp);
+  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(sdp, options);
   status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
   solution.status = StatusName(status);
   solution.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;

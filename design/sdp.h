@@ -16,6 +16,7 @@
 #ifndef WG2_DESIGN_SDP_H_
 #define WG2_DESIGN_SDP_H_
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,11 +45,26 @@ struct Sdp {
   int num_vars() const { return static_cast<int>(c.size()); }
 };
 
+// Where a solve stands, for progress lines: Ipopt's iteration, its objective and constraint
+// violation (the scaled problem's), and the seconds since the solve began.
+struct SdpIteration {
+  const std::string& label;
+  int iteration;
+  double objective;
+  double infeasibility;
+  double seconds;
+};
+
 struct IpoptOptions {
   double tol = 1e-10;
   int max_iter = 1000;
   int print_level = 0;  // > 0 prints Ipopt's iterations on stdout
   double max_seconds = 1e6;  // Ipopt's max_cpu_time [s]: a solve that takes longer stops, not ok
+  // Called after an iteration when progress_interval_seconds have passed since the solve began or
+  // since the last call (a large SDP can take Ipopt tens of seconds), with `label`.
+  std::function<void(const SdpIteration&)> on_progress;
+  double progress_interval_seconds = 2.0;
+  std::string label;
 };
 
 struct SdpSolution {

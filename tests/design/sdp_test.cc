@@ -145,5 +145,35 @@ TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
   EXPECT_GT(t.iterations, 0);
 }
 
+// Progress: with no interval, a call after every iteration, labelled, in order, ending at the
+// solution's iteration count with the solution's objective; none without a callback.
+TEST(SolveSdpWithIpopt, ReportsProgressAfterIterations) {
+  Sdp sdp;
+  sdp.c = Eigen::VectorXd::Constant(1, -1.0);
+  LmiBlock block;
+  block.F0 = Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d off;
+  off << 0.0, 1.0, 1.0, 0.0;
+  block.F.push_back({0, off});
+  sdp.blocks.push_back(block);
+  sdp.x0 = Eigen::VectorXd::Zero(1);
+  IpoptOptions options;
+  options.label = "closed form";
+  options.progress_interval_seconds = 0.0;
+  std::vector<int> iterations;
+  std::vector<double> objectives;
+  options.on_progress = [&](const SdpIteration& it) {
+    EXPECT_EQ(it.label, "closed form");
+    EXPECT_GE(it.seconds, 0.0);
+    iterations.push_back(it.iteration);
+    objectives.push_back(it.objective);
+  };
+  const SdpSolution s = SolveSdpWithIpopt(sdp, options);
+  ASSERT_TRUE(s.ok) << s.status;
+  ASSERT_EQ(static_cast<int>(iterations.size()), s.iterations + 1);  // iteration 0 is the start
+  for (std::size_t k = 0; k < iterations.size(); ++k) EXPECT_EQ(iterations[k], static_cast<int>(k));
+  EXPECT_NEAR(objectives.back(), s.objective, 1e-9);
+}
+
 }  // namespace
 }  // namespace wg2
