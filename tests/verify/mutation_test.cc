@@ -161,6 +161,42 @@ TEST_F(DirectFormMutation, AlphaAboveWhatTheGainsReachBreaksExactlyAlpha) {
   EXPECT_EQ(Result(report, "alpha").status, HypothesisStatus::kRefuted);
 }
 
+TEST_F(DirectFormMutation, YScaledDownBreaksExactlyAlpha) {
+  // Y and X = Y^-1 scaled as a designer would, with the stated eig(Y M^-1) range scaled with them:
+  // 2% less Y lowers the rate Y + Y^T - dM/dt >= 2 alpha M(q) reaches below the claimed alpha (0.1%
+  // below the old one), while Gamma <= 2 alpha X^T M X and eq 8 only gain room.
+  Certificate bad = Good();
+  const double s = 0.98;
+  bad.Y *= s;
+  bad.X = bad.Y.inverse();
+  bad.L_eigenvalue_min *= s;
+  bad.L_eigenvalue_max *= s;
+  const VerifyReport report = Verify(BuiltinWg2Model(), bad);
+  EXPECT_EQ(NotProven(report), std::set<std::string>{"alpha"}) << report.Summary();
+  const HypothesisResult h = Result(report, "alpha");
+  EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  EXPECT_LT(report.figures.alpha_direct_attained, bad.alpha);
+}
+
+TEST_F(DirectFormMutation, WorkspaceEnlargedBeyondWhatTheGainsCoverBreaksExactlyBandwidth) {
+  // As for the card form (Mutations below): q2 extended to just past where the bandwidth cap first
+  // fails, the workspace bounds restated for the new box, the gains unchanged.
+  const Certificate& good = Good();
+  Certificate bad = good;
+  Eigen::VectorXd q = QCentre(good);
+  for (q(1) = good.q_min[1]; q(1) > good.q_min[1] - 1.5; q(1) -= 0.002) {
+    if (CapRatio(good, q) > 1.0 + 1e-6) break;
+  }
+  bad.q_min[1] = q(1) - 0.004;
+  RestateWorkspaceBounds(BuiltinWg2Model(), &bad);
+  const VerifyReport report = Verify(BuiltinWg2Model(), bad);
+  EXPECT_EQ(NotProven(report), std::set<std::string>{"bandwidth"}) << report.Summary();
+  const HypothesisResult h = Result(report, "bandwidth");
+  EXPECT_EQ(h.status, HypothesisStatus::kRefuted) << h.reason;
+  EXPECT_TRUE(InBox(bad, h.counterexample_q, Eigen::VectorXd::Zero(bad.dof())));
+  EXPECT_LT(h.counterexample_q(1), good.q_min[1]);
+}
+
 class MutationTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(MutationTest, BreaksExactlyTheHypothesisAboutTheWrongFact) {
