@@ -57,8 +57,10 @@ std::vector<int> DependentCoordinates(const RobotModel& model) {
   MassMatrixInterval enclose(model);
   std::vector<IntervalMatrix> dM;
   enclose.Enclose(Box(lo, hi), nullptr, &dM);
+  const bool last_independent = MassIndependentOfLastJoint(model);
   std::vector<int> dependent;
   for (int k = 1; k < n; ++k) {
+    if (k == n - 1 && last_independent) continue;
     if (!CertainlyZero(dM[k])) dependent.push_back(k);
   }
   return dependent;

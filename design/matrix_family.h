@@ -149,7 +149,9 @@ class CongruentMassFamily : public MatrixFamily {
 //    kinetic energy, hence M, is invariant under a rigid motion of everything (every link's COM
 //    Jacobian and world inertia turn with it, M = sum m Jv^T Jv + Jw^T I0 Jw does not);
 //  - joint k > 1 when the interval enclosure of dM/dq_k over the whole q-box is exactly {0} in
-//    every entry: then M is constant along q_k on the (convex) box.
+//    every entry: then M is constant along q_k on the (convex) box;
+//  - the last joint when it turns a link symmetric about its axis (MassIndependentOfLastJoint,
+//    observer/robot_model.h): interval arithmetic cannot see that cos^2 + sin^2 terms cancel.
 std::vector<int> DependentCoordinates(const RobotModel& model);
 
 }  // namespace wg2

@@ -226,6 +226,14 @@ double ArmatureLowerBound(const RobotModel& model) {
   return model.joints.empty() || !(floor > 0.0) || !std::isfinite(floor) ? 0.0 : floor;
 }
 
+bool MassIndependentOfLastJoint(const RobotModel& model) {
+  if (model.joints.size() < 2) return false;  // one joint: M is constant anyway, but joint 1 is the base
+  const JointSpec& last = model.joints.back();
+  const LinkInertia& l = last.link;
+  return last.type == JointType::kRevolute && !last.placement && last.dh.alpha == 0.0 && l.com[0] == -last.dh.a &&
+         l.com[1] == 0.0 && l.ixx == l.iyy && l.ixy == 0.0 && l.ixz == 0.0 && l.iyz == 0.0;
+}
+
 std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model) {
   ProblemList problems;
   if (model.name.empty()) problems.Add("name", "must not be empty");

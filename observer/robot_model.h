@@ -157,6 +157,15 @@ std::vector<ModelProblem> ValidateRobotModel(const RobotModel& model);
 // 5-D box are loose by orders of magnitude.
 double ArmatureLowerBound(const RobotModel& model);
 
+// Whether M(q) does not depend on the last joint's position at all: a revolute last joint only turns
+// the last link about its own axis, which changes no other link's motion, and that link's velocity
+// and world inertia not either when its mass is symmetric about the axis (COM on the axis, inertia
+// about the COM invariant under rotations about it). Decided exactly, on a DH row with alpha = 0
+// (the axis is then frame {n}'s z through (-a, 0)): com.x = -a, com.y = 0, Ixx = Iyy and no product
+// of inertia (the PUMA 560's wrist, whose flange is such a body). False for anything else (a placed
+// joint, alpha != 0, a prismatic joint): then the searches treat the joint as any other.
+bool MassIndependentOfLastJoint(const RobotModel& model);
+
 const char* ToString(JointType type);
 const char* ToString(FrictionForm form);
 const char* ToString(FrictionPlacement placement);

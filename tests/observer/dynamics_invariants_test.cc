@@ -256,6 +256,48 @@ TEST(DynamicsInvariants, ArmatureBoundsTheSmallestEigenvalueOfM) {
   EXPECT_EQ(ArmatureLowerBound(Wg2ModelFromSpec()), 0.0);
 }
 
+// The largest change of M(q) entries when the last joint alone moves, relative to max |M|, over
+// random states beyond the workspace and several moves of q_n.
+double LastJointEffectOnM(const RobotModel& model) {
+  const ChainXd chain = MakeChain<double, Eigen::Dynamic>(model);
+  DynamicsDataX data(chain.dof()), moved(chain.dof());
+  double worst = 0.0;
+  for (const JointState& s : RandomStates(model, kInvariantStates, kBeyondWorkspace, 35)) {
+    ComputeMassMatrix(chain, s.q, &data);
+    for (const double shift : {0.3, -1.1, 2.5}) {
+      Eigen::VectorXd q = s.q;
+      q(q.size() - 1) += shift;
+      ComputeMassMatrix(chain, q, &moved);
+      worst = std::max(worst, (moved.M - data.M).cwiseAbs().maxCoeff() / data.M.cwiseAbs().maxCoeff());
+    }
+  }
+  return worst;
+}
+
+// MassIndependentOfLastJoint (observer/robot_model.h): claimed for the PUMA 560, whose flange (link 6)
+// is symmetric about z_5, and then M does not move with q_6 (to rounding); not claimed, and M does
+// move, when the COM leaves the axis or the inertia loses its symmetry; not claimed for a tilted
+// axis (alpha != 0) or a prismatic last joint.
+TEST(DynamicsInvariants, MassIsIndependentOfTheLastJointExactlyWhenItsLinkIsSymmetric) {
+  const RobotModel puma = Puma560Example();
+  ASSERT_TRUE(MassIndependentOfLastJoint(puma));
+  EXPECT_LT(LastJointEffectOnM(puma), 1e-14);
+  RobotModel off_axis = puma;
+  off_axis.joints[5].link.com[1] = 0.01;
+  EXPECT_FALSE(MassIndependentOfLastJoint(off_axis));
+  EXPECT_GT(LastJointEffectOnM(off_axis), 1e-6);
+  RobotModel lopsided = puma;
+  lopsided.joints[5].link.ixx = 2.0 * lopsided.joints[5].link.iyy;
+  EXPECT_FALSE(MassIndependentOfLastJoint(lopsided));
+  EXPECT_GT(LastJointEffectOnM(lopsided), 1e-6);
+  RobotModel tilted = puma;
+  tilted.joints[5].dh.alpha = 0.1;
+  EXPECT_FALSE(MassIndependentOfLastJoint(tilted));
+  RobotModel sliding = puma;
+  sliding.joints[5].type = JointType::kPrismatic;
+  EXPECT_FALSE(MassIndependentOfLastJoint(sliding));
+}
+
 TEST(DynamicsInvariants, Wg2DynamicsDoNotDependOnD1) {
   const RobotModel wg2 = Wg2ModelFromSpec();
   const Chain2d chain = MakeChain<double, 2>(wg2);
