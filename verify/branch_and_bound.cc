@@ -154,13 +154,15 @@ StateBound DiscreteObjective::UpperBoundAt(const MassEnclosure& mass, const Eige
 
 // ---- Search ----
 
-std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity) {
+std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity,
+                                              const std::vector<int>& moving) {
   const int n = static_cast<int>(dq_max.size());
   if (!uses_velocity) return {Eigen::VectorXd::Zero(n)};
+  const int m = static_cast<int>(moving.size());
   std::vector<Eigen::VectorXd> vertices;
-  for (int mask = 0; mask < (1 << n); ++mask) {
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v(i) = (mask >> i & 1) ? dq_max(i) : -dq_max(i);
+  for (int mask = 0; mask < (1 << m); ++mask) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+    for (int s = 0; s < m; ++s) v(moving[s]) = (mask >> s & 1) ? dq_max(moving[s]) : -dq_max(moving[s]);
     vertices.push_back(v);
   }
   return vertices;
@@ -169,7 +171,8 @@ std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, boo
 SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
                       const Eigen::VectorXd& dq_max, const SearchOptions& options) {
   SearchResult result;
-  const std::vector<Eigen::VectorXd> vertices = VelocityVertices(dq_max, objective.uses_velocity());
+  const std::vector<Eigen::VectorXd> vertices =
+      VelocityVertices(dq_max, objective.uses_velocity(), tree->branch_joints());
   int best_vertex = -1;
   auto consider = [&](const Eigen::VectorXd& q, const MassValues& mass) {
     for (size_t v = 0; v < vertices.size(); ++v) {

@@ -134,8 +134,11 @@ struct SearchResult {
   bool stagnated = false;       // stopped refining the gap (see SearchOptions)
 };
 
-// The velocity-box vertices (all sign patterns of dq_max), or one zero vector.
-std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity);
+// The velocity-box vertices over the joints `moving` (all their sign patterns of dq_max; the other
+// joints' velocities 0: M does not depend on their positions, so their velocities enter no dM/dt), or
+// one zero vector.
+std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity,
+                                              const std::vector<int>& moving);
 
 SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
                       const Eigen::VectorXd& dq_max, const SearchOptions& options);

@@ -188,11 +188,19 @@ WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_m
   } else {
     evaluator_ = std::make_unique<DynamicsEvaluatorN<Eigen::Dynamic>>(model);
   }
-  for (int i = 1; i < n_; ++i) branch_.push_back(i);
+  const bool last_independent = MassIndependentOfLastJoint(model);
+  for (int i = 1; i < n_; ++i) {
+    if (!(i == n_ - 1 && last_independent)) branch_.push_back(i);
+  }
   min_width_ = kMinRelativeWidth * (q_max - q_min);
-  // q_1 at the middle of its range, as a point (file comment).
+  // The joints not branched on at the middle of their range, as points (file comment).
   Eigen::VectorXd lo = q_min, hi = q_max;
-  lo(0) = hi(0) = 0.5 * (q_min(0) + q_max(0));
+  for (int i = 0; i < n_; ++i) {
+    if (std::find(branch_.begin(), branch_.end(), i) == branch_.end()) {
+      still_.push_back(i);
+      lo(i) = hi(i) = 0.5 * (q_min(i) + q_max(i));
+    }
+  }
   AddNode(lo, hi, 0);
 
   // Grid of double samples over the branched joints.
@@ -250,6 +258,12 @@ CellEnclosure WorkspaceTree::EncloseCell(DynamicsEvaluator* evaluator, const Eig
     // The exact set {q_j - c_j : q in the cell} is [lo - c, hi - c], enclosed outward.
     c.offset[d] = Interval((Interval(lo(j)) - Interval(c.centre(j))).lower(),
                            (Interval(hi(j)) - Interval(c.centre(j))).upper());
+  }
+  // dM/dq_j = 0 exactly for a joint not branched on (file comment).
+  for (int j : still_) {
+    c.at_centre.dM[j].setZero();
+    c.naive.dM[j].setZero();
+    for (std::vector<IntervalMatrix>& slope : c.dM_slope) slope[j].setZero();
   }
   return c;
 }
@@ -318,18 +332,18 @@ void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
   }
 }
 
-Eigen::VectorXd WorkspaceTree::WithFixedJoint1(const Eigen::VectorXd& q) const {
+Eigen::VectorXd WorkspaceTree::WithStillJointsFixed(const Eigen::VectorXd& q) const {
   Eigen::VectorXd p = q;
-  p(0) = nodes_[kRoot].cell.lo(0);
+  for (int j : still_) p(j) = nodes_[kRoot].cell.lo(j);
   return p;
 }
 
 MassEnclosure WorkspaceTree::EnclosePoint(const Eigen::VectorXd& q) const {
-  return evaluator_->Point(WithFixedJoint1(q));
+  return evaluator_->Point(WithStillJointsFixed(q));
 }
 
 MassValues WorkspaceTree::EvaluatePoint(const Eigen::VectorXd& q) const {
-  return evaluator_->PointDouble(WithFixedJoint1(q));
+  return evaluator_->PointDouble(WithStillJointsFixed(q));
 }
 
 }  // namespace wg2::verify

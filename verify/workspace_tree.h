@@ -14,7 +14,10 @@
 // kinetic energy 1/2 dq^T M dq of every motion unchanged, so M(q_1 + s, q_2..q_n) = M(q) for all s
 // (dynamics.h: every Jacobian column turns with the chain and M is made of their inner products). The
 // tree therefore fixes q_1 at the middle of its range, as a point, and branches over q_2 .. q_n only;
-// tests/verify/workspace_tree_test.cc checks the invariance on the double dynamics.
+// tests/verify/workspace_tree_test.cc checks the invariance on the double dynamics. The same holds for
+// the last joint when it turns a link symmetric about its axis (MassIndependentOfLastJoint,
+// observer/robot_model.h: the PUMA 560's wrist). For a joint not branched on dM/dq_j = 0 exactly,
+// and its enclosures are set so (interval arithmetic cannot see that its terms cancel).
 //
 // Per cell, two enclosures of each entry are intersected (both contain the true value, so their
 // intersection does):
@@ -94,7 +97,8 @@ class WorkspaceTree {
   WorkspaceTree& operator=(const WorkspaceTree&) = delete;
 
   int dof() const { return n_; }
-  // Joints branched on (all but joint 1).
+  // Joints branched on: all but joint 1 (and the last, when M does not depend on it). The others
+  // have dM/dq_j = 0, so their velocities enter nothing.
   const std::vector<int>& branch_joints() const { return branch_; }
 
   static constexpr int kRoot = 0;
@@ -135,11 +139,12 @@ class WorkspaceTree {
                             const Eigen::VectorXd& hi) const;
   // The two halves of a splittable node: across its widest side relative to the range.
   std::pair<Box, Box> Halves(int node) const;
-  // q with q_1 at the value the tree fixes it at (file comment).
-  Eigen::VectorXd WithFixedJoint1(const Eigen::VectorXd& q) const;
+  // q with the joints not branched on at the values the tree fixes them at (file comment).
+  Eigen::VectorXd WithStillJointsFixed(const Eigen::VectorXd& q) const;
 
   int n_;
   std::vector<int> branch_;
+  std::vector<int> still_;  // the joints not branched on (fixed at the middle of their range)
   Eigen::VectorXd q_min_, q_max_, min_width_;
   std::unique_ptr<DynamicsEvaluator> evaluator_;
   std::vector<std::unique_ptr<DynamicsEvaluator>> clones_;  // Expand's threads 2..
