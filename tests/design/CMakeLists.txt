@@ -22,4 +22,9 @@ wg2_add_gtest(design_arm_test
   NOT_SANITIZED
   SOURCES arm_design_test.cc
   LIBS wg2_testing wg2_gated_design)
+# The PUMA 560's certified bounds within 1% (about a minute on 2 threads in Release).
+wg2_add_gtest(design_puma_bounds_test
+  NOT_SANITIZED
+  SOURCES puma_bounds_test.cc
+  LIBS wg2_testing wg2_design)
 add_subdirectory(identification)
