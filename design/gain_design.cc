@@ -356,14 +356,25 @@ std::vector<Eigen::VectorXd> InitialSamples(const WorkspaceBounds& bounds) {
   return samples;
 }
 
+// What a search for a violation is for: a cut (it stops once it has found a state violated beyond
+// kCutViolation, typically one from the local search of its first round, or proven that none is) or
+// a proof (to rel_tol).
+enum class ViolationSearch { kCut, kProof };
+
 // The options of a search for the violation of a condition `lambda_max(...) <= 0` at Y's scale: it
-// stops once the condition is proven (upper < 0) or the violation is pinned down to rel_tol.
+// stops once the condition is proven (upper < 0), or the violation is pinned down to rel_tol, or, for
+// a cut, once a state violates it beyond kCutViolation.
 BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, const DesignOptions& options,
-                                             double rel_tol) {
+                                             double rel_tol, ViolationSearch purpose) {
   BranchAndBoundOptions o;
   o.rel_tol = rel_tol;
   o.scale = kCapSearchScale * y_scale;
   o.prove_below = 0.0;
+  if (purpose == ViolationSearch::kCut) {
+    // A cut is decided at kCutViolation either way: the back-off absorbs a violation below it.
+    o.refute_above = kCutViolation * y_scale;
+    o.prove_below = kCutViolation * y_scale;
+  }
   o.time_budget_seconds = options.time_budget_seconds;
   o.progress = false;
   o.threads = options.threads;
@@ -376,17 +387,18 @@ BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, 
 BranchAndBoundResult SearchCapViolation(const RobotModel& model, const WorkspaceBounds& bounds,
                                         const Eigen::VectorXd& omega, const Eigen::MatrixXd& Y,
                                         double y_scale, const DesignOptions& options,
-                                        double rel_tol) {
+                                        double rel_tol, ViolationSearch purpose) {
   AffineMassFamily family(model, Y, -1.0, omega);
   return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent,
-                           ViolationSearchOptions("cap", y_scale, options, rel_tol));
+                           ViolationSearchOptions("cap", y_scale, options, rel_tol, purpose));
 }
 
 // The direct form's decay condition fails where lambda_max(dM/dt(q, v) + 2 alpha M(q) - (Y + Y^T))
 // > 0: its certified sup over the q-box and the velocity vertices, and the worst q found.
 BranchAndBoundResult SearchDecayViolation(const RobotModel& model, const WorkspaceBounds& bounds,
                                           const Eigen::MatrixXd& Y, double alpha, double y_scale,
-                                          const DesignOptions& options, double rel_tol) {
+                                          const DesignOptions& options, double rel_tol,
+                                          ViolationSearch purpose) {
   const int n = model.dof();
   // 2 alpha M = sigma W M W with W = sqrt(|2 alpha|) I.
   auto mass = std::make_unique<AffineMassFamily>(model, -(Y + Y.transpose()), alpha >= 0.0 ? 1.0 : -1.0,
@@ -399,7 +411,7 @@ BranchAndBoundResult SearchDecayViolation(const RobotModel& model, const Workspa
                                          std::move(mass));
   }
   return MaximizeLambdaMax(*family, bounds.q_lo, bounds.q_hi, bounds.dependent,
-                           ViolationSearchOptions("decay", y_scale, options, rel_tol));
+                           ViolationSearchOptions("decay", y_scale, options, rel_tol, purpose));
 }
 
 // dM/dt(q, v) at every vertex v of the velocity box (the members of MdotFamily: +-v over half of them).
@@ -516,7 +528,8 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       result.Gamma_inv = result.paper.Gamma_inv;
     }
     const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
-                                                        RemainingOf(options, start), kCapSearchTol);
+                                                        RemainingOf(options, start), kCapSearchTol,
+                                                        ViolationSearch::kCut);
     result.cap_violation_upper = cap.upper;
     if (options.progress) {
       std::fprintf(stderr,
@@ -532,7 +545,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     if (direct) {
       const BranchAndBoundResult decay =
           SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
-                               RemainingOf(options, start), kCapSearchTol);
+                               RemainingOf(options, start), kCapSearchTol, ViolationSearch::kCut);
       result.decay_violation_upper = decay.upper;
       if (options.progress) {
         std::fprintf(stderr,
@@ -563,8 +576,16 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
         ++added;
       }
     }
-    // None left (or only states already sampled: the solver's own tolerance): the back-off takes it.
+    // None left (or only states already sampled: the solver's own tolerance): the back-off takes it,
+    // and needs the violation's bound to the search tolerance, which a cut search stops short of
+    // (refuted, or proven below the cut threshold but not below 0).
     if (added == 0) {
+      if (cap.stop == BoundStop::kRefuted || (cap.stop == BoundStop::kProved && cap.upper >= 0.0)) {
+        result.cap_violation_upper = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
+                                                        RemainingOf(options, start), kCapSearchTol,
+                                                        ViolationSearch::kProof)
+                                         .upper;
+      }
       result.ok = true;
       break;
     }
@@ -680,7 +701,8 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   bool proven = false;
   for (int attempt = 0; attempt < kAlphaAttempts && alpha > 0.0; ++attempt) {
     const BranchAndBoundResult decay =
-        SearchDecayViolation(model, bounds, Y, alpha, y_scale, RemainingOf(options, start), kCapProofTol);
+        SearchDecayViolation(model, bounds, Y, alpha, y_scale, RemainingOf(options, start), kCapProofTol,
+                             ViolationSearch::kProof);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
       cert->decay_margin = -decay.upper;
@@ -753,7 +775,8 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   for (int attempt = 0; attempt < kBackoffAttempts; ++attempt) {
     cert.Y = Sym(sdp.Y - t * I);
     const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, cert.Y, y_scale,
-                                                        RemainingOf(options, start), kCapProofTol);
+                                                        RemainingOf(options, start), kCapProofTol,
+                                                        ViolationSearch::kProof);
     if (cap.stop == BoundStop::kProved) {
       cap_proven = true;
       cert.cap_margin = -cap.upper;

@@ -21,6 +21,12 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 constexpr double kIpoptInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
+// The limited-memory solve stops once the objective has moved by at most kStallObjective (relative,
+// to 1) over kStallIterations iterations at a point whose factor equations hold to
+// kStallInfeasibility: its dual convergence is slow, and the design proves its own margins anyway.
+constexpr int kStallIterations = 10;
+constexpr double kStallObjective = 1e-9;
+constexpr double kStallInfeasibility = 1e-8;
 
 const char* StatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
@@ -52,8 +58,14 @@ const char* StatusName(Ipopt::ApplicationReturnStatus status) {
 // one slack for m = 1). Constraints: per block, (F_b(x) - L L^T)_ij = 0 for i >= j.
 class LmiNlp : public Ipopt::TNLP {
  public:
-  LmiNlp(const Sdp& sdp, const IpoptOptions& options)
-      : sdp_(sdp), options_(options), start_(std::chrono::steady_clock::now()), last_progress_(start_) {
+  // stop_when_stalled: end the solve (User_Requested_Stop) once the objective has stalled at a
+  // feasible point (Stalled()).
+  LmiNlp(const Sdp& sdp, const IpoptOptions& options, bool stop_when_stalled)
+      : sdp_(sdp),
+        options_(options),
+        stop_when_stalled_(stop_when_stalled),
+        start_(std::chrono::steady_clock::now()),
+        last_progress_(start_) {
     int var = sdp.num_vars();
     int con = 0;
     for (const LmiBlock& block : sdp.blocks) {
@@ -234,6 +246,16 @@ class LmiNlp : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr, Number,
                              Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    objectives_.push_back(obj_value);
+    if (stop_when_stalled_ && inf_pr <= kStallInfeasibility &&
+        static_cast<int>(objectives_.size()) > kStallIterations) {
+      const auto last = objectives_.end() - kStallIterations;
+      const auto [lo, hi] = std::minmax_element(last, objectives_.end());
+      if (*hi - *lo <= kStallObjective * std::max(1.0, std::fabs(obj_value))) {
+        stalled_ = true;
+        return false;
+      }
+    }
     if (!options_.on_progress) return true;
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_progress_).count() < options_.progress_interval_seconds) {
@@ -246,6 +268,7 @@ class LmiNlp : public Ipopt::TNLP {
   }
 
   const Eigen::VectorXd& x() const { return x_; }
+  bool stalled() const { return stalled_; }
   double objective() const { return objective_; }
 
  private:
@@ -275,6 +298,9 @@ class LmiNlp : public Ipopt::TNLP {
 
   const Sdp& sdp_;
   const IpoptOptions& options_;
+  bool stop_when_stalled_;
+  bool stalled_ = false;
+  std::vector<double> objectives_;
   std::chrono::steady_clock::time_point start_, last_progress_;
   std::vector<int> var_offset_, con_offset_;
   std::vector<std::vector<std::vector<std::pair<int, double>>>> linear_;
@@ -295,8 +321,11 @@ Eigen::MatrixXd LmiBlock::Evaluate(const Eigen::VectorXd& x) const {
 
 std::string IpoptVersionString() { return std::string("ipopt ") + IPOPT_VERSION + " (mumps)"; }
 
-SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// One Ipopt solve of the NLP, with the exact Hessian of the factor equations or a limited-memory
+// (L-BFGS) one that stops once the objective stalls at a feasible point; `seconds` bounds its CPU time.
+SdpSolution SolveOnce(const Sdp& sdp, const IpoptOptions& options, bool limited_memory, double seconds) {
   SdpSolution solution;
   // No console journal unless asked: Ipopt 3.11 prints its banner on any console output.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
@@ -307,9 +336,9 @@ SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
   set = set && o.SetNumericValue("tol", options.tol);
   set = set && o.SetNumericValue("acceptable_tol", std::max(1e3 * options.tol, 1e-8));
   set = set && o.SetIntegerValue("max_iter", options.max_iter);
-  set = set && o.SetNumericValue("max_cpu_time", options.max_seconds);
+  set = set && o.SetNumericValue("max_cpu_time", seconds);
   set = set && o.SetNumericValue("bound_relax_factor", 0.0);
-  set = set && o.SetStringValue("hessian_approximation", "exact");
+  set = set && o.SetStringValue("hessian_approximation", limited_memory ? "limited-memory" : "exact");
   set = set && o.SetStringValue("linear_solver", "mumps");
   set = set && o.SetStringValue("mu_strategy", "adaptive");
   if (!set) {
@@ -321,14 +350,42 @@ SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
     solution.status = StatusName(status);
     return solution;
   }
-  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(sdp, options);
+  Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(sdp, options, /*stop_when_stalled=*/limited_memory);
   status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
-  solution.status = StatusName(status);
-  solution.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  solution.status = nlp->stalled() ? "Objective_Stalled" : StatusName(status);
+  solution.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level || nlp->stalled();
   // Statistics() is null when the solve aborts before the first iteration.
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   if (Ipopt::IsValid(stats)) solution.iterations = stats->IterationCount();
   solution.x = nlp->x();
+  return solution;
+}
+
+// The exact-Hessian solve ended in trouble that another Hessian may get past (not an infeasible
+// problem, nor a bad definition).
+bool WorthALimitedMemorySolve(const std::string& status) {
+  return status == "Maximum_CpuTime_Exceeded" || status == "Maximum_Iterations_Exceeded" ||
+         status == "Restoration_Failed" || status == "Error_In_Step_Computation" ||
+         status == "Search_Direction_Becomes_Too_Small" || status == "Insufficient_Memory";
+}
+
+}  // namespace
+
+SdpSolution SolveSdpWithIpopt(const Sdp& sdp, const IpoptOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const double exact_seconds = std::min(options.max_seconds, options.exact_hessian_seconds);
+  SdpSolution solution = SolveOnce(sdp, options, /*limited_memory=*/false, exact_seconds);
+  const double left =
+      options.max_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!solution.ok && WorthALimitedMemorySolve(solution.status) && left > 0.0) {
+    IpoptOptions second = options;
+    second.label = options.label.empty() ? "limited-memory Hessian" : options.label + ", limited-memory Hessian";
+    const std::string first_status = solution.status;
+    const int first_iterations = solution.iterations;
+    solution = SolveOnce(sdp, second, /*limited_memory=*/true, left);
+    solution.status += " (limited-memory Hessian, after " + first_status + " with the exact one)";
+    solution.iterations += first_iterations;
+  }
   if (solution.x.size() == sdp.num_vars()) {
     solution.objective = sdp.c.dot(solution.x);
     double lmin = std::numeric_limits<double>::infinity();

@@ -13,6 +13,13 @@
 // A 1 x 1 block is written F_b(x) = s_b with a slack s_b >= 0 instead (linear).
 // Ipopt 3.11 options: option_file_name "" (an ipopt.opt in the user's directory is not read),
 // bound_relax_factor 0 (the factor's diagonal bound and slacks hold exactly), exact Hessian, MUMPS.
+// The exact Hessian converges in few iterations when it converges (WG2's SDPs: milliseconds; the
+// PUMA 560's first direct-form SDP, 165 blocks: 1.6 s), but on degenerate many-block SDPs (several
+// blocks singular at the optimum) its inertia corrections can take seconds per iteration for
+// minutes. A solve it does not finish within exact_hessian_seconds (or ends in a step failure) is
+// made again with a limited-memory (L-BFGS) Hessian, positive definite, so one factorization per
+// iteration; its dual convergence is slow, so it stops once the objective stalls at a point that is
+// feasible to 1e-8 (status "Objective_Stalled"): the design backs off and proves its own margins.
 #ifndef WG2_DESIGN_SDP_H_
 #define WG2_DESIGN_SDP_H_
 
@@ -60,6 +67,7 @@ struct IpoptOptions {
   int max_iter = 1000;
   int print_level = 0;  // > 0 prints Ipopt's iterations on stdout
   double max_seconds = 1e6;  // Ipopt's max_cpu_time [s]: a solve that takes longer stops, not ok
+  double exact_hessian_seconds = 5.0;  // of max_seconds, the exact-Hessian attempt's (file comment)
   // Called after an iteration when progress_interval_seconds have passed since the solve began or
   // since the last call (a large SDP can take Ipopt tens of seconds), with `label`.
   std::function<void(const SdpIteration&)> on_progress;
@@ -68,8 +76,10 @@ struct IpoptOptions {
 };
 
 struct SdpSolution {
-  bool ok = false;            // Solve_Succeeded or Solved_To_Acceptable_Level
-  std::string status;         // Ipopt's ApplicationReturnStatus, e.g. "Solve_Succeeded"
+  bool ok = false;            // Solve_Succeeded, Solved_To_Acceptable_Level or Objective_Stalled
+  // Ipopt's ApplicationReturnStatus, e.g. "Solve_Succeeded", or "Objective_Stalled"; a second,
+  // limited-memory solve says so: "Objective_Stalled (limited-memory Hessian, after ...)".
+  std::string status;
   int iterations = 0;
   double objective = 0.0;     // c^T x
   Eigen::VectorXd x;

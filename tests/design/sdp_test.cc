@@ -145,6 +145,46 @@ TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
   EXPECT_GT(t.iterations, 0);
 }
 
+// The limited-memory second solve (sdp.h): an exact-Hessian attempt given no time at all ends
+// Maximum_CpuTime_Exceeded, and the L-BFGS solve still reaches the closed-form optimum, stopped once
+// its objective stalled at a feasible point, and says how it got there.
+TEST(SolveSdpWithIpopt, FallsBackToALimitedMemoryHessian) {
+  Sdp sdp;
+  sdp.c = Eigen::VectorXd::Constant(1, -1.0);
+  LmiBlock block;
+  block.F0 = Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d off;
+  off << 0.0, 1.0, 1.0, 0.0;
+  block.F.push_back({0, off});
+  sdp.blocks.push_back(block);
+  LmiBlock big;  // a 3 x 3 block as well: diag(2 - x, 1, 1) >= 0 is slack at the optimum x = 1
+  big.F0 = Eigen::Vector3d(2.0, 1.0, 1.0).asDiagonal();
+  big.F.push_back({0, Eigen::MatrixXd(Eigen::Vector3d(-1.0, 0.0, 0.0).asDiagonal())});
+  sdp.blocks.push_back(big);
+  sdp.x0 = Eigen::VectorXd::Zero(1);
+  IpoptOptions options;
+  options.exact_hessian_seconds = 1e-12;
+  options.max_seconds = 60.0;
+  const SdpSolution s = SolveSdpWithIpopt(sdp, options);
+  ASSERT_TRUE(s.ok) << s.status;
+  EXPECT_NE(s.status.find("limited-memory Hessian, after Maximum_CpuTime_Exceeded"), std::string::npos) << s.status;
+  EXPECT_NEAR(s.x(0), 1.0, 1e-6);
+  EXPECT_GE(s.min_block_eigenvalue, -1e-7);
+  // An infeasible SDP is not retried: x >= 1 and x <= 0.
+  Sdp infeasible;
+  infeasible.c = Eigen::VectorXd::Ones(1);
+  LmiBlock above, below;
+  above.F0 = Eigen::MatrixXd::Constant(1, 1, -1.0);
+  above.F.push_back({0, Eigen::MatrixXd::Ones(1, 1)});
+  below.F0 = Eigen::MatrixXd::Zero(1, 1);
+  below.F.push_back({0, -Eigen::MatrixXd::Ones(1, 1)});
+  infeasible.blocks = {above, below};
+  infeasible.x0 = Eigen::VectorXd::Zero(1);
+  const SdpSolution t = SolveSdpWithIpopt(infeasible);
+  EXPECT_FALSE(t.ok) << t.status;
+  EXPECT_EQ(t.status.find("limited-memory"), std::string::npos) << t.status;
+}
+
 // Progress: with no interval, a call after every iteration, labelled, in order, ending at the
 // solution's iteration count with the solution's objective; none without a callback.
 TEST(SolveSdpWithIpopt, ReportsProgressAfterIterations) {
