@@ -33,6 +33,9 @@
 
 namespace {
 
+// The longest run --duration asks for [s]: about 30 years.
+constexpr double kMaxBridgeDuration = 1e9;
+
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
@@ -152,10 +155,12 @@ int main(int argc, char** argv) {
   command_line.AddOption("--stats", args.stats_path,
                          "append the statistics lines (JSON) to this file instead of stderr");
   command_line.AddOption("--stats-interval", args.stats_interval, "statistics interval [s]").ShowDefault().Positive();
-  // Not given (0 inside): until stopped; given, a positive number of seconds (0 or nan would run forever).
+  // Not given (0 inside): until stopped; given, a positive number of seconds (0 or nan would run
+  // forever), at most kMaxBridgeDuration (a value beyond it, 1e300, is a typo, not a run length).
   command_line.AddOption("--duration", args.duration,
                          "stop after this many seconds (default: run until SIGINT/SIGTERM)")
-      .Positive();
+      .Positive()
+      .AtMost(kMaxBridgeDuration);
   command_line.AddOption("--friction-form", args.form, "original, simplified, smooth (default: the model's)");
   command_line.AddOption("--friction-placement", args.placement, "inside or after (default: the model's)");
   command_line.AddOption("--verify-budget", args.verify_budget, "time budget of the certificate's verification [s]")

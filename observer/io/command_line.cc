@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include <CLI/CLI.hpp>
@@ -283,6 +284,13 @@ void CommandLine::RequireSubcommand() { app_->require_subcommand(1); }
 bool CommandLine::parsed() const { return app_->parsed(); }
 
 CommandLineOutcome CommandLine::Parse(int argc, char** argv) {
+  // A usage error names the command, as every other error of the commands does ("wg2-simulate:
+  // --tol: must be in ..."), then CLI11's pointer to --help.
+  std::string program = argc > 0 && argv[0] != nullptr ? argv[0] : "";
+  program = program.substr(program.find_last_of('/') + 1);
+  app_->failure_message([program](const CLI::App*, const CLI::Error& e) {
+    return (program.empty() ? "" : program + ": ") + std::string(e.what()) + "\nRun with --help for more information.\n";
+  });
   try {
     app_->parse(argc, argv);
   } catch (const CLI::ParseError& e) {

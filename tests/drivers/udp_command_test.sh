@@ -20,8 +20,11 @@ grep -q "missing.json" err.txt || fail "missing certificate not named"
 # Numbers in options (issue 15): refused with exit 1 naming the option, not served (--duration nan
 # or 0 once ran forever; --realtime 0 was accepted though the range is 1-99).
 refuse "--duration: 'nan' is not a decimal number" "$bin/wg2-observer-udp" --cert gains.json --duration nan
-refuse "--duration: must be > 0, got 0" "$bin/wg2-observer-udp" --cert gains.json --duration 0
-refuse "--duration: must be > 0, got -1" "$bin/wg2-observer-udp" --cert gains.json --duration -1
+refuse "--duration: must be in (0, 1000000000], got 0" "$bin/wg2-observer-udp" --cert gains.json --duration 0
+refuse "--duration: must be in (0, 1000000000], got -1" "$bin/wg2-observer-udp" --cert gains.json --duration -1
+refuse "--duration: must be in (0, 1000000000], got 1e300" "$bin/wg2-observer-udp" --cert gains.json --duration 1e300
+# A usage error names the command, as its other errors do.
+grep -qF "wg2-observer-udp: --duration: must be in" err.txt || fail "the usage error does not name the command"
 refuse "--realtime: must be in [1, 99], got 0" "$bin/wg2-observer-udp" --cert gains.json --realtime 0
 refuse "--realtime: must be in [1, 99], got 100" "$bin/wg2-observer-udp" --cert gains.json --realtime 100
 refuse "--timeout-ms: 'nan' is not a decimal number" "$bin/wg2-observer-udp" --cert gains.json --timeout-ms nan

@@ -107,6 +107,23 @@ TEST(CommandLine, AcceptsPlainDecimalNumbersAndListsInBothForms) {
   EXPECT_EQ(o.path, "x");
 }
 
+// A usage error names the command (argv[0]'s file name) before the option, as the commands' other
+// errors do, and still points to --help.
+TEST(CommandLine, AUsageErrorNamesTheCommand) {
+  Options o;
+  const Parsed parsed = ParseArgs(o.command_line, {"--budget", "0"});
+  ASSERT_EQ(parsed.outcome, CommandLineOutcome::kUsageError);
+  EXPECT_EQ(parsed.err.rfind("cmd: --budget: ", 0), 0u) << parsed.err;
+  EXPECT_NE(parsed.err.find("Run with --help"), std::string::npos) << parsed.err;
+  CommandLine other{"test"};
+  std::string arg0 = "/usr/local/bin/wg2-tool", arg1 = "--nonsense";
+  std::vector<char*> argv{arg0.data(), arg1.data()};
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(other.Parse(2, argv.data()), CommandLineOutcome::kUsageError);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err.rfind("wg2-tool: ", 0), 0u) << err;
+}
+
 TEST(CommandLine, KeepsTheDefaultsOfOptionsNotGiven) {
   // Ranges apply to what is given: a default outside them (0: off) stays possible.
   Options o;
