@@ -46,6 +46,8 @@ constexpr double kCapSearchTol = 0.5;
 // The proof after back-off: the search must resolve the margin (~kBackoffMargin) to reach max < 0.
 constexpr double kCapProofTol = 0.1;
 constexpr double kCapSearchScale = 1e-9;
+// A cutting-plane round's searches get 1/this of the design's time left each.
+constexpr int kCutSearchShares = 4;
 // Velocity vertices the direct form's SDP writes at a new sample (SolveGainSdp).
 constexpr int kVerticesPerSample = 4;
 // The summary names --form direct when verify proves this many times the card relaxation's alpha.
@@ -429,6 +431,14 @@ DesignOptions RemainingOf(const DesignOptions& options, Clock::time_point start)
   return rest;
 }
 
+// The same with 1/`shares` of what is left: for one of several searches in turn, so that one that
+// cannot decide leaves time to those after it (the last of them gets all that is left).
+DesignOptions ShareOf(const DesignOptions& options, Clock::time_point start, int shares) {
+  DesignOptions rest = RemainingOf(options, start);
+  rest.time_budget_seconds /= std::max(1, shares);
+  return rest;
+}
+
 // Ipopt's options with its CPU time bounded by what is left of the design's budget (at least a
 // second: a solve that cannot finish says so with its status, Maximum_CpuTime_Exceeded).
 IpoptOptions IpoptWithin(const DesignOptions& options, Clock::time_point start) {
@@ -527,8 +537,10 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       result.Y = result.paper.Y;
       result.Gamma_inv = result.paper.Gamma_inv;
     }
+    // A cut search that cannot decide within its share (a violation below the cut threshold that
+    // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
     const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
-                                                        RemainingOf(options, start), kCapSearchTol,
+                                                        ShareOf(options, start, kCutSearchShares), kCapSearchTol,
                                                         ViolationSearch::kCut);
     result.cap_violation_upper = cap.upper;
     if (options.progress) {
@@ -545,7 +557,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     if (direct) {
       const BranchAndBoundResult decay =
           SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
-                               RemainingOf(options, start), kCapSearchTol, ViolationSearch::kCut);
+                               ShareOf(options, start, kCutSearchShares), kCapSearchTol, ViolationSearch::kCut);
       result.decay_violation_upper = decay.upper;
       if (options.progress) {
         std::fprintf(stderr,
@@ -701,7 +713,8 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   bool proven = false;
   for (int attempt = 0; attempt < kAlphaAttempts && alpha > 0.0; ++attempt) {
     const BranchAndBoundResult decay =
-        SearchDecayViolation(model, bounds, Y, alpha, y_scale, RemainingOf(options, start), kCapProofTol,
+        SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kAlphaAttempts - attempt),
+                             kCapProofTol,
                              ViolationSearch::kProof);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
@@ -775,7 +788,8 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   for (int attempt = 0; attempt < kBackoffAttempts; ++attempt) {
     cert.Y = Sym(sdp.Y - t * I);
     const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, cert.Y, y_scale,
-                                                        RemainingOf(options, start), kCapProofTol,
+                                                        ShareOf(options, start, kBackoffAttempts - attempt),
+                                                        kCapProofTol,
                                                         ViolationSearch::kProof);
     if (cap.stop == BoundStop::kProved) {
       cap_proven = true;
