@@ -711,6 +711,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   double eps = kAlphaBackoff;
   alpha *= 1.0 - eps;
   bool proven = false;
+  Eigen::VectorXd worst;  // the state that lowered alpha last
   for (int attempt = 0; attempt < kAlphaAttempts && alpha > 0.0; ++attempt) {
     const BranchAndBoundResult decay =
         SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kAlphaAttempts - attempt),
@@ -723,13 +724,28 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
     }
     eps *= 10.0;
     alpha = std::min(alpha, rate_at(decay.argmax)) * (1.0 - eps);
+    worst = decay.argmax;
   }
   cert->alpha = alpha;
   if (!proven) {
-    cert->message = alpha > 0.0 ? "the direct form's decay condition Y + Y^T - dM/dt - 2 alpha M(q) >= 0 "
-                                  "could not be proven on the workspace (time budget or back-off attempts)"
-                                : "no alpha > 0: Y + Y^T - dM/dt - 2 alpha M(q) >= 0 fails for every "
-                                  "alpha > 0 at some state";
+    if (alpha > 0.0) {
+      cert->message = "the direct form's decay condition Y + Y^T - dM/dt - 2 alpha M(q) >= 0 could not be "
+                      "proven on the workspace (time budget or back-off attempts)";
+    } else {
+      std::string where = "at a sample of the SDP";
+      if (worst.size() > 0) {
+        where = "at q = [";
+        for (Eigen::Index i = 0; i < worst.size(); ++i) where += (i ? ", " : "") + FormatNumber(worst(i));
+        where += "], which no sample of the SDP covers";
+      }
+      cert->message = "no alpha > 0 for these gains: Y + Y^T - dM/dt - 2 alpha M(q) >= 0 fails for every alpha > 0 " +
+                      where;
+      // The cutting planes ended without proving the decay condition: their searches ran out of time.
+      if (sdp.decay_violation_upper > 0.0) {
+        cert->message += "; the cutting planes stopped before they reached it (their searches ran out of "
+                         "time): a larger --time-budget lets them add it";
+      }
+    }
     return;
   }
   const double m_lo = (1.0 - kDirectGammaMargin) * bounds.m_min;

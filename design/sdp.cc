@@ -26,7 +26,7 @@ constexpr double kIpoptInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
 // kStallInfeasibility: its dual convergence is slow, and the design proves its own margins anyway.
 constexpr int kStallIterations = 10;
 constexpr double kStallObjective = 1e-9;
-constexpr double kStallInfeasibility = 1e-8;
+constexpr double kStallInfeasibility = 1e-6;
 
 const char* StatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
