@@ -40,6 +40,9 @@ constexpr int kBackoffAttempts = 8;
 // alpha = (1 - eps) lambda_min(2Y - zeta I, M_*) / 2: the first eps, and its growth.
 constexpr double kAlphaBackoff = 1e-6;
 constexpr int kAlphaAttempts = 8;
+// The direct form's rate: back-offs eps = 1e-6, 1e-5, ..., 1e-1 of it, each proven or refused by a
+// search (a larger one is no certificate worth having).
+constexpr int kDirectRateAttempts = 6;
 // The cap search: find the worst q within a factor 2 (a cut need not be the worst point; a
 // tighter search costs many boxes in 2-D valleys), near 0 to this scale.
 constexpr double kCapSearchTol = 0.5;
@@ -543,6 +546,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
                                                         ShareOf(options, start, kCutSearchShares), kCapSearchTol,
                                                         ViolationSearch::kCut);
     result.cap_violation_upper = cap.upper;
+    result.cuts_undecided = cap.stop == BoundStop::kBudget;
     if (options.progress) {
       std::fprintf(stderr,
                    "[sdp] round %d: %zu samples, %s, cap: max lambda(Y - W M W) in [%.3g, %.3g] "
@@ -559,6 +563,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
           SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
                                ShareOf(options, start, kCutSearchShares), kCapSearchTol, ViolationSearch::kCut);
       result.decay_violation_upper = decay.upper;
+      result.cuts_undecided = result.cuts_undecided || decay.stop == BoundStop::kBudget;
       if (options.progress) {
         std::fprintf(stderr,
                      "[sdp] round %d: decay: max lambda(dM/dt + 2 alpha M - Y - Y^T) in [%.3g, %.3g] "
@@ -594,7 +599,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     if (added == 0) {
       if (cap.stop == BoundStop::kRefuted || (cap.stop == BoundStop::kProved && cap.upper >= 0.0)) {
         result.cap_violation_upper = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
-                                                        RemainingOf(options, start), kCapSearchTol,
+                                                        ShareOf(options, start, kCutSearchShares), kCapSearchTol,
                                                         ViolationSearch::kProof)
                                          .upper;
       }
@@ -711,24 +716,25 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   double eps = kAlphaBackoff;
   alpha *= 1.0 - eps;
   bool proven = false;
-  Eigen::VectorXd worst;  // the state that lowered alpha last
-  for (int attempt = 0; attempt < kAlphaAttempts && alpha > 0.0; ++attempt) {
+  Eigen::VectorXd worst;                 // the state that lowered alpha last
+  double worst_rate = kInf;              // the gains' rate there (double)
+  for (int attempt = 0; attempt < kDirectRateAttempts && alpha > 0.0; ++attempt) {
     const BranchAndBoundResult decay =
-        SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kAlphaAttempts - attempt),
-                             kCapProofTol,
-                             ViolationSearch::kProof);
+        SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kDirectRateAttempts - attempt),
+                             kCapProofTol, ViolationSearch::kProof);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
       cert->decay_margin = -decay.upper;
       break;
     }
-    eps *= 10.0;
-    alpha = std::min(alpha, rate_at(decay.argmax)) * (1.0 - eps);
     worst = decay.argmax;
+    worst_rate = rate_at(worst);
+    eps *= 10.0;
+    alpha = std::min(alpha, worst_rate) * (1.0 - eps);
   }
   cert->alpha = alpha;
   if (!proven) {
-    if (alpha > 0.0) {
+    if (!(worst_rate <= 0.0) && alpha > 0.0) {
       cert->message = "the direct form's decay condition Y + Y^T - dM/dt - 2 alpha M(q) >= 0 could not be "
                       "proven on the workspace (time budget or back-off attempts)";
     } else {
@@ -740,8 +746,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
       }
       cert->message = "no alpha > 0 for these gains: Y + Y^T - dM/dt - 2 alpha M(q) >= 0 fails for every alpha > 0 " +
                       where;
-      // The cutting planes ended without proving the decay condition: their searches ran out of time.
-      if (sdp.decay_violation_upper > 0.0) {
+      if (sdp.cuts_undecided) {
         cert->message += "; the cutting planes stopped before they reached it (their searches ran out of "
                          "time): a larger --time-budget lets them add it";
       }

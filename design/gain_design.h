@@ -130,6 +130,8 @@ struct GainSdpResult {
   double cap_violation_upper = 0.0;      // certified sup_q lambda_max(Y - W M(q) W)
   // Direct form: certified sup over the workspace of lambda_max(dM/dt + 2 alpha M - (Y + Y^T)).
   double decay_violation_upper = 0.0;
+  // The last round's cut searches stopped at their time share, undecided (no cut was added for them).
+  bool cuts_undecided = false;
   int cut_rounds = 0;
   int iterations = 0;                    // Ipopt iterations, all solves
   std::string status;                    // Ipopt status of the last solve

@@ -243,11 +243,12 @@ class LmiNlp : public Ipopt::TNLP {
     objective_ = obj_value;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr, Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value, Number inf_pr, Number,
                              Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     objectives_.push_back(obj_value);
-    if (stop_when_stalled_ && inf_pr <= kStallInfeasibility &&
+    // Not in the restoration phase: there Ipopt would return the iterate from before it.
+    if (stop_when_stalled_ && mode == Ipopt::RegularMode && inf_pr <= kStallInfeasibility &&
         static_cast<int>(objectives_.size()) > kStallIterations) {
       const auto last = objectives_.end() - kStallIterations;
       const auto [lo, hi] = std::minmax_element(last, objectives_.end());
@@ -353,7 +354,8 @@ SdpSolution SolveOnce(const Sdp& sdp, const IpoptOptions& options, bool limited_
   Ipopt::SmartPtr<LmiNlp> nlp = new LmiNlp(sdp, options, /*stop_when_stalled=*/limited_memory);
   status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
   solution.status = nlp->stalled() ? "Objective_Stalled" : StatusName(status);
-  solution.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level || nlp->stalled();
+  solution.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level ||
+                (nlp->stalled() && status == Ipopt::User_Requested_Stop);
   // Statistics() is null when the solve aborts before the first iteration.
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   if (Ipopt::IsValid(stats)) solution.iterations = stats->IterationCount();

@@ -19,7 +19,8 @@
 // minutes. A solve it does not finish within exact_hessian_seconds (or ends in a step failure) is
 // made again with a limited-memory (L-BFGS) Hessian, positive definite, so one factorization per
 // iteration; its dual convergence is slow, so it stops once the objective stalls at a point that is
-// feasible to 1e-6 (status "Objective_Stalled"): the design backs off and proves its own margins.
+// feasible to 1e-6 in the scaled problem's constraint violation (status "Objective_Stalled"; a point
+// near the optimum, not a proof of optimality): the design backs off and proves its own margins.
 #ifndef WG2_DESIGN_SDP_H_
 #define WG2_DESIGN_SDP_H_
 

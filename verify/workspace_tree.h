@@ -6,8 +6,9 @@
 // What is enclosed, and why it suffices. Every hypothesis verify/ proves is a matrix inequality in
 // M(q) and dM/dt = sum_k dM/dq_k(q) dq_k. dM/dt is linear in dq, so a matrix function that is affine
 // in dM/dt is positive semidefinite for every dq of the velocity box exactly when it is at the box's
-// 2^n vertices (the image of the box is the convex hull of the vertex images, and the PSD cone is
-// convex): velocities are never branched on, only the vertices are visited.
+// vertices (the image of the box is the convex hull of the vertex images, and the PSD cone is
+// convex; only the joints branched on below count, the others have dM/dq_j = 0): velocities are
+// never branched on, only the vertices are visited.
 //
 // Joint 1 is not branched on either: M(q) and dM/dq_k(q) do not depend on q_1. Joint 1 moves the
 // whole chain rigidly (a rotation about, or a translation along, the fixed axis z_0), which leaves the
@@ -55,7 +56,8 @@ struct MassAndPartials {
 using MassValues = MassAndPartials<Eigen::MatrixXd>;
 using MassEnclosure = MassAndPartials<IntervalMatrix>;
 
-// Enclosures over one cell [lo, hi] of the q-box (lo(0) == hi(0): q_1 is fixed, file comment).
+// Enclosures over one cell [lo, hi] of the q-box (lo(j) == hi(j) for the joints not branched on,
+// file comment).
 struct CellEnclosure {
   Eigen::VectorXd lo, hi, centre;  // [rad or m], all n joints
   MassEnclosure at_centre;         // M and dM/dq_k at the centre (point-interval evaluation)

@@ -147,10 +147,13 @@ struct RoundedArithWidenedTrig : bi::rounded_arith_opp<double> {
   double int_down(const double& x) { return -Store(std::rint(-Load(x))); }
   double int_up(const double& x) { return Store(std::rint(Load(x))); }
   // A midpoint, not a bound, so it need not be the nearest one: x/2 + y/2 at upward rounding (the
-  // halves are exact but for subnormals; the sum lies in [x, y] and cannot overflow). No mode
-  // switch: inside an UpwardRoundingScope two fesetround per midpoint were a fifth of a search's
-  // time, and outside one the policy has set upward already, so the value is the same either way.
-  double median(const double& x, const double& y) { return Store(Load(x) / 2 + Load(y) / 2); }
+  // halves are exact but for subnormals, where the clamp keeps it in [x, y]; it cannot overflow). No
+  // mode switch: inside an UpwardRoundingScope two fesetround per midpoint were a fifth of a
+  // search's time, and outside one the policy has set upward already, so the value is the same.
+  double median(const double& x, const double& y) {
+    const double m = Store(Load(x) / 2 + Load(y) / 2);
+    return m < x ? x : (m > y ? y : m);  // NaN (x or y infinite of opposite signs) stays NaN
+  }
 
   // The 1-ulp bound of the file comment is glibc's round-to-nearest one.
   double sin_down(const double& x) { return WidenDown(InMode(&to_nearest, Sin, x)); }
