@@ -744,11 +744,12 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
         for (Eigen::Index i = 0; i < worst.size(); ++i) where += (i ? ", " : "") + FormatNumber(worst(i));
         where += "], which no sample of the SDP covers";
       }
-      cert->message = "no alpha > 0 for these gains: Y + Y^T - dM/dt - 2 alpha M(q) >= 0 fails for every alpha > 0 " +
-                      where;
+      cert->message = "no alpha > 0 for these gains (the SDP's Y backed off by " + FormatNumber(cert->backoff) +
+                      " I for the cap): Y + Y^T - dM/dt - 2 alpha M(q) >= 0 fails for every alpha > 0 " + where;
       if (sdp.cuts_undecided) {
-        cert->message += "; the cutting planes stopped before they reached it (their searches ran out of "
-                         "time): a larger --time-budget lets them add it";
+        cert->message += "; the last cutting-plane round's searches stopped undecided at their time share, so "
+                         "the cuts may be missing and the back-off was taken from a loose bound: a larger "
+                         "--time-budget lets them decide";
       }
     }
     return;
