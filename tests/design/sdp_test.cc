@@ -117,9 +117,8 @@ TEST(PaperStage, IpoptMatchesCsdpOnWg2) {
   EXPECT_NEAR(sdp.paper.margin, margin, kAgreement * std::fabs(margin));
 }
 
-// The NLP itself on an SDP with a closed form: maximize t s.t. [[1, t], [t, 1]] >= 0 -> t = 1,
-// and minimize x s.t. x >= 2 (a 1 x 1 block).
-TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
+// Maximize t s.t. [[1, t], [t, 1]] >= 0: t = 1 (x0 unset).
+Sdp LargestOffDiagonalSdp() {
   Sdp sdp;
   sdp.c = Eigen::VectorXd::Constant(1, -1.0);
   LmiBlock block;
@@ -128,6 +127,13 @@ TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
   off << 0.0, 1.0, 1.0, 0.0;
   block.F.push_back({0, off});
   sdp.blocks.push_back(block);
+  return sdp;
+}
+
+// The NLP itself on an SDP with a closed form: LargestOffDiagonalSdp, and minimize x s.t. x >= 2
+// (a 1 x 1 block).
+TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
+  Sdp sdp = LargestOffDiagonalSdp();
   sdp.x0 = Eigen::VectorXd::Zero(1);
   const SdpSolution s = SolveSdpWithIpopt(sdp);
   ASSERT_TRUE(s.ok) << s.status;
@@ -149,14 +155,7 @@ TEST(SolveSdpWithIpopt, SolvesSmallClosedFormProblems) {
 // Maximum_CpuTime_Exceeded, and the L-BFGS solve still reaches the closed-form optimum, stopped once
 // its objective stalled at a feasible point, and says how it got there.
 TEST(SolveSdpWithIpopt, FallsBackToALimitedMemoryHessian) {
-  Sdp sdp;
-  sdp.c = Eigen::VectorXd::Constant(1, -1.0);
-  LmiBlock block;
-  block.F0 = Eigen::Matrix2d::Identity();
-  Eigen::Matrix2d off;
-  off << 0.0, 1.0, 1.0, 0.0;
-  block.F.push_back({0, off});
-  sdp.blocks.push_back(block);
+  Sdp sdp = LargestOffDiagonalSdp();
   LmiBlock big;  // a 3 x 3 block as well: diag(2 - x, 1, 1) >= 0 is slack at the optimum x = 1
   big.F0 = Eigen::Vector3d(2.0, 1.0, 1.0).asDiagonal();
   big.F.push_back({0, Eigen::MatrixXd(Eigen::Vector3d(-1.0, 0.0, 0.0).asDiagonal())});
@@ -186,16 +185,9 @@ TEST(SolveSdpWithIpopt, FallsBackToALimitedMemoryHessian) {
 }
 
 // Progress: with no interval, a call after every iteration, labelled, in order, ending at the
-// solution's iteration count with the solution's objective; none without a callback.
+// solution's iteration count with the solution's objective.
 TEST(SolveSdpWithIpopt, ReportsProgressAfterIterations) {
-  Sdp sdp;
-  sdp.c = Eigen::VectorXd::Constant(1, -1.0);
-  LmiBlock block;
-  block.F0 = Eigen::Matrix2d::Identity();
-  Eigen::Matrix2d off;
-  off << 0.0, 1.0, 1.0, 0.0;
-  block.F.push_back({0, off});
-  sdp.blocks.push_back(block);
+  Sdp sdp = LargestOffDiagonalSdp();
   sdp.x0 = Eigen::VectorXd::Zero(1);
   IpoptOptions options;
   options.label = "closed form";
