@@ -34,6 +34,11 @@ using Clock = std::chrono::steady_clock;
 // Cutting planes: a violation of the cap above this (relative to omega lambda_max(M_*)) adds the
 // worst q to the sample set; below it, the back-off absorbs it (it costs alpha about as much).
 constexpr double kCutViolation = 1e-7;
+// Ceres refinements from the best grid points of a violation search (its incumbent, and the cut
+// it adds): on the PUMA 560's 4-D box two of them found a cap violation of -1e-9 where 40 find
+// 3.1e-3 (a narrow peak between the grid points), so no cut was added and the search ran its whole
+// share undecided; 64 take 0.05 s there, nothing beside the search's boxes.
+constexpr int kViolationLocalStarts = 64;
 // Back-off of Y beyond the certified violation, relative to omega lambda_max(M_*).
 constexpr double kBackoffMargin = 1e-9;
 constexpr int kBackoffAttempts = 8;
@@ -384,7 +389,7 @@ BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, 
   o.progress = false;
   o.threads = options.threads;
   o.label = label;
-  o.local_starts = 2;
+  o.local_starts = kViolationLocalStarts;
   return o;
 }
 
