@@ -1,9 +1,10 @@
 // Designs for a 3-DOF arm with published parameters, end to end in both forms (docs/design.md
 // section 3b): the first three joints of the PUMA 560 example (examples/puma560/puma560.yaml: links,
-// armature and limits as published there; the wrist dropped), its M depending on two coordinates.
-// Each design goes through the gate every driver runs, so a certificate here is one the observer
-// runs; the gate's proofs are verify's, independent of design/. Release only (NOT_SANITIZED): a
-// design and its gate take about 25 s each in Release.
+// armature and limits as published there; the wrist dropped), its M depending on two coordinates;
+// and the textbook planar two-link arm, on which the card's relaxation is loose. Each design goes
+// through the gate every driver runs, so a certificate here is one the observer runs; the gate's
+// proofs are verify's, independent of design/. Release only (NOT_SANITIZED): a 3-DOF design and
+// its gate take about 4 s in Release (2 cores), the planar arm's three 0.7 s together.
 #include <gtest/gtest.h>
 
 #include "design/gated_design.h"
@@ -47,6 +48,39 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
   EXPECT_GE(d.gate.report->figures.alpha_direct, c.alpha * (1.0 - 1e-3));
   // The card's relaxation 2Y - zeta I - 2 alpha M_* >= 0 for these bounds: 8.85 1/s (measured).
   EXPECT_GT(c.alpha, 10.0);
+}
+
+// The planar two-link arm at omega_max 40 rad/s: its dM/dt = -m2 l1 lc2 sin(q2) dq2 [[2, 1], [1, 0]]
+// has no (2, 2) entry, so the card's zeta I charges the light distal joint with the proximal
+// joint's dM/dt, and verify proves twice the card relaxation's rate for the card's own gains
+// (measured 6.74 against 3.29 1/s). The summary says so and names --form direct, whose design then
+// beats the card's relaxation. At 100 rad/s the card is within 1.5 times of it and says nothing.
+TEST(ArmDesign, LooseCardRelaxationIsNamedAndTheDirectFormBeatsIt) {
+  auto design = [](DesignForm form, double omega) {
+    DesignOptions options;
+    options.form = form;
+    options.omega_max = {omega};
+    return DesignAndGate(PlanarTwoLinkArm(), options, VerifyOptions{});
+  };
+  const GatedDesign card = design(DesignForm::kCard, 40.0);
+  ASSERT_EQ(card.result.status, DesignStatus::kCertified) << card.result.message;
+  ASSERT_TRUE(card.accepted()) << card.gate.Message();
+  ASSERT_TRUE(card.result.figures_from_verify);
+  const double relaxation = card.result.certification.alpha;
+  EXPECT_GT(card.result.certificate.alpha, 1.5 * relaxation);
+  const std::string summary = DesignSummary(card.result);
+  EXPECT_NE(summary.find("relaxation (zeta I for dM/dt, M_* for M(q)) is loose for this arm"), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("--form direct"), std::string::npos) << summary;
+
+  const GatedDesign direct = design(DesignForm::kDirect, 40.0);
+  ASSERT_EQ(direct.result.status, DesignStatus::kCertified) << direct.result.message;
+  ASSERT_TRUE(direct.accepted()) << direct.gate.Message();
+  EXPECT_GT(direct.result.certificate.alpha, 1.5 * relaxation);
+
+  const GatedDesign fast = design(DesignForm::kCard, 100.0);
+  ASSERT_EQ(fast.result.status, DesignStatus::kCertified) << fast.result.message;
+  EXPECT_EQ(DesignSummary(fast.result).find("is loose for this arm"), std::string::npos);
 }
 
 }  // namespace arm_design
