@@ -8,7 +8,8 @@ add_library(wg2_design STATIC
   box_samples.cc
   workspace_bounds.cc
   sdp.cc
-  gain_design.cc)
+  gain_design.cc
+  ceres_logging.cc)
 # wg2_interval_math (observer/) carries -frounding-math to every target that includes
 # observer/math/interval.h (design/interval_linalg.h does, publicly).
 target_link_libraries(wg2_design

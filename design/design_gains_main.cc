@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "design/ceres_logging.h"
 #include "design/gain_design.h"
 #include "design/gated_design.h"
 #include "observer/io/builtin_models.h"
@@ -97,6 +98,7 @@ std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& o
 }  // namespace
 
 int main(int argc, char** argv) {
+  wg2::QuietCeresLogging(argv[0]);
   wg2::CommandLine command_line{"Certified design of the NDO gains (docs/design.md): bounds of dM/dt, M_* and m_min "
                                 "over the workspace, the LMI through Ipopt, and its certification."};
   std::string model_path, objective = "rate", form = "card", out = "wg2-gains.json", header;

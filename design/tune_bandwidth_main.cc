@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "design/ceres_logging.h"
 #include "design/bandwidth_tuning.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/command_main.h"
@@ -21,6 +22,7 @@
 #include "observer/io/output_files.h"
 
 int main(int argc, char** argv) {
+  wg2::QuietCeresLogging(argv[0]);
   wg2::CommandLine command_line{"Noise against lag of the certified observer at a grid of bandwidth caps, on recorded "
                                 "logs without user torque, and the per-joint caps for a noise target (docs/design.md)."};
   std::string model_path, plot_path;
