@@ -1,5 +1,6 @@
 #include "design/ceres_logging.h"
 
+#include <cstdlib>
 #include <mutex>
 
 #include <glog/logging.h>
@@ -9,8 +10,9 @@ namespace wg2 {
 void QuietCeresLogging(const char* program_name) {
   static std::once_flag once;
   std::call_once(once, [program_name] {
-    FLAGS_logtostderr = true;                // glog's default writes log files under /tmp
-    FLAGS_minloglevel = google::GLOG_ERROR;  // warnings and info of Ceres' internals dropped
+    // glog's defaults write log files under /tmp and print Ceres' internal warnings.
+    if (std::getenv("GLOG_logtostderr") == nullptr) FLAGS_logtostderr = true;
+    if (std::getenv("GLOG_minloglevel") == nullptr) FLAGS_minloglevel = google::GLOG_ERROR;
     google::InitGoogleLogging(program_name);
   });
 }

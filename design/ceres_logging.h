@@ -3,8 +3,9 @@
 // searches (the Ceres refinements of design/branch_and_bound.h: the incumbent only, never a bound),
 // and glog prefixes the first such line with "Logging before InitGoogleLogging()". A command's
 // stderr is its progress and its reasons; these lines are neither. The commands that run the design
-// call this once, first thing in main: glog to stderr only (no log files), errors and worse.
-// A library embedding the design keeps its own glog set-up: nothing in design/ calls this.
+// call this once, first thing in main: glog to stderr only (no log files), errors and worse, unless
+// the environment sets GLOG_minloglevel or GLOG_logtostderr (glog reads them; they are kept, for
+// debugging). A program embedding the design keeps its own glog set-up: no library code calls this.
 #ifndef WG2_DESIGN_CERES_LOGGING_H_
 #define WG2_DESIGN_CERES_LOGGING_H_
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "design/ceres_logging.h"
 #include "design/bandwidth_tuning.h"
+#include "design/ceres_logging.h"
 #include "observer/io/builtin_models.h"
 #include "observer/io/command_main.h"
 #include "observer/io/input_error.h"

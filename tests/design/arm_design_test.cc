@@ -77,9 +77,16 @@ TEST(ArmDesign, LooseCardRelaxationIsNamedAndTheDirectFormBeatsIt) {
   ASSERT_EQ(direct.result.status, DesignStatus::kCertified) << direct.result.message;
   ASSERT_TRUE(direct.accepted()) << direct.gate.Message();
   EXPECT_GT(direct.result.certificate.alpha, 1.5 * relaxation);
+  // ... and beats what verify proves for the card's gains (measured 8.04 against 6.74 1/s).
+  EXPECT_GT(direct.result.certificate.alpha, card.result.certificate.alpha);
 
+  // Restated by verify too, but by less than 1.5 times (measured 1.23): no note.
   const GatedDesign fast = design(DesignForm::kCard, 100.0);
   ASSERT_EQ(fast.result.status, DesignStatus::kCertified) << fast.result.message;
+  ASSERT_TRUE(fast.accepted()) << fast.gate.Message();
+  ASSERT_TRUE(fast.result.figures_from_verify);
+  EXPECT_GT(fast.result.certificate.alpha, fast.result.certification.alpha);
+  EXPECT_LT(fast.result.certificate.alpha, 1.5 * fast.result.certification.alpha);
   EXPECT_EQ(DesignSummary(fast.result).find("is loose for this arm"), std::string::npos);
 }
 

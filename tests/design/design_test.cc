@@ -13,6 +13,7 @@
 
 #include "design/gain_design.h"
 #include "design/workspace_bounds.h"
+#include "observer/format.h"
 #include "observer/io/certificate_json.h"
 #include "observer/math/dense_eigen.h"
 #include "observer/math/mass_matrix_eval.h"
@@ -244,32 +245,41 @@ TEST(DesignGains, SixJointsWithinASmallBudgetSayWhichSearchDidNotClose) {
 }
 
 // Direct-form gains whose Y is far below what dM/dt needs (Y = 1e-4 I on WG2, whose
-// sup |dM/dt|_2 is 4.3e-4): the cap holds with no back-off, and at the SDP's samples
-// 2Y - dM/dt(q, v) is indefinite, so no alpha > 0 exists. The certification says so, with the
-// back-off it was found after; when the last cutting-plane round's searches stopped undecided it
-// adds that the cuts may be missing and names --time-budget, and otherwise not.
+// sup |dM/dt|_2 is 4.3e-4): the cap holds, and at one of the SDP's samples (the state where zeta is
+// attained) 2Y - dM/dt(q, v) is indefinite, so no alpha > 0 exists. The certification says so, with
+// the back-off it was found after (none, or the cap's stated violation); when the last
+// cutting-plane round's searches stopped undecided it adds that the cuts may be missing and names
+// --time-budget, and otherwise not.
 TEST(CertifyGains, DirectGainsWithoutAPositiveRateSayWhereAndAfterWhichBackOff) {
   const RobotModel model = testing::Wg2ModelFromSpec();
   const WorkspaceBounds bounds = CertifyWorkspaceBounds(model);
-  ASSERT_GT(bounds.zeta.upper, 2.0 * 1e-4);
+  ASSERT_GT(bounds.zeta.lower, 2.0 * 1e-4);  // attained at zeta.q, a sample below
   GainSdpResult sdp;
   sdp.input.omega = Eigen::VectorXd::Constant(2, kOmega);
   sdp.Y = 1e-4 * Eigen::MatrixXd::Identity(2, 2);
-  sdp.cap_violation_upper = -1.0;  // no back-off
   sdp.samples = {bounds.q_lo, 0.5 * (bounds.q_lo + bounds.q_hi), bounds.q_hi, bounds.zeta.q};
   DesignOptions options;
   options.form = DesignForm::kDirect;
   options.omega_max = {kOmega};
-  for (const bool undecided : {false, true}) {
-    sdp.cuts_undecided = undecided;
-    const GainCertification cert = CertifyGains(model, bounds, sdp.input.omega, sdp, options);
-    EXPECT_FALSE(cert.certified);
-    EXPECT_EQ(cert.backoff, 0.0);
-    EXPECT_NE(cert.message.find("no alpha > 0 for these gains (the SDP's Y backed off by 0 I for the cap)"),
-              std::string::npos) << cert.message;
-    EXPECT_NE(cert.message.find("fails for every alpha > 0 at a sample of the SDP"), std::string::npos)
-        << cert.message;
-    EXPECT_EQ(cert.message.find("--time-budget") != std::string::npos, undecided) << cert.message;
+  for (const double cap_violation : {-1.0, 1e-5}) {
+    for (const bool undecided : {false, true}) {
+      sdp.cap_violation_upper = cap_violation;
+      sdp.cuts_undecided = undecided;
+      const GainCertification cert = CertifyGains(model, bounds, sdp.input.omega, sdp, options);
+      EXPECT_FALSE(cert.certified);
+      if (cap_violation < 0.0) {
+        EXPECT_EQ(cert.backoff, 0.0);
+      } else {
+        EXPECT_GE(cert.backoff, cap_violation);
+        EXPECT_LT(cert.backoff, 1.01 * cap_violation);
+      }
+      EXPECT_NE(cert.message.find("no alpha > 0 for these gains (the SDP's Y backed off by " +
+                                  FormatNumber(cert.backoff) + " I for the cap)"),
+                std::string::npos) << cert.message;
+      EXPECT_NE(cert.message.find("fails for every alpha > 0 at a sample of the SDP"), std::string::npos)
+          << cert.message;
+      EXPECT_EQ(cert.message.find("--time-budget") != std::string::npos, undecided) << cert.message;
+    }
   }
 }
 
