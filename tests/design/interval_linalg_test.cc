@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -95,8 +96,9 @@ TEST(CertainlyPositiveDefinite, RefusesIndefiniteAndAcceptsDefinite) {
   EXPECT_FALSE(CertainlyPositiveDefinite(ToInterval(singular)));
 }
 
-// d/dq_k dM/dq_j: Jet<Interval> over random boxes encloses Jet<double> at random points of the box,
-// and Jet<double> agrees with central differences of dM/dq_j.
+// d/dq_k dM/dq_j: Jet<Interval> over random boxes encloses Jet<double> at random points of the box
+// (where the frame invariance makes it exactly 0, Jet<double> is 0 to rounding), and Jet<double>
+// agrees with central differences of dM/dq_j.
 TEST(MassMatrixSecondInterval, EnclosesPointSecondDerivativesOnRandomBoxes) {
   constexpr int kBoxes = 30, kPoints = 10;
   for (const RobotModel& model :
@@ -124,11 +126,72 @@ TEST(MassMatrixSecondInterval, EnclosesPointSecondDerivativesOnRandomBoxes) {
           for (int i = 0; i < n; ++i) q(i) = lo(i) + (hi(i) - lo(i)) * unit(rng);
           std::vector<Eigen::MatrixXd> d2;
           point.Evaluate(q, k, &d2);
-          for (int j = 0; j < n; ++j)
-            for (int r = 0; r < n; ++r)
-              for (int c = 0; c < n; ++c)
-                EXPECT_TRUE(Contains(d2_box[j](r, c), d2[j](r, c)))
-                    << model.name << " k " << k << " j " << j << " entry " << r << "," << c;
+          for (int j = 0; j < n; ++j) {
+            const double scale = 1.0 + d2[j].cwiseAbs().maxCoeff();
+            for (int r = 0; r < n; ++r) {
+              for (int c = 0; c < n; ++c) {
+                const std::string where = model.name + " k " + std::to_string(k) + " j " + std::to_string(j) +
+                                          " entry " + std::to_string(r) + "," + std::to_string(c);
+                if (std::min(j, k) <= std::min(r, c)) {
+                  // M_rc does not depend on q_0..q_min(r,c) (frame invariance, mass_matrix_eval.h):
+                  // the enclosure is the exact 0, and the double dynamics, in base axes, are at
+                  // rounding distance from it.
+                  EXPECT_TRUE(d2_box[j](r, c).lower() == 0.0 && d2_box[j](r, c).upper() == 0.0) << where;
+                  EXPECT_NEAR(d2[j](r, c), 0.0, 1e-12 * scale) << where;
+                } else {
+                  EXPECT_TRUE(Contains(d2_box[j](r, c), d2[j](r, c))) << where;
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+// The frame invariance the interval evaluator relies on (mass_matrix_eval.h): in double, M_ij does
+// not move when q_0..q_min(i,j) do, on chains with DH rows, URDF placements, prismatic joints and
+// armature; and over a box where only q_0..q_k vary, the enclosures of the entries with
+// min(i, j) >= k are points (to rounding), and still enclose M at points of the box.
+TEST(MassMatrixInterval, EntriesIgnoreTheJointsBeforeThem) {
+  for (const RobotModel& model : {testing::Puma560Example(), testing::PlacedFiveDofArm(),
+                                  testing::ThreeDofPrismaticArm()}) {
+    const int n = model.dof();
+    MassMatrixDouble value(model);
+    MassMatrixInterval enclose(model);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (const testing::JointState& state : testing::RandomStates(model, 10, 1.0, 9)) {
+      Eigen::MatrixXd M;
+      value.Evaluate(state.q, &M, nullptr);
+      const double scale = M.cwiseAbs().maxCoeff();
+      for (int k = 0; k < n; ++k) {
+        const std::string where = model.name + " k " + std::to_string(k);
+        // q_0..q_k moved anywhere in their ranges: M_ij, min(i, j) >= k, unchanged.
+        Eigen::VectorXd moved = state.q;
+        for (int m = 0; m <= k; ++m) {
+          moved(m) = model.joints[m].q_min + (model.joints[m].q_max - model.joints[m].q_min) * unit(rng);
+        }
+        Eigen::MatrixXd M_moved;
+        value.Evaluate(moved, &M_moved, nullptr);
+        EXPECT_LT((M_moved - M).bottomRightCorner(n - k, n - k).cwiseAbs().maxCoeff(), 1e-12 * scale) << where;
+        // The box: q_0..q_k over their whole ranges, the others at the state.
+        IntervalVector box(n);
+        for (int m = 0; m < n; ++m) {
+          box(m) = m <= k ? Interval(model.joints[m].q_min, model.joints[m].q_max) : Interval(state.q(m));
+        }
+        IntervalMatrix M_box;
+        std::vector<IntervalMatrix> dM_box;
+        enclose.Enclose(box, &M_box, &dM_box);
+        for (int i = k; i < n; ++i) {
+          for (int j = k; j < n; ++j) {
+            EXPECT_LT(M_box(i, j).width(), 1e-12 * scale) << where << " entry " << i << "," << j;
+            EXPECT_TRUE(Contains(M_box(i, j), M_moved(i, j))) << where << " entry " << i << "," << j;
+          }
+        }
+        for (int i = 0; i < n; ++i) {
+          for (int j = 0; j < n; ++j) EXPECT_TRUE(Contains(M_box(i, j), M_moved(i, j))) << where;
         }
       }
     }

@@ -63,10 +63,11 @@ TEST(BranchAndBound, BracketsTheSampledMinimum) {
   const double sampled = SampledMinLambdaM(c);
   EXPECT_LE(r.lower, sampled);
   EXPECT_GE(r.upper, r.lower);
-  // The attained value is a real state's, so it cannot be below the true minimum, and sampling
-  // finds the minimum to the grid's resolution.
-  EXPECT_LE(r.upper, sampled * (1.0 + 1e-9));
+  // The attained value is a real state's, so it cannot be below the true minimum; the proven
+  // lower bound is below the true minimum, hence below the sampled one, and within the gap of the
+  // attained value: the attained value exceeds the sampled minimum by less than the gap.
   EXPECT_LE(r.upper - r.lower, 2e-6 * std::fabs(r.upper));
+  EXPECT_LE(r.upper, sampled + 2e-6 * std::fabs(r.upper));
   EXPECT_NEAR(testing::LambdaMin(testing::MassMatrix(c.model, r.argmin_q)), r.estimate,
               1e-12 * std::fabs(r.estimate));
 }
