@@ -2,6 +2,7 @@
 // wg2::DesignGains (design/gain_design.h).
 //
 //   wg2-design-gains [--model FILE] [--omega-max W | w1,w2,...] [--objective rate|paper]
+//                    [--form card|direct] [--cap-margin F] [--threads N]
 //                    [--out FILE] [--emit-header FILE.h] [--tol T] [--time-budget S]
 //
 // Writes the certificate JSON (default wg2-gains.json) and, with --emit-header, the same gains as a
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
                                 "over the workspace, the LMI through Ipopt, and its certification."};
   std::string model_path, objective = "rate", form = "card", out = "wg2-gains.json", header;
   std::vector<double> omega_max = {20.0};
-  double tol = 1e-4, time_budget = 60.0;
+  double tol = 1e-4, time_budget = 60.0, cap_margin = 0.0;
   int threads = wg2::DefaultThreads();
   command_line.AddOption("--model", model_path, "robot model YAML (default: the built-in WG2)");
   command_line.AddOption("--omega-max", omega_max,
@@ -128,6 +129,12 @@ int main(int argc, char** argv) {
   command_line.AddOption("--tol", tol, "relative tolerance of the workspace bounds (default 1e-4)")
       .Positive()
       .Below(1.0);
+  command_line.AddOption("--cap-margin", cap_margin,
+                         "direct form: design Y below (1 - F) W M(q) W, a margin that the proof of the "
+                         "bandwidth cap resolves where the cap is flat, e.g. 0.1 for a wrist whose "
+                         "armature dominates M (docs/design.md 3c); default 0")
+      .NonNegative()
+      .AtMost(0.5);
   command_line.AddOption("--time-budget", time_budget,
                          "time limit of the design's searches together [s] (default 60; the gate's "
                          "verification of a design has as much again)")
@@ -148,6 +155,10 @@ int main(int argc, char** argv) {
     if (options.form == wg2::DesignForm::kDirect && options.objective != wg2::DesignObjective::kRate) {
       throw wg2::InputError("", 0, "--form", "'direct' is designed with --objective rate (maximize alpha)");
     }
+    if (cap_margin > 0.0 && options.form != wg2::DesignForm::kDirect) {
+      throw wg2::InputError("", 0, "--cap-margin", "a designed margin below the cap is the direct form's (--form direct)");
+    }
+    options.cap_margin = cap_margin;
     options.tol = tol;
     options.time_budget_seconds = time_budget;
     options.threads = threads;

@@ -56,6 +56,10 @@ constexpr double kCapProofTol = 0.1;
 constexpr double kCapSearchScale = 1e-9;
 // A cutting-plane round's searches get 1/this of the design's time left each.
 constexpr int kCutSearchShares = 4;
+// With a designed cap margin (DesignOptions::cap_margin), the direct form's cut search cuts a state
+// whose true cap margin is below this share of the designed one, cap_margin inf lambda_min(W M W)
+// (the designed cap is violated there by the rest); smaller shortfalls are left to the margin.
+constexpr double kCapCutShare = 0.5;
 // Velocity vertices the direct form's SDP writes at a new sample (SolveGainSdp).
 constexpr int kVerticesPerSample = 4;
 // The summary names --form direct when verify proves this many times the card relaxation's alpha.
@@ -107,11 +111,11 @@ Scales ScalesOf(const GainSdpInput& in) {
   return s;
 }
 
-// min over the samples of lambda_min(W M_s W) / y_scale.
+// min over the samples of lambda_min(cap_fraction W M_s W) / y_scale.
 double SmallestCap(const GainSdpInput& in, const Scales& s) {
   double gamma = kInf;
   for (const Eigen::MatrixXd& M : in.M_samples) {
-    gamma = std::min(gamma, LambdaMin(WeightedMass(M, in.omega)) / s.y);
+    gamma = std::min(gamma, in.cap_fraction * LambdaMin(WeightedMass(M, in.omega)) / s.y);
   }
   return gamma;
 }
@@ -121,7 +125,7 @@ void AddCapBlocks(const GainSdpInput& in, const Scales& s, int y_offset, Sdp* sd
   for (std::size_t k = 0; k < in.M_samples.size(); ++k) {
     LmiBlock cap;
     cap.name = "cap" + std::to_string(k);
-    cap.F0 = WeightedMass(in.M_samples[k], in.omega) / s.y;
+    cap.F0 = in.cap_fraction * WeightedMass(in.M_samples[k], in.omega) / s.y;
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j <= i; ++j) cap.F.push_back({y_offset + PackedLowerIndex(i, j), -Basis(n, i, j)});
     }
@@ -242,6 +246,11 @@ bool DesignOptions::IsValid(int dof, std::string* why) const {
   }
   if (form == DesignForm::kDirect && objective != DesignObjective::kRate) {
     return fail("form: 'direct' is designed with the objective 'rate' (maximize alpha)");
+  }
+  if (!(cap_margin >= 0.0 && cap_margin <= 0.5)) return fail("cap_margin: must be in [0, 0.5]");
+  if (cap_margin > 0.0 && form != DesignForm::kDirect) {
+    return fail("cap_margin: a designed margin below the cap is the direct form's (the card's cap is proven "
+                "on M's certified bounds)");
   }
   if (!(time_budget_seconds > 0.0) || !std::isfinite(time_budget_seconds)) {
     return fail("time_budget: must be positive and finite");
@@ -386,7 +395,9 @@ BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, 
     o.prove_below = kCutViolation * y_scale;
   }
   o.time_budget_seconds = options.time_budget_seconds;
-  o.progress = false;
+  // A proof can take minutes on a 6-DOF arm: it reports; a cut search is decided in its first boxes
+  // when it cuts, and its round's line says how it ended.
+  o.progress = options.progress && purpose == ViolationSearch::kProof;
   o.threads = options.threads;
   o.label = label;
   o.local_starts = kViolationLocalStarts;
@@ -396,11 +407,9 @@ BranchAndBoundOptions ViolationSearchOptions(const char* label, double y_scale, 
 // Certified sup_q lambda_max(Y - W M(q) W) over the q-box, and the worst q found.
 BranchAndBoundResult SearchCapViolation(const RobotModel& model, const WorkspaceBounds& bounds,
                                         const Eigen::VectorXd& omega, const Eigen::MatrixXd& Y,
-                                        double y_scale, const DesignOptions& options,
-                                        double rel_tol, ViolationSearch purpose) {
+                                        const BranchAndBoundOptions& search) {
   AffineMassFamily family(model, Y, -1.0, omega);
-  return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent,
-                           ViolationSearchOptions("cap", y_scale, options, rel_tol, purpose));
+  return MaximizeLambdaMax(family, bounds.q_lo, bounds.q_hi, bounds.dependent, search);
 }
 
 // The direct form's decay condition fails where lambda_max(dM/dt(q, v) + 2 alpha M(q) - (Y + Y^T))
@@ -472,6 +481,10 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
   result.input.omega = omega;
   const double y_scale = omega.maxCoeff() * LambdaMax(bounds.M_star);
   const bool direct = options.form == DesignForm::kDirect;
+  const bool cap_margin = direct && options.cap_margin > 0.0;
+  if (cap_margin) result.input.cap_fraction = 1.0 - options.cap_margin;
+  // inf lambda_min(W M(q) W) >= min_i w_i m_min: the scale of the designed cap margin.
+  const double cap_floor = std::max(0.0, (Interval(omega.minCoeff()) * Interval(bounds.m_min)).lower());
   MdotFamily mdot(model, bounds.dependent);
   // Direct form: the velocity vertices written at each sample. All 2^d of them at every sample is
   // 2^d blocks per sample (a 6-DOF arm: 32, over a thousand blocks for Ipopt); a sample starts with
@@ -547,9 +560,15 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     }
     // A cut search that cannot decide within its share (a violation below the cut threshold that
     // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
-    const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
-                                                        ShareOf(options, start, kCutSearchShares), kCapSearchTol,
-                                                        ViolationSearch::kCut);
+    // With a designed cap margin it decides the true cap: proven (sup < 0, which the certification
+    // then takes as it is), or cut at a state where less than kCapCutShare of the margin is left.
+    BranchAndBoundOptions cap_options = ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kCutSearchShares),
+                                                               kCapSearchTol, ViolationSearch::kCut);
+    if (cap_margin) {
+      cap_options.prove_below = 0.0;
+      cap_options.refute_above = -kCapCutShare * options.cap_margin * cap_floor;
+    }
+    const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
     result.cap_violation_upper = cap.upper;
     result.cuts_undecided = cap.stop == BoundStop::kBudget;
     if (options.progress) {
@@ -562,7 +581,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     // The cuts of this round: the worst state of each condition that is violated beyond what the
     // back-off absorbs (the cap's, and the direct form's decay condition).
     std::vector<std::pair<Eigen::VectorXd, int>> cuts;  // (q, the velocity vertex's member, or -1)
-    if (!(cap.stop == BoundStop::kProved || cap.lower <= kCutViolation * y_scale)) cuts.push_back({cap.argmax, -1});
+    if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) cuts.push_back({cap.argmax, -1});
     if (direct) {
       const BranchAndBoundResult decay =
           SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
@@ -603,10 +622,11 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     // (refuted, or proven below the cut threshold but not below 0).
     if (added == 0) {
       if (cap.stop == BoundStop::kRefuted || (cap.stop == BoundStop::kProved && cap.upper >= 0.0)) {
-        result.cap_violation_upper = SearchCapViolation(model, bounds, omega, result.Y, y_scale,
-                                                        ShareOf(options, start, kCutSearchShares), kCapSearchTol,
-                                                        ViolationSearch::kProof)
-                                         .upper;
+        result.cap_violation_upper =
+            SearchCapViolation(model, bounds, omega, result.Y,
+                               ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kCutSearchShares),
+                                                      kCapSearchTol, ViolationSearch::kProof))
+                .upper;
       }
       result.ok = true;
       break;
@@ -808,16 +828,22 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   const double y_scale = omega.maxCoeff() * LambdaMax(M_star);
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
 
-  // Back-off for the cap, proven on the final numbers.
+  // Back-off for the cap, proven on the final numbers; none when the last cut search proved the
+  // SDP's Y below the cap (its upper bound is certified whatever it stopped on).
   double t = sdp.cap_violation_upper < 0.0 ? 0.0
                                            : sdp.cap_violation_upper + kBackoffMargin * y_scale;
   bool cap_proven = false;
-  for (int attempt = 0; attempt < kBackoffAttempts; ++attempt) {
+  if (sdp.cap_violation_upper < 0.0) {
+    cap_proven = true;
+    cert.Y = sdp.Y;
+    cert.cap_margin = -sdp.cap_violation_upper;
+  }
+  for (int attempt = 0; attempt < kBackoffAttempts && !cap_proven; ++attempt) {
     cert.Y = Sym(sdp.Y - t * I);
-    const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, cert.Y, y_scale,
-                                                        ShareOf(options, start, kBackoffAttempts - attempt),
-                                                        kCapProofTol,
-                                                        ViolationSearch::kProof);
+    const BranchAndBoundResult cap = SearchCapViolation(
+        model, bounds, omega, cert.Y,
+        ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kBackoffAttempts - attempt), kCapProofTol,
+                               ViolationSearch::kProof));
     if (cap.stop == BoundStop::kProved) {
       cap_proven = true;
       cert.cap_margin = -cap.upper;

@@ -80,6 +80,12 @@ struct DesignOptions {
   // Threads of the branch-and-bound searches (1..kMaxThreads); the certificate does not depend on it.
   int threads = 1;
   int max_cut_rounds = 40;
+  // The direct form's designed margin below the bandwidth cap, in [0, 0.5]: the SDP's sampled caps
+  // are (1 - cap_margin) W M(q_s) W - Y >= 0, while the certificate proves W M(q) W - Y >= 0 on the
+  // q-box. Where the armature dominates M (a wrist), the cap is nearly the same at every q and
+  // stage 2 pushes Y against it, a flat landscape that no branch-and-bound proves below 0 without a
+  // margin (docs/design.md 3c); the margin costs about as much of alpha.
+  double cap_margin = 0.0;
   IpoptOptions ipopt;
   // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
   bool IsValid(int dof, std::string* why = nullptr) const;
@@ -94,6 +100,8 @@ struct GainSdpInput {
   // The direct form (empty for the card's): Mdot_samples[s][l] = dM/dt(q_s, v_l) over every vertex
   // v_l of the velocity box; its rate blocks replace the card's 2Y - zeta I - 2 alpha M_*.
   std::vector<std::vector<Eigen::MatrixXd>> Mdot_samples;
+  // The sampled caps are cap_fraction W M(q_s) W - Y >= 0: 1 - DesignOptions::cap_margin.
+  double cap_fraction = 1.0;
 };
 
 // Stage 1 and stage 2 of the rate objective (card form, or direct when input.Mdot_samples is set:

@@ -5,17 +5,21 @@
 // through the gate every driver runs, so a certificate here is one the observer runs; the gate's
 // proofs are verify's, independent of design/. Release only (NOT_SANITIZED): a 3-DOF design and
 // its gate take about 4 s in Release (2 cores), the planar arm's three 0.7 s together.
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 
 #include "design/gated_design.h"
+#include "design/interval_linalg.h"
+#include "tests/testing/test_certificates.h"
 #include "tests/testing/test_models.h"
 
 namespace wg2::testing {
 namespace arm_design {
 
-GatedDesign Design(DesignForm form) {
+GatedDesign Design(DesignForm form, double cap_margin = 0.0) {
   DesignOptions options;
   options.form = form;
+  options.cap_margin = cap_margin;
   options.time_budget_seconds = 60.0;
   VerifyOptions verify;
   verify.time_budget_seconds = 60.0;
@@ -48,6 +52,24 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
   EXPECT_GE(d.gate.report->figures.alpha_direct, c.alpha * (1.0 - 1e-3));
   // The card's relaxation 2Y - zeta I - 2 alpha M_* >= 0 for these bounds: 8.85 1/s (measured).
   EXPECT_GT(c.alpha, 10.0);
+
+  // With a designed cap margin of 10%: Y is below 0.9 W M(q_s) W at every sample of the SDP (the
+  // bandwidth it uses there is 10% below the cap), the true cap is proven on the q-box with a
+  // margin, and alpha pays at most about as much.
+  const GatedDesign m = Design(DesignForm::kDirect, 0.1);
+  ASSERT_EQ(m.result.status, DesignStatus::kCertified) << m.result.message;
+  ASSERT_TRUE(m.accepted()) << m.gate.Message();
+  const Eigen::MatrixXd& Y = m.result.certification.Y;
+  const double y_scale = 20.0 * LambdaMax(m.result.bounds.M_star);
+  ASSERT_FALSE(m.result.sdp.samples.empty());
+  for (const Eigen::VectorXd& q : m.result.sdp.samples) {
+    const Eigen::MatrixXd M = MassMatrix(Puma560ArmExample(), q);
+    EXPECT_LT(LambdaMax(Y - 0.9 * 20.0 * M), 1e-6 * y_scale);
+    EXPECT_GT(LambdaMax(Y - 0.8 * 20.0 * M), 0.0);  // and not far below it: the SDP uses the room
+  }
+  EXPECT_GT(m.result.certification.cap_margin, 0.0);
+  EXPECT_LT(m.result.certificate.alpha, c.alpha);
+  EXPECT_GT(m.result.certificate.alpha, 0.8 * c.alpha);
 }
 
 // The planar two-link arm at omega_max 40 rad/s: its dM/dt = -m2 l1 lc2 sin(q2) dq2 [[2, 1], [1, 0]]

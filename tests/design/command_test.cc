@@ -76,6 +76,14 @@ TEST(DesignGainsCommand, DirectFormIsCertifiedAndBeatsTheCardsRateOnWg2) {
   const CommandRun paper = RunDesign("--form direct --objective paper --out " + TempPathOf("never.json"));
   EXPECT_EQ(paper.exit_code, 1) << paper.err;
   EXPECT_NE(paper.err.find("--form"), std::string::npos) << paper.err;
+  // A designed cap margin is the direct form's, and at most 0.5.
+  const CommandRun card_margin = RunDesign("--cap-margin 0.1 --out " + TempPathOf("never.json"));
+  EXPECT_EQ(card_margin.exit_code, 1) << card_margin.err;
+  EXPECT_NE(card_margin.err.find("--cap-margin"), std::string::npos) << card_margin.err;
+  EXPECT_NE(card_margin.err.find("--form direct"), std::string::npos) << card_margin.err;
+  const CommandRun too_large = RunDesign("--form direct --cap-margin 0.6 --out " + TempPathOf("never.json"));
+  EXPECT_EQ(too_large.exit_code, 1) << too_large.err;
+  EXPECT_NE(too_large.err.find("--cap-margin"), std::string::npos) << too_large.err;
 }
 
 TEST(DesignGainsCommand, InfeasibleExitsTwoAndTheSuggestedOmegaWorks) {

@@ -294,6 +294,18 @@ TEST(DesignOptions, RefusesBadValues) {
   EXPECT_FALSE(options.IsValid(2, &why));
   EXPECT_NE(why.find("positive"), std::string::npos) << why;
   options.omega_max = {20.0};
+  options.cap_margin = 0.1;  // the card form's cap is proven on M's bounds: no designed margin
+  EXPECT_FALSE(options.IsValid(2, &why));
+  EXPECT_NE(why.find("cap_margin"), std::string::npos) << why;
+  options.form = DesignForm::kDirect;
+  EXPECT_TRUE(options.IsValid(2, &why)) << why;
+  for (double bad : {-0.1, 0.6, std::nan("")}) {
+    options.cap_margin = bad;
+    EXPECT_FALSE(options.IsValid(2, &why)) << bad;
+    EXPECT_NE(why.find("cap_margin"), std::string::npos) << why;
+  }
+  options.cap_margin = 0.0;
+  options.form = DesignForm::kCard;
   options.tol = 0.0;
   EXPECT_FALSE(options.IsValid(2, &why));
   EXPECT_NE(why.find("tol"), std::string::npos) << why;
