@@ -45,9 +45,15 @@ constexpr int kBackoffAttempts = 8;
 // alpha = (1 - eps) lambda_min(2Y - zeta I, M_*) / 2: the first eps, and its growth.
 constexpr double kAlphaBackoff = 1e-6;
 constexpr int kAlphaAttempts = 8;
-// The direct form's rate: back-offs eps = 1e-6, 1e-5, ..., 1e-1 of it, each proven or refused by a
-// search (a larger one is no certificate worth having).
+// The direct form's rate: the back-offs alpha (1 - eps) tried, each proven or refused by a search
+// (a larger one is no certificate worth having). The smallest first, which proves at once where
+// the decay condition has room between the samples (WG2, the 3-DOF arms); then the largest, and
+// down from it while the proofs close: at the optimum the condition is tight over a flat landscape
+// on the PUMA 560, where 1e-6 .. 1e-2 took a share each (16 s) without closing and 1e-1 closed in
+// 13 s.
+constexpr double kDirectRateBackoffs[] = {1e-6, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
 constexpr int kDirectRateAttempts = 6;
+static_assert(sizeof(kDirectRateBackoffs) / sizeof(kDirectRateBackoffs[0]) == kDirectRateAttempts);
 // The cap search: find the worst q within a factor 2 (a cut need not be the worst point; a
 // tighter search costs many boxes in 2-D valleys), near 0 to this scale.
 constexpr double kCapSearchTol = 0.5;
@@ -711,8 +717,9 @@ void FinishCertification(const RobotModel& model, const WorkspaceBounds& bounds,
 
 // The direct form's rate for the backed-off Y (docs/design.md): the smallest rate of the pencils
 // (2Y - dM/dt(q_s, v), 2 M(q_s)) over the SDP's samples and the velocity vertices, backed off by
-// (1 - eps); lowered to the pencil's rate at the worst state the branch-and-bound finds, with eps
-// grown, until it proves dM/dt + 2 alpha M - (Y + Y^T) < 0 over the whole workspace. Then
+// (1 - eps) for eps in kDirectRateBackoffs, and lowered to the pencil's rate at the worst state a
+// failed proof finds; the largest alpha for which the branch-and-bound proves
+// dM/dt + 2 alpha M - (Y + Y^T) < 0 over the whole workspace is kept. Then
 // Gamma = 2 alpha X^T M_lo X with M_lo = (1 - kDirectGammaMargin) m_min I <= M(q), so that
 // X^T (Y + Y^T - dM/dt) X >= 2 alpha X^T M(q) X >= Gamma: eq 8.
 void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const GainSdpResult& sdp,
@@ -736,27 +743,31 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
     }
     return rate;
   };
-  double alpha = kInf;
-  for (const Eigen::VectorXd& q : sdp.samples) alpha = std::min(alpha, rate_at(q));
-  double eps = kAlphaBackoff;
-  alpha *= 1.0 - eps;
+  double sampled = kInf;  // the smallest rate over the SDP's samples
+  for (const Eigen::VectorXd& q : sdp.samples) sampled = std::min(sampled, rate_at(q));
   bool proven = false;
+  double best = 0.0;                     // the largest alpha proven
+  double alpha = sampled;                // the last one tried
   Eigen::VectorXd worst;                 // the state that lowered alpha last
   double worst_rate = kInf;              // the gains' rate there (double)
-  for (int attempt = 0; attempt < kDirectRateAttempts && alpha > 0.0; ++attempt) {
+  for (int attempt = 0; attempt < kDirectRateAttempts; ++attempt) {
+    alpha = std::min(sampled, worst_rate) * (1.0 - kDirectRateBackoffs[attempt]);
+    if (!(alpha > best)) break;  // nothing to gain (or alpha <= 0)
     const BranchAndBoundResult decay =
         SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kDirectRateAttempts - attempt),
                              kCapProofTol, ViolationSearch::kProof);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
+      best = alpha;
       cert->decay_margin = -decay.upper;
-      break;
+      if (attempt == 0) break;  // the smallest back-off: nothing to refine
+      continue;
     }
+    if (proven) break;  // a smaller back-off than the one proven does not close: keep that
     worst = decay.argmax;
-    worst_rate = rate_at(worst);
-    eps *= 10.0;
-    alpha = std::min(alpha, worst_rate) * (1.0 - eps);
+    worst_rate = std::min(worst_rate, rate_at(worst));
   }
+  if (proven) alpha = best;
   cert->alpha = alpha;
   if (!proven) {
     if (!(worst_rate <= 0.0) && alpha > 0.0) {
