@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -201,7 +202,18 @@ WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_m
       lo(i) = hi(i) = 0.5 * (q_min(i) + q_max(i));
     }
   }
+  dq_max_.resize(n_);
+  for (int i = 0; i < n_; ++i) dq_max_(i) = model.joints[i].dq_max;
   AddNode(lo, hi, 0);
+  const MassEnclosure& root = nodes_[kRoot].cell.at_centre;
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) {
+      mass_scale_ = std::max(mass_scale_, Magnitude(root.M(i, j)));
+      double mdot = 0.0;
+      for (int k : branch_) mdot += dq_max_(k) * Magnitude(root.dM[k](i, j));
+      mdot_scale_ = std::max(mdot_scale_, mdot);
+    }
+  }
 
   // Grid of double samples over the branched joints.
   const int dims = static_cast<int>(branch_.size());
@@ -281,14 +293,36 @@ std::pair<int, int> WorkspaceTree::Children(int node) {
   return {nodes_[node].child[0], nodes_[node].child[1]};
 }
 
+double WorkspaceTree::Influence(const CellEnclosure& c, int b) const {
+  const int j = branch_[b];
+  if (!(c.hi(j) - c.lo(j) > min_width_(j))) return 0.0;
+  double mass = 0.0, mdot = 0.0;
+  for (int r = 0; r < n_; ++r) {
+    for (int s = 0; s < n_; ++s) {
+      mass = std::max(mass, Magnitude(c.M_slope[b](r, s)));
+      double d = 0.0;
+      for (int k : branch_) d += dq_max_(k) * Magnitude(c.dM_slope[b][k](r, s));
+      mdot = std::max(mdot, d);
+    }
+  }
+  const double half = 0.5 * (c.hi(j) - c.lo(j));
+  return half * std::max(mass_scale_ > 0.0 ? mass / mass_scale_ : 0.0, mdot_scale_ > 0.0 ? mdot / mdot_scale_ : 0.0);
+}
+
 std::pair<WorkspaceTree::Box, WorkspaceTree::Box> WorkspaceTree::Halves(int node) const {
   const CellEnclosure& c = nodes_[node].cell;
   int split = -1;
-  double widest = -1.0;
-  for (int j : branch_) {
+  double most = -1.0, widest = -1.0;
+  for (std::size_t b = 0; b < branch_.size(); ++b) {
+    const int j = branch_[b];
+    if (!(c.hi(j) - c.lo(j) > min_width_(j))) continue;
     const double range = q_max_(j) - q_min_(j);
     const double rel = range > 0.0 ? (c.hi(j) - c.lo(j)) / range : 0.0;
-    if (c.hi(j) - c.lo(j) > min_width_(j) && rel > widest) {
+    const double influence = Influence(c, static_cast<int>(b));
+    // A non-finite influence (an enclosure without bounds) counts as the largest.
+    const double key = std::isfinite(influence) ? influence : std::numeric_limits<double>::max();
+    if (key > most || (key == most && rel > widest)) {
+      most = key;
       widest = rel;
       split = j;
     }

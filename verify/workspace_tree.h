@@ -139,8 +139,15 @@ class WorkspaceTree {
   int AddNode(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int depth);
   CellEnclosure EncloseCell(DynamicsEvaluator* evaluator, const Eigen::VectorXd& lo,
                             const Eigen::VectorXd& hi) const;
-  // The two halves of a splittable node: across its widest side relative to the range.
+  // The two halves of a splittable node: across the side along which M and dM/dt move most over
+  // the cell (its half-width times the largest slope entry, relative to the root's M and dM/dt;
+  // the wider side relative to its range breaks ties). On the PUMA 560 the wrist moves M and dM/dt
+  // little, and halving every side in turn refined it as much as the shoulder: 40207 cells left
+  // zeta's bracket 3% wide where design's influence split reaches 1% in 3745 boxes.
   std::pair<Box, Box> Halves(int node) const;
+  // How far M, or dM/dt over the velocity box, moves along branch b over `cell`, relative to the
+  // root's M and dM/dt (0 for a side at the floor).
+  double Influence(const CellEnclosure& cell, int b) const;
   // q with the joints not branched on at the values the tree fixes them at (file comment).
   Eigen::VectorXd WithStillJointsFixed(const Eigen::VectorXd& q) const;
 
@@ -148,6 +155,8 @@ class WorkspaceTree {
   std::vector<int> branch_;
   std::vector<int> still_;  // the joints not branched on (fixed at the middle of their range)
   Eigen::VectorXd q_min_, q_max_, min_width_;
+  Eigen::VectorXd dq_max_;             // the model's velocity limits (Influence)
+  double mass_scale_ = 0.0, mdot_scale_ = 0.0;  // the root's max |M_ij|, max sum_k dq_max_k |dM_ij/dq_k|
   std::unique_ptr<DynamicsEvaluator> evaluator_;
   std::vector<std::unique_ptr<DynamicsEvaluator>> clones_;  // Expand's threads 2..
   std::deque<Node> nodes_;  // deque: stable references on growth
