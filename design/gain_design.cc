@@ -53,6 +53,8 @@ constexpr int kAlphaAttempts = 8;
 // 13 s.
 constexpr double kDirectRateBackoffs[] = {1e-6, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
 constexpr int kDirectRateAttempts = 6;
+// The direct form's stated range of eig(L), widened by this on either side (CertifyGains).
+constexpr double kDirectLRangeMargin = 0.05;
 static_assert(sizeof(kDirectRateBackoffs) / sizeof(kDirectRateBackoffs[0]) == kDirectRateAttempts);
 // The cap search: find the worst q within a factor 2 (a cut need not be the worst point; a
 // tighter search costs many boxes in 2-D valleys), near 0 to this scale.
@@ -871,7 +873,18 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
   cert.X = cert.Y.inverse();
   if (options.form == DesignForm::kDirect) {
     CertifyDirectRate(model, bounds, sdp, RemainingOf(options, start), &cert);
-    if (cert.certified) FinishCertification(model, bounds, &cert);
+    if (cert.certified) {
+      FinishCertification(model, bounds, &cert);
+      // The stated range of eig(L) is a claim verify proves to kLRangeTolerance (1e-6), and the
+      // local search's extremes are attained values: over a 4-D q-box verify does not resolve them
+      // that closely in minutes (the PUMA 560: lambda_max(L) bracketed to 2% after 85 s). So the
+      // direct form states the range widened by kDirectLRangeMargin, inside the proven cap when
+      // the caps are uniform (eig(L) <= omega_max there); with it, verify proves the PUMA 560's
+      // certificate in 50 s.
+      cert.L_eigenvalue_min *= 1.0 - kDirectLRangeMargin;
+      cert.L_eigenvalue_max *= 1.0 + kDirectLRangeMargin;
+      if (omega.maxCoeff() == omega.minCoeff()) cert.L_eigenvalue_max = std::min(cert.L_eigenvalue_max, omega(0));
+    }
     cert.seconds = SecondsSince(start);
     return cert;
   }
