@@ -570,32 +570,27 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
     // With a designed cap margin it decides the true cap: proven (sup < 0, which the certification
     // then takes as it is), or cut at a state where less than kCapCutShare of the margin is left.
+    // Its proof is needed in the last round only: first a screen (the local search and the root
+    // box), and the proof when the decay condition adds no cut (PUMA 560: 8 s a round saved).
     BranchAndBoundOptions cap_options = ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kCutSearchShares),
                                                                kCapSearchTol, ViolationSearch::kCut);
+    const long cap_max_boxes = cap_options.max_boxes;
     if (cap_margin) {
       cap_options.prove_below = 0.0;
       cap_options.refute_above = -kCapCutShare * options.cap_margin * cap_floor;
+      cap_options.max_boxes = 1;
     }
-    const BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
-    result.cap_violation_upper = cap.upper;
-    result.cuts_undecided = cap.stop == BoundStop::kBudget;
-    if (options.progress) {
-      std::fprintf(stderr,
-                   "[sdp] round %d: %zu samples, %s, cap: max lambda(Y - W M W) in [%.3g, %.3g] "
-                   "(%s, %ld boxes)\n",
-                   round, result.samples.size(), result.status.c_str(), cap.lower, cap.upper,
-                   ToString(cap.stop), cap.boxes);
-    }
+    BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
     // The cuts of this round: the worst state of each condition that is violated beyond what the
     // back-off absorbs (the cap's, and the direct form's decay condition).
     std::vector<std::pair<Eigen::VectorXd, int>> cuts;  // (q, the velocity vertex's member, or -1)
-    if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) cuts.push_back({cap.argmax, -1});
+    bool decay_cut = false, decay_undecided = false;
     if (direct) {
       const BranchAndBoundResult decay =
           SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
                                ShareOf(options, start, kCutSearchShares), kCapSearchTol, ViolationSearch::kCut);
       result.decay_violation_upper = decay.upper;
-      result.cuts_undecided = result.cuts_undecided || decay.stop == BoundStop::kBudget;
+      decay_undecided = decay.stop == BoundStop::kBudget;
       if (options.progress) {
         std::fprintf(stderr,
                      "[sdp] round %d: decay: max lambda(dM/dt + 2 alpha M - Y - Y^T) in [%.3g, %.3g] "
@@ -604,8 +599,24 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       }
       if (!(decay.stop == BoundStop::kProved || decay.lower <= kCutViolation * y_scale)) {
         cuts.push_back({decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member});
+        decay_cut = true;
       }
     }
+    if (cap_margin && !decay_cut && cap.stop == BoundStop::kBudget) {
+      cap_options.max_boxes = cap_max_boxes;
+      cap_options.time_budget_seconds = ShareOf(options, start, kCutSearchShares).time_budget_seconds;
+      cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
+    }
+    result.cap_violation_upper = cap.upper;
+    result.cuts_undecided = decay_undecided || (cap.stop == BoundStop::kBudget && !(cap_margin && decay_cut));
+    if (options.progress) {
+      std::fprintf(stderr,
+                   "[sdp] round %d: %zu samples, %s, cap: max lambda(Y - W M W) in [%.3g, %.3g] "
+                   "(%s, %ld boxes)\n",
+                   round, result.samples.size(), result.status.c_str(), cap.lower, cap.upper,
+                   ToString(cap.stop), cap.boxes);
+    }
+    if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) cuts.insert(cuts.begin(), {cap.argmax, -1});
     int added = 0;
     for (const auto& [cut, member] : cuts) {
       int same = -1;

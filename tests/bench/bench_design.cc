@@ -46,7 +46,7 @@ void BM_DesignGains_WG2(benchmark::State& state) {
 BENCHMARK(BM_DesignGains_WG2)->Unit(benchmark::kMillisecond);
 
 // The whole design of a 3-DOF arm (the PUMA 560's first three joints) in the direct form, on
-// state.range(0) threads (issue 16 asks for the 6-DOF PUMA; its workspace bounds do not close yet).
+// state.range(0) threads.
 void BM_DesignGains_PumaArm_Direct(benchmark::State& state) {
   DesignOptions options;
   options.form = DesignForm::kDirect;
@@ -79,6 +79,45 @@ void BM_VerifyPumaArmCertificate(benchmark::State& state) {
   state.counters["cells"] = cells;
 }
 BENCHMARK(BM_VerifyPumaArmCertificate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 6-DOF PUMA 560 (examples/puma560) in the direct form as docs/design.md section 3c runs it:
+// --cap-margin 0.1, --tol 0.01, 2 threads (a few minutes an iteration: one iteration).
+DesignOptions Puma560DirectOptions() {
+  DesignOptions options;
+  options.form = DesignForm::kDirect;
+  options.cap_margin = 0.1;
+  options.tol = 0.01;
+  options.threads = 2;
+  options.time_budget_seconds = 300.0;
+  return options;
+}
+
+void BM_DesignGains_Puma560(benchmark::State& state) {
+  const RobotModel model = testing::Puma560Example();
+  for (auto _ : state) {
+    const DesignResult r = DesignGains(model, Puma560DirectOptions());
+    benchmark::DoNotOptimize(r.certificate.alpha);
+    if (r.status != DesignStatus::kCertified) state.SkipWithError("not certified");
+    state.counters["alpha"] = r.certificate.alpha;
+  }
+}
+BENCHMARK(BM_DesignGains_Puma560)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// Every hypothesis of that design's certificate, as the gate proves it, on 2 threads.
+void BM_VerifyPuma560Certificate(benchmark::State& state) {
+  static const Certificate c = DesignGains(testing::Puma560Example(), Puma560DirectOptions()).certificate;
+  VerifyOptions options;
+  options.threads = 2;
+  int cells = 0;
+  for (auto _ : state) {
+    const VerifyReport report = VerifyCertificate(testing::Puma560Example(), c, options);
+    if (!report.AllProven()) state.SkipWithError("the PUMA 560's certificate is not proven");
+    cells = report.figures.cells;
+    benchmark::DoNotOptimize(report.alpha_proven);
+  }
+  state.counters["cells"] = cells;
+}
+BENCHMARK(BM_VerifyPuma560Certificate)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 void BM_DesignBounds_WG2(benchmark::State& state) {
   const RobotModel model = testing::Wg2ModelFromSpec();
