@@ -70,7 +70,8 @@ bool RefusedForTheRate(const wg2::GateResult& gate) {
 std::string RateAdvice(const wg2::RobotModel& model, const wg2::DesignOptions& options,
                        const wg2::DesignResult& refused, const wg2::VerifyOptions& verify) {
   const double limit = wg2::MaxStepBandwidth() * model.rate_hz;
-  const double lambda_max = refused.certificate.L_eigenvalue_max;
+  // The fastest mode attained (the direct form states a range widened from it).
+  const double lambda_max = refused.certification.L_attained_max;
   std::string text = "at rate_hz " + wg2::FormatNumber(model.rate_hz, 6) +
                      " the observer's fastest mode may be at most " + wg2::FormatNumber(limit, 4) +
                      " rad/s (backward Euler; verify/README.md, \"The discrete criterion\"); these "

@@ -636,6 +636,26 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
         ++added;
       }
     }
+    // The decay's cut was a state already sampled: the cap's screen stands alone, so its proof (or
+    // its cut) is made now.
+    if (added == 0 && cap_margin && cap.stop == BoundStop::kBudget && cap.boxes <= 1) {
+      cap_options.max_boxes = cap_max_boxes;
+      cap_options.time_budget_seconds = ShareOf(options, start, kCutSearchShares).time_budget_seconds;
+      cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
+      result.cap_violation_upper = cap.upper;
+      result.cuts_undecided = result.cuts_undecided || cap.stop == BoundStop::kBudget;
+      if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) {
+        bool sampled = false;
+        for (const Eigen::VectorXd& q : result.samples) {
+          sampled = sampled || Distance(q, cap.argmax) <= 1e-12 * (1.0 + cap.argmax.cwiseAbs().maxCoeff());
+        }
+        if (!sampled) {
+          result.samples.push_back(cap.argmax);
+          if (direct) members.push_back(initial_members(cap.argmax));
+          ++added;
+        }
+      }
+    }
     // None left (or only states already sampled: the solver's own tolerance): the back-off takes it,
     // and needs the violation's bound to the search tolerance, which a cut search stops short of
     // (refuted, or proven below the cut threshold but not below 0).
@@ -722,6 +742,8 @@ namespace {
 // The figures of certified gains for the reader: the L range, and the ultimate bound through cond(X).
 void FinishCertification(const RobotModel& model, const WorkspaceBounds& bounds, GainCertification* cert) {
   LEigenvalueRange(model, bounds, cert->Y, &cert->L_eigenvalue_min, &cert->L_eigenvalue_max);
+  cert->L_attained_min = cert->L_eigenvalue_min;
+  cert->L_attained_max = cert->L_eigenvalue_max;
   SingularValueDecomposition svd = Svd(cert->X);
   const Eigen::Index n = cert->X.rows();
   const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
@@ -1256,8 +1278,13 @@ std::string DesignSummary(const DesignResult& r) {
       << " for the same gains; --form direct designs Y for the decay condition itself (docs/design.md, "
          "section 3b)\n";
   }
-  s << "  eig(L(q)) = eig(Y M(q)^-1) over the workspace: [" << c.L_eigenvalue_min << ", "
-    << c.L_eigenvalue_max << "] rad/s\n";
+  s << "  eig(L(q)) = eig(Y M(q)^-1) over the workspace: ";
+  if (c.form == "direct") {
+    s << "within [" << c.L_eigenvalue_min << ", " << c.L_eigenvalue_max << "] rad/s (the range stated, with room for "
+      << "verify's proof), attained [" << g.L_attained_min << ", " << g.L_attained_max << "]\n";
+  } else {
+    s << "[" << c.L_eigenvalue_min << ", " << c.L_eigenvalue_max << "] rad/s\n";
+  }
   s << "  ultimate bound per unit kappa: " << c.ultimate_bound_per_kappa
     << " s (|e| <= this * kappa, kappa a bound of |d tau_d/dt|; sqrt(P_max / P_min) / alpha with P the "
        "eigenvalues of X^T M(q) X over the workspace";

@@ -168,7 +168,10 @@ struct GainCertification {
   // Direct form: certified lower bound of inf lambda_min(Y + Y^T - dM/dt - 2 alpha M) [kg*m^2/s].
   double decay_margin = 0.0;
   LmiCheck lmi;
-  double L_eigenvalue_min = 0.0, L_eigenvalue_max = 0.0;  // eig(Y M(q)^-1), LEigenvalueRange
+  // The stated range of eig(Y M(q)^-1): LEigenvalueRange's extremes, widened in the direct form
+  // (CertifyGains); the extremes themselves, attained at states, in L_attained_*.
+  double L_eigenvalue_min = 0.0, L_eigenvalue_max = 0.0;
+  double L_attained_min = 0.0, L_attained_max = 0.0;
   double ultimate_bound_per_kappa = 0.0;
   double seconds = 0.0;
 };

@@ -327,6 +327,7 @@ std::pair<WorkspaceTree::Box, WorkspaceTree::Box> WorkspaceTree::Halves(int node
       split = j;
     }
   }
+  if (split < 0) throw std::logic_error("WorkspaceTree::Halves: every side of the cell is at the floor");
   const double mid = 0.5 * (c.lo(split) + c.hi(split));
   Box a{c.lo, c.hi}, b{c.lo, c.hi};
   a.hi(split) = mid;

@@ -5,6 +5,9 @@
 // through the gate every driver runs, so a certificate here is one the observer runs; the gate's
 // proofs are verify's, independent of design/. Release only (NOT_SANITIZED): a 3-DOF design and
 // its gate take about 4 s in Release (2 cores), the planar arm's three 0.7 s together.
+#include <algorithm>
+#include <limits>
+
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
@@ -15,6 +18,8 @@
 
 namespace wg2::testing {
 namespace arm_design {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 GatedDesign Design(DesignForm form, double cap_margin = 0.0) {
   DesignOptions options;
@@ -62,12 +67,19 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
   const Eigen::MatrixXd& Y = m.result.certification.Y;
   const double y_scale = 20.0 * LambdaMax(m.result.bounds.M_star);
   ASSERT_FALSE(m.result.sdp.samples.empty());
+  double closest = -kInf;  // max over the samples of lambda_max(Y - 0.8 W M W)
   for (const Eigen::VectorXd& q : m.result.sdp.samples) {
     const Eigen::MatrixXd M = MassMatrix(Puma560ArmExample(), q);
     EXPECT_LT(LambdaMax(Y - 0.9 * 20.0 * M), 1e-6 * y_scale);
-    EXPECT_GT(LambdaMax(Y - 0.8 * 20.0 * M), 0.0);  // and not far below it: the SDP uses the room
+    closest = std::max(closest, LambdaMax(Y - 0.8 * 20.0 * M));
   }
+  EXPECT_GT(closest, 0.0);  // and not far below it: the SDP uses the room
+  // The last cut search proved the cap for the SDP's Y, which the certification took as it is.
+  EXPECT_EQ(m.result.certification.backoff, 0.0);
   EXPECT_GT(m.result.certification.cap_margin, 0.0);
+  EXPECT_LE(m.result.certificate.L_eigenvalue_max, 20.0);
+  EXPECT_NEAR(m.result.certificate.L_eigenvalue_min, 0.95 * m.result.certification.L_attained_min,
+              1e-12 * m.result.certification.L_attained_min);
   EXPECT_LT(m.result.certificate.alpha, c.alpha);
   EXPECT_GT(m.result.certificate.alpha, 0.8 * c.alpha);
 }

@@ -190,8 +190,20 @@ TEST(MassMatrixInterval, EntriesIgnoreTheJointsBeforeThem) {
             EXPECT_TRUE(Contains(M_box(i, j), M_moved(i, j))) << where << " entry " << i << "," << j;
           }
         }
+        std::vector<Eigen::MatrixXd> dM_moved;
+        value.Evaluate(moved, nullptr, &dM_moved);
         for (int i = 0; i < n; ++i) {
-          for (int j = 0; j < n; ++j) EXPECT_TRUE(Contains(M_box(i, j), M_moved(i, j))) << where;
+          for (int j = 0; j < n; ++j) {
+            EXPECT_TRUE(Contains(M_box(i, j), M_moved(i, j))) << where;
+            for (int m = 0; m < n; ++m) {
+              if (m <= std::min(i, j)) {  // exactly 0, and the double dynamics at rounding from it
+                EXPECT_TRUE(dM_box[m](i, j).lower() == 0.0 && dM_box[m](i, j).upper() == 0.0) << where;
+                EXPECT_NEAR(dM_moved[m](i, j), 0.0, 1e-12 * scale) << where;
+              } else {
+                EXPECT_TRUE(Contains(dM_box[m](i, j), dM_moved[m](i, j))) << where << " dM/dq_" << m;
+              }
+            }
+          }
         }
       }
     }

@@ -63,11 +63,10 @@ TEST(BranchAndBound, BracketsTheSampledMinimum) {
   const double sampled = SampledMinLambdaM(c);
   EXPECT_LE(r.lower, sampled);
   EXPECT_GE(r.upper, r.lower);
-  // The attained value is a real state's, so it cannot be below the true minimum; the proven
-  // lower bound is below the true minimum, hence below the sampled one, and within the gap of the
-  // attained value: the attained value exceeds the sampled minimum by less than the gap.
+  // The proven lower bound is below the sampled minimum (above), and the attained value, a real
+  // state's, is within the requested gap of it; the search stops there, so its attained value
+  // need not reach the finer grid's.
   EXPECT_LE(r.upper - r.lower, 2e-6 * std::fabs(r.upper));
-  EXPECT_LE(r.upper, sampled + 2e-6 * std::fabs(r.upper));
   EXPECT_NEAR(testing::LambdaMin(testing::MassMatrix(c.model, r.argmin_q)), r.estimate,
               1e-12 * std::fabs(r.estimate));
 }
