@@ -618,7 +618,8 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     }
     if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) cuts.insert(cuts.begin(), {cap.argmax, -1});
     int added = 0;
-    for (const auto& [cut, member] : cuts) {
+    // Adds the cut (q, member: the velocity vertex's, or -1) unless it is sampled already.
+    auto add_cut = [&](const Eigen::VectorXd& cut, int member) {
       int same = -1;
       for (std::size_t k = 0; k < result.samples.size(); ++k) {
         if (Distance(result.samples[k], cut) <= 1e-12 * (1.0 + cut.cwiseAbs().maxCoeff())) same = static_cast<int>(k);
@@ -635,7 +636,8 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
         std::sort(members[same].begin(), members[same].end());
         ++added;
       }
-    }
+    };
+    for (const auto& [cut, member] : cuts) add_cut(cut, member);
     // The decay's cut was a state already sampled: the cap's screen stands alone, so its proof (or
     // its cut) is made now.
     if (added == 0 && cap_margin && cap.stop == BoundStop::kBudget && cap.boxes <= 1) {
@@ -644,17 +646,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
       result.cap_violation_upper = cap.upper;
       result.cuts_undecided = result.cuts_undecided || cap.stop == BoundStop::kBudget;
-      if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) {
-        bool sampled = false;
-        for (const Eigen::VectorXd& q : result.samples) {
-          sampled = sampled || Distance(q, cap.argmax) <= 1e-12 * (1.0 + cap.argmax.cwiseAbs().maxCoeff());
-        }
-        if (!sampled) {
-          result.samples.push_back(cap.argmax);
-          if (direct) members.push_back(initial_members(cap.argmax));
-          ++added;
-        }
-      }
+      if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) add_cut(cap.argmax, -1);
     }
     // None left (or only states already sampled: the solver's own tolerance): the back-off takes it,
     // and needs the violation's bound to the search tolerance, which a cut search stops short of

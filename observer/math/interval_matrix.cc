@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace wg2 {
 
@@ -58,17 +59,25 @@ IntervalMatrix SymmetricPart(const IntervalMatrix& a) {
   return s;
 }
 
+Interval Intersect(const Interval& a, const Interval& b, const char* what) {
+  const std::optional<Interval> x = Intersection(a, b);
+  if (!x) {
+    std::ostringstream message;
+    message << "wg2: two enclosures of " << what << " are disjoint: " << a << " and " << b
+            << " (an enclosure is unsound; no proof can be trusted)";
+    throw std::logic_error(message.str());
+  }
+  return *x;
+}
+
 IntervalMatrix Intersect(const IntervalMatrix& a, const IntervalMatrix& b, const char* what) {
   IntervalMatrix out(a.rows(), a.cols());
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
     for (Eigen::Index j = 0; j < a.cols(); ++j) {
       const std::optional<Interval> x = Intersection(a(i, j), b(i, j));
-      if (!x) {
-        std::ostringstream message;
-        message << "wg2: two enclosures of " << what << "(" << i << "," << j
-                << ") are disjoint: " << a(i, j) << " and " << b(i, j)
-                << " (an enclosure is unsound; no proof can be trusted)";
-        throw std::logic_error(message.str());
+      if (!x) {  // throws, naming the entry (the name is built only then)
+        const std::string entry = std::string(what) + "(" + std::to_string(i) + "," + std::to_string(j) + ")";
+        Intersect(a(i, j), b(i, j), entry.c_str());
       }
       out(i, j) = *x;
     }

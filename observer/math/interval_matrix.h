@@ -33,6 +33,8 @@ IntervalMatrix SymmetricPart(const IntervalMatrix& a);
 // too, and is tighter. An empty intersection can only come from an unsound enclosure: no bound built
 // on it can be trusted, so it throws std::logic_error naming `what` and the entry.
 IntervalMatrix Intersect(const IntervalMatrix& a, const IntervalMatrix& b, const char* what);
+// The same for one enclosed value.
+Interval Intersect(const Interval& a, const Interval& b, const char* what);
 // Intersect(a, a^T): entries (i, j) and (j, i) of an enclosure of a symmetric matrix.
 IntervalMatrix Symmetrized(const IntervalMatrix& a, const char* what);
 

@@ -13,8 +13,6 @@
 #define WG2_OBSERVER_MATH_MASS_MATRIX_EVAL_H_
 
 #include <memory>
-#include <optional>
-#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -71,11 +69,10 @@ inline bool Varies(const ceres::Jet<Interval, 1>& x) {
   return Varies(x.a) || !(x.v(0).lower() == 0.0 && x.v(0).upper() == 0.0);
 }
 
-// *a intersected with b; both enclose the same value, so disjoint ones mean an unsound enclosure.
+// *a intersected with b, by the intersection policy of interval_matrix.h (both enclose the same
+// value).
 inline void IntersectInto(Interval* a, const Interval& b) {
-  const std::optional<Interval> x = Intersection(*a, b);
-  if (!x) throw std::logic_error("wg2: two enclosures of an entry of M or dM/dq (frame invariance) are disjoint");
-  *a = *x;
+  *a = Intersect(*a, b, "an entry of M or dM/dq (frame invariance)");
 }
 inline void IntersectInto(ceres::Jet<Interval, 1>* a, const ceres::Jet<Interval, 1>& b) {
   IntersectInto(&a->a, b.a);

@@ -60,6 +60,20 @@ void BM_DesignGains_PumaArm_Direct(benchmark::State& state) {
 }
 BENCHMARK(BM_DesignGains_PumaArm_Direct)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Every hypothesis of `c`, as the gate proves it, on `threads` threads; the cells in a counter.
+void RunVerification(benchmark::State& state, const RobotModel& model, const Certificate& c, int threads) {
+  VerifyOptions options;
+  options.threads = threads;
+  int cells = 0;
+  for (auto _ : state) {
+    const VerifyReport report = VerifyCertificate(model, c, options);
+    if (!report.AllProven()) state.SkipWithError(("the " + model.name + " certificate is not proven").c_str());
+    cells = report.figures.cells;
+    benchmark::DoNotOptimize(report.alpha_proven);
+  }
+  state.counters["cells"] = cells;
+}
+
 // Every hypothesis of that design's certificate, as the gate proves it, on state.range(0) threads.
 void BM_VerifyPumaArmCertificate(benchmark::State& state) {
   static const Certificate c = [] {
@@ -67,16 +81,7 @@ void BM_VerifyPumaArmCertificate(benchmark::State& state) {
     options.form = DesignForm::kDirect;
     return DesignGains(testing::Puma560ArmExample(), options).certificate;
   }();
-  VerifyOptions options;
-  options.threads = static_cast<int>(state.range(0));
-  int cells = 0;
-  for (auto _ : state) {
-    const VerifyReport report = VerifyCertificate(testing::Puma560ArmExample(), c, options);
-    if (!report.AllProven()) state.SkipWithError("the PUMA arm's certificate is not proven");
-    cells = report.figures.cells;
-    benchmark::DoNotOptimize(report.alpha_proven);
-  }
-  state.counters["cells"] = cells;
+  RunVerification(state, testing::Puma560ArmExample(), c, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_VerifyPumaArmCertificate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -106,16 +111,7 @@ BENCHMARK(BM_DesignGains_Puma560)->Iterations(1)->Unit(benchmark::kSecond)->UseR
 // Every hypothesis of that design's certificate, as the gate proves it, on 2 threads.
 void BM_VerifyPuma560Certificate(benchmark::State& state) {
   static const Certificate c = DesignGains(testing::Puma560Example(), Puma560DirectOptions()).certificate;
-  VerifyOptions options;
-  options.threads = 2;
-  int cells = 0;
-  for (auto _ : state) {
-    const VerifyReport report = VerifyCertificate(testing::Puma560Example(), c, options);
-    if (!report.AllProven()) state.SkipWithError("the PUMA 560's certificate is not proven");
-    cells = report.figures.cells;
-    benchmark::DoNotOptimize(report.alpha_proven);
-  }
-  state.counters["cells"] = cells;
+  RunVerification(state, testing::Puma560Example(), c, 2);
 }
 BENCHMARK(BM_VerifyPuma560Certificate)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
