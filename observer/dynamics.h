@@ -28,6 +28,7 @@
 #ifndef WG2_OBSERVER_DYNAMICS_H_
 #define WG2_OBSERVER_DYNAMICS_H_
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>  // cross products
@@ -174,18 +175,19 @@ void ForwardPoses(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N>& q,
   }
 }
 
-// Link frames, joint axes, COM positions and the COM Jacobians Jv_i, Jw_i at q.
+// Link frames, joint axes, COM positions and the COM Jacobians Jv_i, Jw_i at q (their columns from
+// joint `first` on: those before it are left as they were, see ComputeMassMatrixDerivatives).
 template <typename Scalar, int N>
 void ForwardKinematics(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N>& q,
-                       DynamicsData<Scalar, N>* data) {
+                       DynamicsData<Scalar, N>* data, int first = 0) {
   ForwardPoses(chain, q, data);
   const int n = chain.dof();
   // Jacobians: column j of link i (j <= i) from joint j's axis s_j through its point o_{j-1}.
-  for (int i = 0; i < n; ++i) {
+  for (int i = first; i < n; ++i) {
     // Columns j > i stay zero from DynamicsData's constructor: nothing writes them.
     auto& Jv = data->Jv[i];
     auto& Jw = data->Jw[i];
-    for (int j = 0; j <= i; ++j) {
+    for (int j = first; j <= i; ++j) {
       const Vector3<Scalar>& s = data->axis[j];
       if (chain.links[j].type == JointType::kRevolute) {
         const Vector3<Scalar> r = data->com[i] - data->joint_origin[j];
@@ -201,43 +203,46 @@ void ForwardKinematics(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N
 
 namespace internal {
 
-// M from the kinematics already in data; also leaves R_i^T Jw_i and I_i R_i^T Jw_i in data.
+// M from the kinematics already in data; also leaves R_i^T Jw_i and I_i R_i^T Jw_i in data. Only
+// M's block of rows and columns first.. (ComputeMassMatrixDerivatives), the rest zero.
 template <typename Scalar, int N>
-void AccumulateMassMatrix(const ChainTpl<Scalar, N>& chain, DynamicsData<Scalar, N>* data) {
+void AccumulateMassMatrix(const ChainTpl<Scalar, N>& chain, DynamicsData<Scalar, N>* data, int first = 0) {
   const int n = chain.dof();
   data->M.setZero();
-  for (int i = 0; i < n; ++i) {
+  // Link i enters the entries (a, b) with a, b <= i alone: the block needs the links from `first` on.
+  for (int i = first; i < n; ++i) {
     const auto& Jv = data->Jv[i];
     const auto& Jw = data->Jw[i];
     // The rotational part in the axes of frame {i}, where the inertia is constant:
     // Jw^T R I R^T Jw = (R^T Jw)^T I (R^T Jw). One product at a time into preallocated buffers: a
     // nested lazyProduct makes Eigen evaluate the inner product into a heap temporary when N is
     // Eigen::Dynamic.
-    const int cols = i + 1;  // joints beyond i do not move link i: those columns are zero
-    data->Jw_local[i].leftCols(cols).noalias() =
-        data->rotation[i].transpose().lazyProduct(Jw.leftCols(cols));
-    data->IJw[i].leftCols(cols).noalias() =
-        chain.links[i].inertia.lazyProduct(data->Jw_local[i].leftCols(cols));
-    data->M.topLeftCorner(cols, cols).noalias() +=
-        chain.links[i].mass * Jv.leftCols(cols).transpose().lazyProduct(Jv.leftCols(cols));
-    data->M.topLeftCorner(cols, cols).noalias() +=
-        data->Jw_local[i].leftCols(cols).transpose().lazyProduct(data->IJw[i].leftCols(cols));
+    const int cols = i + 1 - first;  // joints beyond i do not move link i: those columns are zero
+    data->Jw_local[i].middleCols(first, cols).noalias() =
+        data->rotation[i].transpose().lazyProduct(Jw.middleCols(first, cols));
+    data->IJw[i].middleCols(first, cols).noalias() =
+        chain.links[i].inertia.lazyProduct(data->Jw_local[i].middleCols(first, cols));
+    data->M.block(first, first, cols, cols).noalias() +=
+        chain.links[i].mass * Jv.middleCols(first, cols).transpose().lazyProduct(Jv.middleCols(first, cols));
+    data->M.block(first, first, cols, cols).noalias() +=
+        data->Jw_local[i].middleCols(first, cols).transpose().lazyProduct(data->IJw[i].middleCols(first, cols));
   }
   // The rotor turns with its joint at gear_ratio times its rate: its kinetic energy
   // 1/2 armature dq_i^2 adds armature to M(i, i) alone, constant, so dM/dq, C and G keep none of it.
-  for (int i = 0; i < n; ++i) data->M(i, i) += chain.links[i].armature;
+  for (int i = first; i < n; ++i) data->M(i, i) += chain.links[i].armature;
 }
 
-// dM/dq_k from the kinematics already in data and Jw_local, IJw (AccumulateMassMatrix first).
+// dM/dq_k from the kinematics already in data and Jw_local, IJw (AccumulateMassMatrix first), in
+// the block of rows and columns first.. for k > first (the rest zero).
 template <typename Scalar, int N>
 void AccumulateMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain,
-                                     DynamicsData<Scalar, N>* data) {
+                                     DynamicsData<Scalar, N>* data, int first = 0) {
   const int n = chain.dof();
   for (int k = 0; k < n; ++k) data->dM_dq[k].setZero();
   auto& dJv = data->dJv;
   auto& dJw = data->dJw;
   auto& SJw = data->SJw;
-  for (int i = 0; i < n; ++i) {
+  for (int i = first; i < n; ++i) {
     const auto& Jv = data->Jv[i];
     const auto& Jw = data->Jw[i];
     const auto& Jl = data->Jw_local[i];
@@ -245,13 +250,13 @@ void AccumulateMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain,
     const Scalar m = chain.links[i].mass;
     // Joints beyond i do not move link i. Joint 1 moves the whole chain rigidly about (along) an
     // axis fixed in the base, which changes no link's kinetic energy: dM/dq_1 = 0, so k starts at
-    // the second joint.
-    // Only the leading (i + 1) columns: joints beyond i do not move link i.
-    const int cols = i + 1;
-    for (int k = 1; k <= i; ++k) {
+    // the second joint (and after `first`: dM_ab/dq_k = 0 for k <= min(a, b), mass_matrix_eval.h).
+    // Only the columns first..i: joints beyond i do not move link i.
+    const int cols = i + 1 - first;
+    for (int k = std::max(1, first + 1); k <= i; ++k) {
       const Vector3<Scalar> wk = Jw.col(k);
       const Vector3<Scalar> wk_local = Jl.col(k);
-      for (int j = 0; j <= i; ++j) {
+      for (int j = first; j <= i; ++j) {
         dJv.col(j) = (j < k) ? Vector3<Scalar>(Jw.col(j).cross(Jv.col(k)))
                              : Vector3<Scalar>(wk.cross(Jv.col(j)));
         // Rotational terms in the axes of {i}, like IJw: R^T (a x b) = (R^T a) x (R^T b).
@@ -267,10 +272,10 @@ void AccumulateMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain,
       //   Jw^T dI0 Jw = -(SJw^T IJw) - (SJw^T IJw)^T,   SJw = [wk]x Jw,  IJw = I0 Jw,
       // hence dM_i/dq_k = A + A^T with A = m Jv^T dJv + IJw^T dJw - SJw^T IJw.
       auto A = data->A.topLeftCorner(cols, cols);
-      A.noalias() = m * Jv.leftCols(cols).transpose().lazyProduct(dJv.leftCols(cols));
-      A.noalias() += IJw.leftCols(cols).transpose().lazyProduct(dJw.leftCols(cols));
-      A.noalias() -= SJw.leftCols(cols).transpose().lazyProduct(IJw.leftCols(cols));
-      data->dM_dq[k].topLeftCorner(cols, cols) += A + A.transpose();
+      A.noalias() = m * Jv.middleCols(first, cols).transpose().lazyProduct(dJv.middleCols(first, cols));
+      A.noalias() += IJw.middleCols(first, cols).transpose().lazyProduct(dJw.middleCols(first, cols));
+      A.noalias() -= SJw.middleCols(first, cols).transpose().lazyProduct(IJw.middleCols(first, cols));
+      data->dM_dq[k].block(first, first, cols, cols) += A + A.transpose();
     }
   }
 }
@@ -285,13 +290,17 @@ void ComputeMassMatrix(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N
   internal::AccumulateMassMatrix(chain, data);
 }
 
-// M(q) and its partial derivatives dM/dq_k (data->dM_dq[k]).
+// M(q) and its partial derivatives dM/dq_k (data->dM_dq[k]). With first > 0, only their block of
+// rows and columns first.. (and dM/dq_k for k > first; the rest zero, the Jacobians' columns before
+// `first` stale): the entries the frame invariance re-evaluates (observer/math/mass_matrix_eval.h),
+// at a fraction of the cost (on a 6-DOF arm the block from joint 2 has 55 of the 91 link-entry
+// products, from joint 3 30).
 template <typename Scalar, int N>
 void ComputeMassMatrixDerivatives(const ChainTpl<Scalar, N>& chain, const VectorN<Scalar, N>& q,
-                                  DynamicsData<Scalar, N>* data) {
-  ForwardKinematics(chain, q, data);
-  internal::AccumulateMassMatrix(chain, data);
-  internal::AccumulateMassMatrixDerivatives(chain, data);
+                                  DynamicsData<Scalar, N>* data, int first = 0) {
+  ForwardKinematics(chain, q, data, first);
+  internal::AccumulateMassMatrix(chain, data, first);
+  internal::AccumulateMassMatrixDerivatives(chain, data, first);
 }
 
 // G(q) from the kinematics already in data (call ForwardKinematics or a Compute* function first).

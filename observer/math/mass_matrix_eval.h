@@ -100,7 +100,7 @@ void MassMatrixEvaluator<Scalar, N>::TightenByFrameInvariance(const Vector& q) {
       if (!varied_before) continue;
       bool varies_after = false;
       for (int m = k + 1; m < n; ++m) varies_after = varies_after || Varies(q(m));
-      ComputeMassMatrixDerivatives(chain_, q_rebased_, &rebased_);
+      ComputeMassMatrixDerivatives(chain_, q_rebased_, &rebased_, k);  // the block from k: all that is read
       // Entries (i, j) with min(i, j) = k, or >= k once nothing after k varies.
       const int last = varies_after ? k : n - 1;
       for (int i = k; i <= last; ++i) {

@@ -384,5 +384,54 @@ TEST(IntervalDynamics, GravityAndMassMatrixEntryPointsMatchComputeDynamics) {
   ExpectPartialEntryPointsAgree<Eigen::Dynamic>(wg2::testing::ThreeDofPrismaticArm(), 402);
 }
 
+// ComputeMassMatrixDerivatives from joint `first` on (what the frame invariance re-evaluates,
+// observer/math/mass_matrix_eval.h): the block of rows and columns first.. of M and of dM/dq_k,
+// k > first, is the full evaluation's, to the bit, over boxes and in double; the rest is zero. Run
+// on a scratch that held another evaluation before, as the evaluator's does.
+template <int N>
+void ExpectBlockFromFirstJointMatchesTheFullEvaluation(const RobotModel& model, std::uint64_t seed) {
+  const auto chain = MakeChain<Interval, N>(model);
+  const auto chain_double = MakeChain<double, N>(model);
+  std::mt19937_64 rng(seed);
+  const int n = model.dof();
+  DynamicsData<Interval, N> full(n), block(n);
+  DynamicsData<double, N> full_double(n), block_double(n);
+  for (int b = 0; b < 6; ++b) {
+    const Box box = RandomBox(model, rng, b == 0);
+    const VectorN<Interval, N> q = BoxOf<N>(box.q_lo, box.q_hi);
+    VectorN<double, N> point(n);
+    for (int i = 0; i < n; ++i) point(i) = q(i).mid();
+    ComputeMassMatrixDerivatives(chain, q, &full);
+    ComputeMassMatrixDerivatives(chain_double, point, &full_double);
+    for (int first = 0; first < n; ++first) {
+      ComputeMassMatrixDerivatives(chain, q, &block, first);
+      ComputeMassMatrixDerivatives(chain_double, point, &block_double, first);
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          const bool inside = i >= first && j >= first;
+          const std::string where = model.name + ": first " + std::to_string(first) + ", entry (" +
+                                    std::to_string(i) + ", " + std::to_string(j) + ")";
+          EXPECT_TRUE(Identical(block.M(i, j), inside ? full.M(i, j) : Interval(0.0))) << where;
+          EXPECT_EQ(block_double.M(i, j), inside ? full_double.M(i, j) : 0.0) << where;
+          for (int k = 0; k < n; ++k) {
+            const bool wanted = inside && k > first;
+            EXPECT_TRUE(Identical(block.dM_dq[k](i, j), wanted ? full.dM_dq[k](i, j) : Interval(0.0)))
+                << where << ", dM/dq_" << k;
+            EXPECT_EQ(block_double.dM_dq[k](i, j), wanted ? full_double.dM_dq[k](i, j) : 0.0)
+                << where << ", dM/dq_" << k;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(IntervalDynamics, MassMatrixBlockFromAJointIsTheFullEvaluationsBlock) {
+  ExpectBlockFromFirstJointMatchesTheFullEvaluation<2>(wg2::testing::Wg2ModelFromSpec(), 501);
+  ExpectBlockFromFirstJointMatchesTheFullEvaluation<Eigen::Dynamic>(wg2::testing::ThreeDofPrismaticArm(), 502);
+  ExpectBlockFromFirstJointMatchesTheFullEvaluation<Eigen::Dynamic>(wg2::testing::PlacedFiveDofArm(), 503);
+  ExpectBlockFromFirstJointMatchesTheFullEvaluation<Eigen::Dynamic>(wg2::testing::Puma560Example(), 504);
+}
+
 }  // namespace
 }  // namespace wg2
