@@ -57,21 +57,50 @@ void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, 
     delta[s] = Hull(delta_lo[s], delta_hi[s]);
     half[s] = std::max(Magnitude(delta_lo[s]), Magnitude(delta_hi[s]));
   }
+  // The exact matrices are symmetric, so (i, j) and (j, i) may be intersected; it also makes the
+  // midpoint slopes, hence S(delta) and the remainder E, exactly symmetric (the vertex argument
+  // is over symmetric matrices).
+  const std::size_t members = at_centre.size();
+  std::vector<IntervalMatrix> centred(members);
   std::vector<double> influence(d, 0.0);
-  double upper = -kInf;
+  std::vector<double> value(members);
   centre->value = -kInf;
-  for (std::size_t l = 0; l < at_centre.size(); ++l) {
-    // The exact matrices are symmetric, so (i, j) and (j, i) may be intersected; it also makes the
-    // midpoint slopes, hence S(delta) and the remainder E, exactly symmetric (the vertex argument
-    // is over symmetric matrices).
-    const IntervalMatrix a = Symmetrized(at_centre[l], "a centred enclosure");
+  for (std::size_t l = 0; l < members; ++l) {
+    centred[l] = Symmetrized(at_centre[l], "a centred enclosure");
     for (int s = 0; s < d; ++s) slopes[l][s] = Symmetrized(slopes[l][s], "a slope enclosure");
+    for (int s = 0; s < d; ++s) {
+      double m = 0.0;
+      for (Eigen::Index i = 0; i < slopes[l][s].rows(); ++i) {
+        for (Eigen::Index j = 0; j < slopes[l][s].cols(); ++j) m = std::max(m, Magnitude(slopes[l][s](i, j)));
+      }
+      influence[s] = std::max(influence[s], half[s] * m);
+    }
+    {
+      const NearestRoundingSection nearest;
+      value[l] = LambdaMax(Mid(centred[l]));
+    }
+    if (value[l] > centre->value) {
+      centre->value = value[l];
+      centre->member = static_cast<int>(l);
+    }
+  }
+  // The box's bound is the largest member's: members are bounded largest centre first, and each
+  // bound is refined only while it is above the largest so far (LambdaMaxUpper's `enough`), which
+  // gives the same box bound as refining all of them (a member that ends at or below the bound so
+  // far cannot raise it; one above it is refined as without). Most members of a velocity-vertex
+  // family lie well below the largest: on the PUMA 560's zeta they cost most of a box's time.
+  std::vector<std::size_t> order(members);
+  for (std::size_t l = 0; l < members; ++l) order[l] = l;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return value[x] > value[y]; });
+  double upper = -kInf;
+  for (const std::size_t l : order) {
+    const IntervalMatrix& a = centred[l];
     const Eigen::Index n = a.rows();
     // First-order enclosure.
     IntervalMatrix first = a;
     for (int s = 0; s < d; ++s) first += slopes[l][s] * delta[s];
-    double bound = LambdaMaxUpper(first);
-    if (d <= kMaxVertexDims) {
+    double bound = LambdaMaxUpper(first, upper);
+    if (d <= kMaxVertexDims && bound > upper) {
       // Second-order (mean-value) bound: vertices of S(delta) plus the radius term.
       std::vector<IntervalMatrix> mid(d);
       IntervalMatrix radius_sum = IntervalMatrix::Zero(n, n);
@@ -92,31 +121,16 @@ void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, 
           remainder(i, j) = Interval(-e, e);
         }
       }
+      // min(bound, max over the vertices): once a vertex reaches `bound`, the rest cannot lower it.
       double vertex_max = -kInf;
-      for (long bits = 0; bits < (1L << d); ++bits) {
+      for (long bits = 0; bits < (1L << d) && vertex_max < bound; ++bits) {
         IntervalMatrix vertex = a + remainder;
         for (int s = 0; s < d; ++s) vertex += mid[s] * (((bits >> s) & 1) ? delta_hi[s] : delta_lo[s]);
-        vertex_max = std::max(vertex_max, LambdaMaxUpper(vertex));
+        vertex_max = std::max(vertex_max, LambdaMaxUpper(vertex, upper));
       }
       bound = std::min(bound, vertex_max);
     }
     upper = std::max(upper, bound);
-    for (int s = 0; s < d; ++s) {
-      double m = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        for (Eigen::Index j = 0; j < n; ++j) m = std::max(m, Magnitude(slopes[l][s](i, j)));
-      }
-      influence[s] = std::max(influence[s], half[s] * m);
-    }
-    double value = 0.0;
-    {
-      const NearestRoundingSection nearest;
-      value = LambdaMax(Mid(a));
-    }
-    if (value > centre->value) {
-      centre->value = value;
-      centre->member = static_cast<int>(l);
-    }
   }
   centre->q = c;
   node->upper = upper;

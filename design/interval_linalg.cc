@@ -36,12 +36,14 @@ double GershgorinUpper(const IntervalMatrix& s) {
 // proven bound `upper`, each step a direct proof that mu I - S is positive definite for every S in
 // the interval matrix (interval LDL^T on the whole matrix, not its midpoint), recovers what an
 // anisotropic radius allows (e.g. a large uncertain M_11 next to a small, sharp M_33).
-double Refined(const IntervalMatrix& s, double estimate, double upper) {
+// It stops once the bound is at or below `enough` (LambdaMaxUpper), so a result above it is the
+// same as without.
+double Refined(const IntervalMatrix& s, double estimate, double upper, double enough) {
   const Eigen::Index n = s.rows();
   if (n < 2 || !std::isfinite(upper)) return upper;
   double lo = estimate;
   double hi = upper;
-  for (int step = 0; step < kRefinementSteps && hi - lo > 1e-3 * (hi - estimate); ++step) {
+  for (int step = 0; step < kRefinementSteps && hi - lo > 1e-3 * (hi - estimate) && hi > enough; ++step) {
     const double mu = 0.5 * (lo + hi);
     IntervalMatrix shifted(n, n);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -102,7 +104,7 @@ double LambdaMin(const Eigen::MatrixXd& s) {
   return solver.eigenvalues()(0);
 }
 
-double LambdaMaxUpper(const IntervalMatrix& a) {
+double LambdaMaxUpper(const IntervalMatrix& a, double enough) {
   const Eigen::Index n = a.rows();
   if (n == 0 || a.cols() != n || !AllFinite(a)) return kInf;
   // Interval arithmetic only (observer/math/interval.h), but for the eigen-solver below; the
@@ -142,10 +144,10 @@ double LambdaMaxUpper(const IntervalMatrix& a) {
       }
     }
     if (CertainlyPositiveDefinite(shifted)) {
-      return Refined(s, estimate, std::min(gershgorin, AddUp(mu, radius_norm.upper())));
+      return Refined(s, estimate, std::min(gershgorin, AddUp(mu, radius_norm.upper())), enough);
     }
   }
-  return Refined(s, estimate, gershgorin);
+  return Refined(s, estimate, gershgorin, enough);
 }
 
 double LambdaMinLower(const IntervalMatrix& a) { return -LambdaMaxUpper(-a); }

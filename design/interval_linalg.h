@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "observer/math/constants.h"
 #include "observer/math/interval.h"
 #include "observer/math/interval_matrix.h"
 
@@ -43,8 +44,11 @@ namespace wg2 {
 // LDL^T with certainly positive pivots; `a` is symmetrized first).
 bool CertainlyPositiveDefinite(const IntervalMatrix& a);
 
-// Certified upper bound of lambda_max(S) over the symmetric S enclosed by `a` (file comment).
-double LambdaMaxUpper(const IntervalMatrix& a);
+// Certified upper bound of lambda_max(S) over the symmetric S enclosed by `a` (file comment). Its
+// refinement stops once the bound is at or below `enough`, for a caller that only needs to know
+// that (a branch-and-bound box's member below the box's bound so far): a result above `enough` is
+// the one without it.
+double LambdaMaxUpper(const IntervalMatrix& a, double enough = -kInf);
 // Certified lower bound of lambda_min(S): -LambdaMaxUpper(-a).
 double LambdaMinLower(const IntervalMatrix& a);
 // Certified upper bound of |S|_2 = max(lambda_max(S), -lambda_min(S)).

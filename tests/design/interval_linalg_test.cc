@@ -61,6 +61,40 @@ TEST(LambdaMaxUpper, BoundsEveryMemberOfRandomIntervalMatrices) {
   }
 }
 
+// With `enough` (a branch-and-bound box's bound so far): a result above it is the one without it,
+// to the bit; at or below it, it is still an upper bound, and the one without it is too.
+TEST(LambdaMaxUpper, StopsAtEnoughWithoutChangingABoundAboveIt) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int stopped = 0, unchanged = 0;
+  for (int trial = 0; trial < kMatrices; ++trial) {
+    const int n = 2 + trial % 5;
+    const Eigen::MatrixXd centre = RandomSymmetric(n, rng);
+    const double radius = std::pow(10.0, -1.0 - 5.0 * unit(rng));
+    IntervalMatrix a(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) a(i, j) = a(j, i) = Interval(centre(i, j) - radius, centre(i, j) + radius);
+    const double full = LambdaMaxUpper(a);
+    SymmetricEigenSolver eig = SymmetricEigen(centre, Eigen::EigenvaluesOnly);
+    const double attained = eig.eigenvalues().maxCoeff();
+    // Targets around the bound: below what is attained, between, and above it.
+    for (const double enough : {attained - 1.0, attained, 0.5 * (attained + full), full, full + 1.0}) {
+      const double bound = LambdaMaxUpper(a, enough);
+      EXPECT_GE(bound, attained) << "trial " << trial;
+      if (bound > enough) {
+        EXPECT_EQ(bound, full) << "trial " << trial << ", enough " << enough;
+        ++unchanged;
+      } else {
+        EXPECT_LE(full, enough) << "trial " << trial;
+        EXPECT_GE(bound, full) << "trial " << trial << ": a stopped refinement is not tighter";
+        ++stopped;
+      }
+    }
+  }
+  EXPECT_GT(stopped, kMatrices) << "the targets at and above the bound stop the refinement";
+  EXPECT_GT(unchanged, kMatrices) << "the targets below the bound leave it as it is";
+}
+
 TEST(LambdaMaxUpper, IsTightOnPointMatrices) {
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < kMatrices; ++trial) {
