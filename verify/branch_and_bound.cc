@@ -37,10 +37,10 @@ double Objective::Scale(const MassValues& mass, const Eigen::VectorXd& v) const 
 AffineObjective::AffineObjective(AffineMatrixFunction a, bool b_is_identity, AffineMatrixFunction b)
     : a_(std::move(a)), b_(std::move(b)), b_is_identity_(b_is_identity) {}
 
-double AffineObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+double AffineObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const {
   const CentredEnclosure a = a_.EncloseCentred(cell, v);
-  if (b_is_identity_) return LambdaMinLowerBound(a);
-  return GeneralizedLambdaMinLowerBound(a, b_.EncloseCentred(cell, v));
+  if (b_is_identity_) return LambdaMinLowerBound(a, enough);
+  return GeneralizedLambdaMinLowerBound(a, b_.EncloseCentred(cell, v), enough);
 }
 
 EigenEstimate AffineObjective::Estimate(const MassValues& mass, const Eigen::VectorXd& v) const {
@@ -91,7 +91,7 @@ IntervalMatrix DiscreteObjective::Remainder(const IntervalMatrix& M, const Inter
   return half_h_ * (YtMinv * Yi_ - YtMinv * D - D * MinvY) - half_h2_ * (YtMinv * D * MinvY);
 }
 
-double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const {
+double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const {
   const int n = static_cast<int>(cell.at_centre.M.rows());
   AffineMatrixFunction mass;
   mass.mass_coefficient = 1.0;
@@ -122,7 +122,7 @@ double DiscreteObjective::LowerBound(const CellEnclosure& cell, const Eigen::Vec
   a.centre += flat;
   if (a.naive.size()) a.naive += flat;
   upward.reset();
-  return GeneralizedLambdaMinLowerBound(a, m);
+  return GeneralizedLambdaMinLowerBound(a, m, enough);
 }
 
 EigenEstimate DiscreteObjective::Estimate(const MassValues& mass, const Eigen::VectorXd& v) const {
@@ -189,9 +189,24 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   // The cell's own bound: thread-safe (the objective and the cell are read only).
   auto cell_lower = [&](int node) {
     const CellEnclosure& cell = tree->cell(node);
+    // The vertices lowest estimate at the centre first, each bound refined only while it is below
+    // the lowest so far (Objective::LowerBound's `enough`): the same cell bound as refining every
+    // one, where most vertices lie well above the lowest (PUMA 560: most of a cell's time).
+    std::vector<std::pair<double, std::size_t>> order;
+    if (vertices.size() > 1) {
+      const MassValues centre = MidpointValues(cell.at_centre);
+      for (std::size_t v = 0; v < vertices.size(); ++v) {
+        const EigenEstimate e = objective.Estimate(centre, vertices[v]);
+        order.push_back({e.ok && std::isfinite(e.value) ? e.value : -kInf, v});
+      }
+      std::stable_sort(order.begin(), order.end(),
+                       [](const auto& x, const auto& y) { return x.first < y.first; });
+    } else {
+      order.push_back({0.0, 0});
+    }
     double lower = kInf;
-    for (const Eigen::VectorXd& v : vertices) {
-      lower = std::min(lower, objective.LowerBound(cell, v));
+    for (const auto& [estimate, v] : order) {
+      lower = std::min(lower, objective.LowerBound(cell, vertices[v], lower));
     }
     return lower;
   };

@@ -38,7 +38,9 @@ class Objective {
   virtual ~Objective() = default;
   virtual bool uses_velocity() const = 0;
   // Rigorous lower bound of f over the cell at velocity vertex v; -inf when none is proven.
-  virtual double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const = 0;
+  // `enough`: a bound at or above it is all the caller needs (the lowest of a cell's vertices so
+  // far): its refinement may stop there, so a result below `enough` is the one without it.
+  virtual double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const = 0;
   // Double estimate at a point from the double M and dM/dq_k there.
   virtual EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const = 0;
   // Rigorous upper bound of f at a concrete state, from point enclosures of M and dM/dq_k at q and
@@ -55,7 +57,7 @@ class AffineObjective final : public Objective {
  public:
   AffineObjective(AffineMatrixFunction a, bool b_is_identity, AffineMatrixFunction b = {});
   bool uses_velocity() const override { return a_.uses_velocity() || b_.uses_velocity(); }
-  double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
+  double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const override;
   EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const override;
   StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
   // The largest |eigenvalue| of the pencil (A, B): f itself can be far smaller than A and B.
@@ -82,7 +84,7 @@ class DiscreteObjective final : public Objective {
   DiscreteObjective(const Eigen::MatrixXd& Y, const Interval& h, const Eigen::VectorXd& dq_max,
                     const CellEnclosure& root, const std::vector<int>& branch_joints);
   bool uses_velocity() const override { return true; }
-  double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v) const override;
+  double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const override;
   EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const override;
   StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
 

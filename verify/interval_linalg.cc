@@ -113,10 +113,13 @@ double LastPivotLower(const IntervalMatrix& a) {
 // diagonal entry. (A' - mu B' > 0 with B' > 0 gives u^T A' u / u^T B' u > mu for every u.) The last
 // pivot's lower end g(mu) falls with slope ~ (P^T B P)_nn; Newton steps on g from hi, then
 // bisection. Only values of mu that pass the test are returned.
+// It stops once lo reaches `enough` (lo only rises), so a result below `enough` is the same as
+// without it.
 double Refine(double lo, double hi, const CentredEnclosure& a, const CentredEnclosure& b,
-              const Eigen::MatrixXd& vectors) {
+              const Eigen::MatrixXd& vectors, double enough) {
   const Eigen::Index n = vectors.rows();
   if (!(hi > lo) && std::isfinite(lo)) return lo;
+  if (lo >= enough) return lo;
   Eigen::MatrixXd p(n, n);
   for (Eigen::Index k = 0; k < n; ++k) p.col(k) = vectors.col(n - 1 - k);
   const CentredEnclosure pa = a.Congruent(p);
@@ -141,10 +144,10 @@ double Refine(double lo, double hi, const CentredEnclosure& a, const CentredEncl
       // Newton from above, stepping slightly past the estimated root, then once more from below.
       const double step = -g_hi / slope;
       const double value = attempt(hi - step * (1.0 + kNewtonOvershoot));
-      if (value > 0.0) attempt(lo + value / slope * (1.0 - kNewtonOvershoot));
+      if (value > 0.0 && lo < enough) attempt(lo + value / slope * (1.0 - kNewtonOvershoot));
     }
   }
-  for (int k = 0; k < kBisections && fail > lo; ++k) {
+  for (int k = 0; k < kBisections && fail > lo && !(lo >= enough); ++k) {
     const double mid = std::isfinite(lo) ? 0.5 * (lo + fail) : fail - (std::fabs(fail) + 1.0);
     if (!(mid < fail) || (std::isfinite(lo) && !(mid > lo))) break;
     attempt(mid);
@@ -239,7 +242,7 @@ double LambdaMinLowerBound(const IntervalMatrix& a) {
   return LambdaMinLowerBound(CentredEnclosure::Constant(a));
 }
 
-double LambdaMinLowerBound(const CentredEnclosure& a) {
+double LambdaMinLowerBound(const CentredEnclosure& a, double enough) {
   const Eigen::Index n = a.centre.rows();
   if (n == 0 || a.centre.cols() != n) return -kInf;
   const IntervalMatrix s = SymmetricPart(a.Flat());
@@ -253,7 +256,7 @@ double LambdaMinLowerBound(const CentredEnclosure& a) {
   SymmetricEigenSolver solver = SymmetricEigen(centre);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return lo;
   return Refine(lo, solver.eigenvalues()(0), a, CentredEnclosure::Constant(IntervalIdentity(static_cast<int>(n))),
-                solver.eigenvectors());
+                solver.eigenvectors(), enough);
 }
 
 double LambdaMaxUpperBound(const IntervalMatrix& a) {
@@ -265,7 +268,7 @@ double GeneralizedLambdaMinLowerBound(const IntervalMatrix& a, const IntervalMat
   return GeneralizedLambdaMinLowerBound(CentredEnclosure::Constant(a), CentredEnclosure::Constant(b));
 }
 
-double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b) {
+double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b, double enough) {
   const IntervalMatrix as = SymmetricPart(a.Flat());
   const IntervalMatrix bs = SymmetricPart(b.Flat());
   if (!AllFinite(as) || !AllFinite(bs)) return -kInf;
@@ -278,7 +281,7 @@ double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEn
   if (Eigen::LLT<Eigen::MatrixXd>(bc).info() != Eigen::Success) return lo;
   GeneralizedSymmetricEigenSolver solver = GeneralizedSymmetricEigen(ac, bc);
   if (solver.info() != Eigen::Success || !solver.eigenvalues().allFinite()) return lo;
-  return Refine(lo, solver.eigenvalues()(0), a, b, solver.eigenvectors());
+  return Refine(lo, solver.eigenvalues()(0), a, b, solver.eigenvectors(), enough);
 }
 
 EigenEstimate GeneralizedLambdaMinEstimate(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {

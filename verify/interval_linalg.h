@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "observer/math/constants.h"
 #include "observer/math/interval.h"
 #include "observer/math/interval_matrix.h"
 
@@ -90,8 +91,10 @@ struct CentredEnclosure {
 };
 
 // The same bounds for centred forms; LambdaMinLowerBound(a) above is the constant case.
-double LambdaMinLowerBound(const CentredEnclosure& a);
-double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b);
+// Their refinement stops once the bound reaches `enough` (a caller that needs no more, e.g. the
+// lowest vertex of a cell so far): a result below `enough` is the one without it.
+double LambdaMinLowerBound(const CentredEnclosure& a, double enough = kInf);
+double GeneralizedLambdaMinLowerBound(const CentredEnclosure& a, const CentredEnclosure& b, double enough = kInf);
 
 }  // namespace wg2::verify
 

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "observer/io/builtin_models.h"
+#include "observer/math/constants.h"
 #include "tests/testing/test_certificates.h"
 #include "verify/branch_and_bound.h"
 #include "verify/verify_certificate.h"
@@ -61,7 +62,7 @@ void BM_VerifyEigenvalueBound(benchmark::State& state) {
   b.mass_coefficient = 2.0;
   const verify::AffineObjective objective(a, false, b);
   const Eigen::Vector2d v(c.dq_max[0], c.dq_max[1]);
-  for (auto _ : state) benchmark::DoNotOptimize(objective.LowerBound(tree.cell(cell), v));
+  for (auto _ : state) benchmark::DoNotOptimize(objective.LowerBound(tree.cell(cell), v, kInf));
 }
 BENCHMARK(BM_VerifyEigenvalueBound)->Unit(benchmark::kMicrosecond);
 

@@ -93,6 +93,45 @@ TEST(IntervalLinalg, LambdaMinLowerBoundIsTightForNarrowEnclosures) {
   }
 }
 
+// With `enough` (the lowest of a cell's vertices so far): a bound below it is the one without it,
+// to the bit; at or above it, it is still a lower bound, and the one without it is too.
+TEST(IntervalLinalg, BoundsStopAtEnoughWithoutChangingABoundBelowIt) {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int stopped = 0, unchanged = 0;
+  for (int k = 0; k < kMatrices; ++k) {
+    const int n = 2 + k % 4;
+    const double radius = std::pow(10.0, -6.0 + 5.0 * unit(rng));
+    const RandomInterval a = Random(rng, n, 3.0 * unit(rng), radius);
+    const RandomInterval b = Random(rng, n, 4.0 + n, radius);
+    const CentredEnclosure ca = CentredEnclosure::Constant(a.a), cb = CentredEnclosure::Constant(b.a);
+    const double attained = testing::LambdaMin(a.mid);
+    const double full = LambdaMinLowerBound(ca);
+    const double full_pencil = GeneralizedLambdaMinLowerBound(ca, cb);
+    for (const double enough : {attained + 1.0, attained, 0.5 * (attained + full), full, full - 1.0}) {
+      const double bound = LambdaMinLowerBound(ca, enough);
+      EXPECT_LE(bound, attained) << "matrix " << k;
+      if (bound < enough) {
+        EXPECT_EQ(bound, full) << "matrix " << k << ", enough " << enough;
+        ++unchanged;
+      } else {
+        EXPECT_GE(full, enough) << "matrix " << k;
+        EXPECT_LE(bound, full) << "matrix " << k << ": a stopped refinement is not tighter";
+        ++stopped;
+      }
+      const double pencil = GeneralizedLambdaMinLowerBound(ca, cb, enough);
+      if (pencil < enough) {
+        EXPECT_EQ(pencil, full_pencil) << "matrix " << k << ", enough " << enough;
+      } else {
+        EXPECT_GE(full_pencil, enough) << "matrix " << k;
+        EXPECT_LE(pencil, full_pencil) << "matrix " << k;
+      }
+    }
+  }
+  EXPECT_GT(stopped, kMatrices) << "the targets at and below the bound stop the refinement";
+  EXPECT_GT(unchanged, kMatrices) << "the targets above the bound leave it as it is";
+}
+
 TEST(IntervalLinalg, CertainlyPositiveDefiniteOnlyWhenEveryMemberIs) {
   std::mt19937_64 rng(13);
   int positive = 0;
