@@ -53,6 +53,11 @@ constexpr int kAlphaAttempts = 8;
 // 13 s.
 constexpr double kDirectRateBackoffs[] = {1e-6, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
 constexpr int kDirectRateAttempts = 6;
+// With a designed cap margin, the SDP's last round proves the decay condition at this attempt's
+// back-off (SolveGainSdp), and the certification refines from there (CertifyDirectRate) with
+// as many boxes as that proof took, and at least this many.
+constexpr int kDirectProvenFirst = 1;
+constexpr long kMinRefinementBoxes = 256;
 // The direct form's stated range of eig(L), widened by this on either side (CertifyGains).
 constexpr double kDirectLRangeMargin = 0.05;
 static_assert(sizeof(kDirectRateBackoffs) / sizeof(kDirectRateBackoffs[0]) == kDirectRateAttempts);
@@ -423,9 +428,8 @@ BranchAndBoundResult SearchCapViolation(const RobotModel& model, const Workspace
 // The direct form's decay condition fails where lambda_max(dM/dt(q, v) + 2 alpha M(q) - (Y + Y^T))
 // > 0: its certified sup over the q-box and the velocity vertices, and the worst q found.
 BranchAndBoundResult SearchDecayViolation(const RobotModel& model, const WorkspaceBounds& bounds,
-                                          const Eigen::MatrixXd& Y, double alpha, double y_scale,
-                                          const DesignOptions& options, double rel_tol,
-                                          ViolationSearch purpose) {
+                                          const Eigen::MatrixXd& Y, double alpha,
+                                          const BranchAndBoundOptions& search) {
   const int n = model.dof();
   // 2 alpha M = sigma W M W with W = sqrt(|2 alpha|) I.
   auto mass = std::make_unique<AffineMassFamily>(model, -(Y + Y.transpose()), alpha >= 0.0 ? 1.0 : -1.0,
@@ -437,8 +441,7 @@ BranchAndBoundResult SearchDecayViolation(const RobotModel& model, const Workspa
     family = std::make_unique<SumFamily>(std::make_unique<MdotFamily>(model, bounds.dependent),
                                          std::move(mass));
   }
-  return MaximizeLambdaMax(*family, bounds.q_lo, bounds.q_hi, bounds.dependent,
-                           ViolationSearchOptions("decay", y_scale, options, rel_tol, purpose));
+  return MaximizeLambdaMax(*family, bounds.q_lo, bounds.q_hi, bounds.dependent, search);
 }
 
 // dM/dt(q, v) at every vertex v of the velocity box (the members of MdotFamily: +-v over half of them).
@@ -446,6 +449,35 @@ std::vector<Eigen::MatrixXd> MdotAtVertices(MdotFamily& mdot, const Eigen::Vecto
                                             const std::vector<int>& dependent) {
   if (mdot.count() == 0) return {Eigen::MatrixXd::Zero(q.size(), q.size())};
   return mdot.Evaluate(q, dependent, false).values;
+}
+
+// Smallest eigenvalue of the pencil (A, B), B positive definite.
+double PencilMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  GeneralizedSymmetricEigenSolver eig = GeneralizedSymmetricEigen(Sym(A), Sym(B), Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()(0);
+}
+
+// The direct form's rate of Y at q: min over the velocity vertices v of lambda_min(2Y - dM/dt(q, v), 2M(q)),
+// the largest alpha with Y + Y^T - dM/dt - 2 alpha M(q) >= 0 there.
+double DirectRateAt(MassMatrixDouble& mass, MdotFamily& mdot, const Eigen::MatrixXd& Y, const Eigen::VectorXd& q,
+                    const std::vector<int>& dependent) {
+  Eigen::MatrixXd M;
+  mass.Evaluate(q, &M, nullptr);
+  double rate = kInf;
+  for (const Eigen::MatrixXd& D : MdotAtVertices(mdot, q, dependent)) {
+    rate = std::min(rate, PencilMin(2.0 * Y - D, 2.0 * Sym(M)));
+  }
+  return rate;
+}
+
+// The smallest DirectRateAt over the samples: where the certification's alpha starts.
+double SampledDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const Eigen::MatrixXd& Y,
+                         const std::vector<Eigen::VectorXd>& samples) {
+  MassMatrixDouble mass(model);
+  MdotFamily mdot(model, bounds.dependent);
+  double rate = kInf;
+  for (const Eigen::VectorXd& q : samples) rate = std::min(rate, DirectRateAt(mass, mdot, Y, q, bounds.dependent));
+  return rate;
 }
 
 // `options` with the time budget that is left of it `start` ago (0 when spent: a search then
@@ -566,57 +598,6 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       result.Y = result.paper.Y;
       result.Gamma_inv = result.paper.Gamma_inv;
     }
-    // A cut search that cannot decide within its share (a violation below the cut threshold that
-    // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
-    // With a designed cap margin it decides the true cap: proven (sup < 0, which the certification
-    // then takes as it is), or cut at a state where less than kCapCutShare of the margin is left.
-    // Its proof is needed in the last round only: first a screen (the local search and the root
-    // box), and the proof when the decay condition adds no cut (PUMA 560: 8 s a round saved).
-    BranchAndBoundOptions cap_options = ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kCutSearchShares),
-                                                               kCapSearchTol, ViolationSearch::kCut);
-    const long cap_max_boxes = cap_options.max_boxes;
-    if (cap_margin) {
-      cap_options.prove_below = 0.0;
-      cap_options.refute_above = -kCapCutShare * options.cap_margin * cap_floor;
-      cap_options.max_boxes = 1;
-    }
-    BranchAndBoundResult cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
-    // The cuts of this round: the worst state of each condition that is violated beyond what the
-    // back-off absorbs (the cap's, and the direct form's decay condition).
-    std::vector<std::pair<Eigen::VectorXd, int>> cuts;  // (q, the velocity vertex's member, or -1)
-    bool decay_cut = false, decay_undecided = false;
-    if (direct) {
-      const BranchAndBoundResult decay =
-          SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, y_scale,
-                               ShareOf(options, start, kCutSearchShares), kCapSearchTol, ViolationSearch::kCut);
-      result.decay_violation_upper = decay.upper;
-      decay_undecided = decay.stop == BoundStop::kBudget;
-      if (options.progress) {
-        std::fprintf(stderr,
-                     "[sdp] round %d: decay: max lambda(dM/dt + 2 alpha M - Y - Y^T) in [%.3g, %.3g] "
-                     "(%s, %ld boxes)\n",
-                     round, decay.lower, decay.upper, ToString(decay.stop), decay.boxes);
-      }
-      if (!(decay.stop == BoundStop::kProved || decay.lower <= kCutViolation * y_scale)) {
-        cuts.push_back({decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member});
-        decay_cut = true;
-      }
-    }
-    if (cap_margin && !decay_cut && cap.stop == BoundStop::kBudget) {
-      cap_options.max_boxes = cap_max_boxes;
-      cap_options.time_budget_seconds = ShareOf(options, start, kCutSearchShares).time_budget_seconds;
-      cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
-    }
-    result.cap_violation_upper = cap.upper;
-    result.cuts_undecided = decay_undecided || (cap.stop == BoundStop::kBudget && !(cap_margin && decay_cut));
-    if (options.progress) {
-      std::fprintf(stderr,
-                   "[sdp] round %d: %zu samples, %s, cap: max lambda(Y - W M W) in [%.3g, %.3g] "
-                   "(%s, %ld boxes)\n",
-                   round, result.samples.size(), result.status.c_str(), cap.lower, cap.upper,
-                   ToString(cap.stop), cap.boxes);
-    }
-    if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) cuts.insert(cuts.begin(), {cap.argmax, -1});
     int added = 0;
     // Adds the cut (q, member: the velocity vertex's, or -1) unless it is sampled already.
     auto add_cut = [&](const Eigen::VectorXd& cut, int member) {
@@ -637,16 +618,94 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
         ++added;
       }
     };
-    for (const auto& [cut, member] : cuts) add_cut(cut, member);
-    // The decay's cut was a state already sampled: the cap's screen stands alone, so its proof (or
-    // its cut) is made now.
-    if (added == 0 && cap_margin && cap.stop == BoundStop::kBudget && cap.boxes <= 1) {
-      cap_options.max_boxes = cap_max_boxes;
-      cap_options.time_budget_seconds = ShareOf(options, start, kCutSearchShares).time_budget_seconds;
+    // A search cuts at its worst state when that state violates the condition beyond what the
+    // certification absorbs (its refute_above), whatever stopped it.
+    auto cuts_at = [](const BranchAndBoundResult& r, double threshold) {
+      return !(r.stop == BoundStop::kProved || r.lower <= threshold);
+    };
+    auto report = [&](const char* what, const BranchAndBoundResult& r) {
+      if (!options.progress) return;
+      std::fprintf(stderr, "[sdp] round %d: %s in [%.3g, %.3g] (%s, %ld boxes)\n", round, what, r.lower, r.upper,
+                   ToString(r.stop), r.boxes);
+    };
+    result.decay_proof = DecayProof{};
+    BranchAndBoundOptions cap_options = ViolationSearchOptions("cap", y_scale, ShareOf(options, start, kCutSearchShares),
+                                                               kCapSearchTol, ViolationSearch::kCut);
+    BranchAndBoundResult cap;
+    if (cap_margin) {
+      // With a designed cap margin both conditions are decided on the true workspace, each first
+      // screened (the local search and the root box), and proven only once no screen cuts: the
+      // proofs are needed in the last round only (PUMA 560: 8 s a round saved on the cap, and a
+      // 20 s search that could not decide the decay condition at the optimum's alpha).
+      // The cap: proven (sup < 0, which the certification then takes as it is, so Y stays the SDP's),
+      // or cut at a state where less than kCapCutShare of the margin is left.
+      cap_options.prove_below = 0.0;
+      cap_options.refute_above = -kCapCutShare * options.cap_margin * cap_floor;
+      const long cap_max_boxes = cap_options.max_boxes;
+      cap_options.max_boxes = 1;
       cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
-      result.cap_violation_upper = cap.upper;
-      result.cuts_undecided = result.cuts_undecided || cap.stop == BoundStop::kBudget;
-      if (!(cap.stop == BoundStop::kProved || cap.lower <= cap_options.refute_above)) add_cut(cap.argmax, -1);
+      report("cap screen: max lambda(Y - W M W)", cap);
+      if (cuts_at(cap, cap_options.refute_above)) add_cut(cap.argmax, -1);
+      // The decay condition at the optimum's alpha: a state beyond kCutViolation is a cut.
+      BranchAndBoundOptions decay_options = ViolationSearchOptions(
+          "decay", y_scale, ShareOf(options, start, kCutSearchShares), kCapSearchTol, ViolationSearch::kCut);
+      decay_options.max_boxes = 1;
+      BranchAndBoundResult decay = SearchDecayViolation(model, bounds, result.Y, result.rate.alpha, decay_options);
+      report("decay screen: max lambda(dM/dt + 2 alpha M - Y - Y^T)", decay);
+      if (cuts_at(decay, decay_options.refute_above)) add_cut(decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member);
+      if (added == 0) {
+        cap_options.max_boxes = cap_max_boxes;
+        cap_options.time_budget_seconds = ShareOf(options, start, kCutSearchShares).time_budget_seconds;
+        cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
+        report("cap: max lambda(Y - W M W)", cap);
+        if (cuts_at(cap, cap_options.refute_above)) add_cut(cap.argmax, -1);
+      }
+      // The decay condition where the certification starts (CertifyDirectRate): the samples' rate
+      // backed off by kDirectRateBackoffs[kDirectProvenFirst], on the whole workspace. A state where
+      // it fails is a cut (the samples miss a rate that far below theirs); the proof is handed on.
+      const double alpha = added == 0 && cap.stop == BoundStop::kProved
+                               ? SampledDirectRate(model, bounds, result.Y, result.samples) *
+                                     (1.0 - kDirectRateBackoffs[kDirectProvenFirst])
+                               : 0.0;
+      if (alpha > 0.0) {
+        decay_options = ViolationSearchOptions("decay", y_scale, ShareOf(options, start, kCutSearchShares),
+                                               kCapProofTol, ViolationSearch::kProof);
+        decay_options.refute_above = kCutViolation * y_scale;
+        decay = SearchDecayViolation(model, bounds, result.Y, alpha, decay_options);
+        report("decay at the certification's first alpha: max lambda(dM/dt + 2 alpha M - Y - Y^T)", decay);
+        if (decay.stop == BoundStop::kProved) {
+          result.decay_proof = DecayProof{alpha, -decay.upper, decay.boxes};
+        } else if (cuts_at(decay, decay_options.refute_above)) {
+          add_cut(decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member);
+        }
+      }
+      result.decay_violation_upper = decay.upper;
+      result.cuts_undecided = added == 0 && (cap.stop == BoundStop::kBudget || decay.stop == BoundStop::kBudget);
+    } else {
+      // A cut search that cannot decide within its share (a violation below the cut threshold that
+      // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
+      cap = SearchCapViolation(model, bounds, omega, result.Y, cap_options);
+      // The cuts of this round: the worst state of each condition that is violated beyond what the
+      // back-off absorbs (the cap's, and the direct form's decay condition).
+      if (cuts_at(cap, cap_options.refute_above)) add_cut(cap.argmax, -1);
+      bool decay_undecided = false;
+      if (direct) {
+        const BranchAndBoundResult decay =
+            SearchDecayViolation(model, bounds, result.Y, result.rate.alpha,
+                                 ViolationSearchOptions("decay", y_scale, ShareOf(options, start, kCutSearchShares),
+                                                        kCapSearchTol, ViolationSearch::kCut));
+        result.decay_violation_upper = decay.upper;
+        decay_undecided = decay.stop == BoundStop::kBudget;
+        report("decay: max lambda(dM/dt + 2 alpha M - Y - Y^T)", decay);
+        if (cuts_at(decay, kCutViolation * y_scale)) add_cut(decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member);
+      }
+      result.cuts_undecided = decay_undecided || cap.stop == BoundStop::kBudget;
+      report("cap: max lambda(Y - W M W)", cap);
+    }
+    result.cap_violation_upper = cap.upper;
+    if (options.progress) {
+      std::fprintf(stderr, "[sdp] round %d: %zu samples, %s, %d cuts\n", round, result.samples.size(),
+                   result.status.c_str(), added);
     }
     // None left (or only states already sampled: the solver's own tolerance): the back-off takes it,
     // and needs the violation's bound to the search tolerance, which a cut search stops short of
@@ -721,12 +780,6 @@ double GammaMarginLower(const Eigen::MatrixXd& Gamma, const Eigen::MatrixXd& X, 
   return LambdaMinLower(A);
 }
 
-// Smallest eigenvalue of the pencil (A, B), B positive definite.
-double PencilMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
-  GeneralizedSymmetricEigenSolver eig = GeneralizedSymmetricEigen(Sym(A), Sym(B), Eigen::EigenvaluesOnly);
-  return eig.eigenvalues()(0);
-}
-
 }  // namespace
 
 namespace {
@@ -749,6 +802,10 @@ void FinishCertification(const RobotModel& model, const WorkspaceBounds& bounds,
 // dM/dt + 2 alpha M - (Y + Y^T) < 0 over the whole workspace is kept. Then
 // Gamma = 2 alpha X^T M_lo X with M_lo = (1 - kDirectGammaMargin) m_min I <= M(q), so that
 // X^T (Y + Y^T - dM/dt) X >= 2 alpha X^T M(q) X >= Gamma: eq 8.
+// A proof the SDP's last round made for this Y (GainSdpResult::decay_proof, with a designed cap
+// margin) is taken as the attempt at kDirectRateBackoffs[kDirectProvenFirst]; the smaller back-offs
+// after it then get the boxes that proof took (at least kMinRefinementBoxes) each, so that one that
+// cannot close costs no more than the proof did (PUMA 560: 14 s, where a time share was 20 s).
 void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const GainSdpResult& sdp,
                        const DesignOptions& options, GainCertification* cert) {
   const Clock::time_point start = Clock::now();
@@ -761,28 +818,31 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   const double y_scale = sdp.input.omega.maxCoeff() * LambdaMax(bounds.M_star);
   MdotFamily mdot(model, bounds.dependent);
   MassMatrixDouble mass(model);
-  auto rate_at = [&](const Eigen::VectorXd& q) {
-    Eigen::MatrixXd M;
-    mass.Evaluate(q, &M, nullptr);
-    double rate = kInf;
-    for (const Eigen::MatrixXd& D : MdotAtVertices(mdot, q, bounds.dependent)) {
-      rate = std::min(rate, PencilMin(2.0 * Y - D, 2.0 * Sym(M)));
-    }
-    return rate;
-  };
-  double sampled = kInf;  // the smallest rate over the SDP's samples
-  for (const Eigen::VectorXd& q : sdp.samples) sampled = std::min(sampled, rate_at(q));
+  const double sampled = SampledDirectRate(model, bounds, Y, sdp.samples);  // the smallest over the samples
   bool proven = false;
   double best = 0.0;                     // the largest alpha proven
   double alpha = sampled;                // the last one tried
   Eigen::VectorXd worst;                 // the state that lowered alpha last
   double worst_rate = kInf;              // the gains' rate there (double)
-  for (int attempt = 0; attempt < kDirectRateAttempts; ++attempt) {
+  int first = 0;                         // the first attempt
+  long max_boxes = BranchAndBoundOptions{}.max_boxes;
+  const bool handed = sdp.decay_proof.alpha > 0.0 && Y == sdp.Y &&
+                      sdp.decay_proof.alpha == sampled * (1.0 - kDirectRateBackoffs[kDirectProvenFirst]);
+  if (handed) {
+    proven = true;
+    alpha = best = sdp.decay_proof.alpha;
+    cert->decay_margin = sdp.decay_proof.margin;
+    first = kDirectProvenFirst + 1;
+    max_boxes = std::max(sdp.decay_proof.boxes, kMinRefinementBoxes);
+  }
+  for (int attempt = first; attempt < kDirectRateAttempts; ++attempt) {
     alpha = std::min(sampled, worst_rate) * (1.0 - kDirectRateBackoffs[attempt]);
     if (!(alpha > best)) break;  // nothing to gain (or alpha <= 0)
-    const BranchAndBoundResult decay =
-        SearchDecayViolation(model, bounds, Y, alpha, y_scale, ShareOf(options, start, kDirectRateAttempts - attempt),
-                             kCapProofTol, ViolationSearch::kProof);
+    BranchAndBoundOptions search =
+        ViolationSearchOptions("decay", y_scale, ShareOf(options, start, kDirectRateAttempts - attempt),
+                               kCapProofTol, ViolationSearch::kProof);
+    search.max_boxes = max_boxes;
+    const BranchAndBoundResult decay = SearchDecayViolation(model, bounds, Y, alpha, search);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
       best = alpha;
@@ -792,7 +852,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
     }
     if (proven) break;  // a smaller back-off than the one proven does not close: keep that
     worst = decay.argmax;
-    worst_rate = std::min(worst_rate, rate_at(worst));
+    worst_rate = std::min(worst_rate, DirectRateAt(mass, mdot, Y, worst, bounds.dependent));
   }
   if (proven) alpha = best;
   cert->alpha = alpha;

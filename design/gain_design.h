@@ -127,6 +127,13 @@ struct PaperStage {
 PaperStage SolvePaperStage(const GainSdpInput& input, const IpoptOptions& options);
 
 // Stage 2 of DesignGains: the SDP with cutting planes.
+// A proof of the direct form's decay condition (GainSdpResult::decay_proof).
+struct DecayProof {
+  double alpha = 0.0;   // [1/s]; 0: none
+  double margin = 0.0;  // certified lower bound of inf lambda_min(Y + Y^T - dM/dt - 2 alpha M) [kg*m^2/s]
+  long boxes = 0;       // of the branch-and-bound that proved it
+};
+
 struct GainSdpResult {
   bool ok = false;
   std::string message;
@@ -136,8 +143,13 @@ struct GainSdpResult {
   PaperStage paper;                      // paper objective: the last solve
   Eigen::MatrixXd Y, Gamma_inv;          // optimum before back-off (Gamma_inv: paper only)
   double cap_violation_upper = 0.0;      // certified sup_q lambda_max(Y - W M(q) W)
-  // Direct form: certified sup over the workspace of lambda_max(dM/dt + 2 alpha M - (Y + Y^T)).
+  // Direct form: certified sup over the workspace of lambda_max(dM/dt + 2 alpha M - (Y + Y^T)), the
+  // last search's (its alpha: the optimum's, or decay_proof's).
   double decay_violation_upper = 0.0;
+  // Direct form with a designed cap margin: Y + Y^T - dM/dt - 2 alpha M(q) >= margin on the whole
+  // workspace, proven in the last round for Y at alpha (0: no proof) on `boxes` boxes, which the
+  // certification takes as its first proven rate.
+  DecayProof decay_proof;
   // The last round's cut searches stopped at their time share, undecided (no cut was added for them).
   bool cuts_undecided = false;
   int cut_rounds = 0;

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "design/gated_design.h"
@@ -20,6 +21,14 @@ namespace wg2::testing {
 namespace arm_design {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// lambda_min of the pencil (A, B), B positive definite.
+double PencilMin(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (a + a.transpose()),
+                                                                       0.5 * (b + b.transpose()),
+                                                                       Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()(0);
+}
 
 GatedDesign Design(DesignForm form, double cap_margin = 0.0) {
   DesignOptions options;
@@ -82,6 +91,25 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
               1e-12 * m.result.certification.L_attained_min);
   EXPECT_LT(m.result.certificate.alpha, c.alpha);
   EXPECT_GT(m.result.certificate.alpha, 0.8 * c.alpha);
+  // The last round proved the decay condition at 0.9 times the samples' rate (the smallest of
+  // lambda_min(2Y - dM/dt(q_s, v), 2M(q_s)) over the samples and velocity vertices, here from the
+  // test's own dynamics), and the certification started from that proof.
+  const DecayProof& proof = m.result.sdp.decay_proof;
+  double sampled = kInf;
+  const Eigen::VectorXd dq_max = Eigen::Map<const Eigen::VectorXd>(m.result.certificate.dq_max.data(), 3);
+  for (const Eigen::VectorXd& q : m.result.sdp.samples) {
+    for (int vertex = 0; vertex < 8; ++vertex) {
+      Eigen::VectorXd v = dq_max;
+      for (int i = 0; i < 3; ++i) v(i) *= (vertex >> i & 1) ? 1.0 : -1.0;
+      sampled = std::min(sampled, PencilMin(2.0 * Y - MassMatrixDot(Puma560ArmExample(), q, v),
+                                            2.0 * MassMatrix(Puma560ArmExample(), q)));
+    }
+  }
+  EXPECT_NEAR(proof.alpha, 0.9 * sampled, 1e-9 * sampled);
+  EXPECT_GT(proof.margin, 0.0);
+  EXPECT_GT(proof.boxes, 0);
+  EXPECT_GE(m.result.certification.alpha, proof.alpha);
+  EXPECT_LE(m.result.certification.alpha, sampled);
 }
 
 // The planar two-link arm at omega_max 40 rad/s: its dM/dt = -m2 l1 lc2 sin(q2) dq2 [[2, 1], [1, 0]]
