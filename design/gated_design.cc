@@ -11,7 +11,10 @@ GatedDesign DesignAndGate(const RobotModel& model, const DesignOptions& options,
   design.result = DesignGains(model, options);
   DesignResult& result = design.result;
   if (result.status != DesignStatus::kCertified) return design;
-  design.gate = GateCertificate(model, result.certificate, verify_options);
+  // Both verifications below share verify's workspace tree (VerifySession): the second evaluates
+  // only the cells the first did not reach.
+  VerifySession session;
+  design.gate = GateCertificate(model, result.certificate, verify_options, &session);
   if (!design.gate.accepted()) return design;
 
   const VerifyFigures& proven = design.gate.report->figures;
@@ -26,7 +29,7 @@ GatedDesign DesignAndGate(const RobotModel& model, const DesignOptions& options,
       restated.ultimate_bound_per_kappa == result.certificate.ultimate_bound_per_kappa) {
     return design;
   }
-  GateResult again = GateCertificate(model, restated, verify_options);
+  GateResult again = GateCertificate(model, restated, verify_options, &session);
   if (!again.accepted()) return design;  // the design's own figures, accepted above
   result.figures_from_verify = true;
   result.certificate = std::move(restated);

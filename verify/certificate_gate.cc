@@ -14,7 +14,7 @@ namespace internal {
 class CertificateGate {
  public:
   static GateResult Check(const RobotModel& model, const Certificate& certificate,
-                          const VerifyOptions& options) {
+                          const VerifyOptions& options, VerifySession* session) {
     GateResult result;
     if (certificate.dof() != model.dof()) {
       result.reasons.push_back("the certificate is for " + std::to_string(certificate.dof()) +
@@ -31,7 +31,7 @@ class CertificateGate {
       return result;
     }
     try {
-      result.report = VerifyCertificate(model, certificate, options);
+      result.report = VerifyCertificate(model, certificate, options, session);
     } catch (const std::exception& e) {
       result.reasons.push_back(std::string("verification could not run: ") + e.what());
       return result;
@@ -68,8 +68,8 @@ std::string GateResult::Message() const {
 }
 
 GateResult GateCertificate(const RobotModel& model, const Certificate& certificate,
-                        const VerifyOptions& options) {
-  return internal::CertificateGate::Check(model, certificate, options);
+                        const VerifyOptions& options, VerifySession* session) {
+  return internal::CertificateGate::Check(model, certificate, options, session);
 }
 
 CertifiedGains RequireCertifiedGains(const RobotModel& model, const Certificate& certificate,

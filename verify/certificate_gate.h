@@ -41,7 +41,7 @@ struct GateResult {
 // Checks `certificate` against `model` (see the file comment). Never throws for a bad certificate:
 // a refusal is a result.
 GateResult GateCertificate(const RobotModel& model, const Certificate& certificate,
-                        const VerifyOptions& options = {});
+                        const VerifyOptions& options = {}, VerifySession* session = nullptr);
 
 // For commands: the certified gains, or InputError(source, 0, "certificate", reasons) naming the
 // certificate file (exit code 1, docs/conventions.md section 8).

@@ -1057,13 +1057,13 @@ VerifyFigures Figures(const XStage& x, const ZetaStage& zeta, const MassStage& m
 }
 
 // Runs the stages in report order; each receives the results of the earlier ones it needs.
-VerifyReport Run(const Context& ctx) {
+VerifyReport Run(const Context& ctx, verify::WorkspaceTree& tree) {
   VerifyReport report;
   Add(ctx, CheckModel(ctx), &report);
   const XStage x = CheckX(ctx);
   Add(ctx, x.hypothesis, &report);
   Add(ctx, CheckGamma(ctx), &report);
-  verify::WorkspaceTree tree(ctx.model, ctx.q_min, ctx.q_max);
+  tree.ResetReached();
   const ZetaStage zeta = CheckZeta(ctx, &tree);
   Add(ctx, zeta.hypothesis, &report);
   const MassStage mass = CheckMass(ctx, &tree);
@@ -1083,7 +1083,7 @@ VerifyReport Run(const Context& ctx) {
   report.zeta_upper = zeta.upper;
   report.alpha_proven = alpha.proven;
   report.figures = Figures(x, zeta, mass, lmi, eq8, bandwidth, alpha, bound, discrete);
-  report.figures.cells = tree.evaluated_cells();
+  report.figures.cells = tree.reached_cells();
   report.seconds = ctx.Seconds();
   if (ctx.options.progress) {
     std::cerr << "[wg2-verify] done in " << FormatNumber(report.seconds) << " s, " << report.figures.cells
@@ -1152,13 +1152,37 @@ double MaxStepBandwidth() {
 
 VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
                                const VerifyOptions& options) {
+  return VerifyCertificate(model, certificate, options, nullptr);
+}
+
+VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
+                               const VerifyOptions& options, VerifySession* session) {
   if (!(options.threads >= 1 && options.threads <= kMaxThreads)) {
     throw std::invalid_argument("VerifyOptions::threads: must be in [1, " + std::to_string(kMaxThreads) +
                                 "], got " + std::to_string(options.threads));
   }
   ValidateInputs(model, certificate);
   const Context ctx(model, certificate, options);
-  return Run(ctx);
+  if (session != nullptr) return Run(ctx, session->TreeFor(model, ctx.q_min, ctx.q_max));
+  verify::WorkspaceTree tree(model, ctx.q_min, ctx.q_max);
+  return Run(ctx, tree);
+}
+
+VerifySession::VerifySession() = default;
+VerifySession::~VerifySession() = default;
+
+verify::WorkspaceTree& VerifySession::TreeFor(const RobotModel& model, const Eigen::VectorXd& q_min,
+                                              const Eigen::VectorXd& q_max) {
+  const std::string sha = ModelSha256(model);
+  const bool same = tree_ && sha == model_sha256_ && q_min_.size() == q_min.size() && q_min_ == q_min &&
+                    q_max_ == q_max;
+  if (!same) {
+    tree_ = std::make_unique<verify::WorkspaceTree>(model, q_min, q_max);
+    model_sha256_ = sha;
+    q_min_ = q_min;
+    q_max_ = q_max;
+  }
+  return *tree_;
 }
 
 }  // namespace wg2

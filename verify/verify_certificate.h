@@ -54,6 +54,7 @@
 #ifndef WG2_VERIFY_VERIFY_CERTIFICATE_H_
 #define WG2_VERIFY_VERIFY_CERTIFICATE_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,37 @@ struct VerifyReport {
 // hypotheses fail: that is a report.
 VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
                                const VerifyOptions& options = {});
+
+namespace verify {
+class WorkspaceTree;
+}
+
+// Verifications that share verify's workspace tree: its cells' enclosures of M and dM/dq, which
+// depend on the model and the cell alone. A verification in a session evaluates only the cells that
+// an earlier one on the same model and q-box has not, and reports what it would alone (its cells:
+// those it reached). For a caller that verifies certificates of one design in turn (the gated
+// design: the design's certificate, then the one restated with verify's figures, where the second
+// verification of the PUMA 560 redid 36 s of the first's cells). One verification at a time.
+class VerifySession {
+ public:
+  VerifySession();
+  ~VerifySession();
+  VerifySession(const VerifySession&) = delete;
+  VerifySession& operator=(const VerifySession&) = delete;
+
+  // The tree of `model` on [q_min, q_max]: the session's when it is for the same model (SHA-256)
+  // and q-box, else a new one, which replaces it.
+  verify::WorkspaceTree& TreeFor(const RobotModel& model, const Eigen::VectorXd& q_min, const Eigen::VectorXd& q_max);
+
+ private:
+  std::string model_sha256_;
+  Eigen::VectorXd q_min_, q_max_;
+  std::unique_ptr<verify::WorkspaceTree> tree_;
+};
+
+// The same within `session` (nullptr: on its own).
+VerifyReport VerifyCertificate(const RobotModel& model, const Certificate& certificate,
+                               const VerifyOptions& options, VerifySession* session);
 
 }  // namespace wg2
 

@@ -205,6 +205,7 @@ WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_m
   dq_max_.resize(n_);
   for (int i = 0; i < n_; ++i) dq_max_(i) = model.joints[i].dq_max;
   AddNode(lo, hi, 0);
+  ResetReached();
   const MassEnclosure& root = nodes_[kRoot].cell.at_centre;
   for (int i = 0; i < n_; ++i) {
     for (int j = 0; j < n_; ++j) {
@@ -335,11 +336,27 @@ std::pair<WorkspaceTree::Box, WorkspaceTree::Box> WorkspaceTree::Halves(int node
   return {std::move(a), std::move(b)};
 }
 
+void WorkspaceTree::ResetReached() {
+  ++generation_;
+  reached_count_ = 0;
+  MarkReached(kRoot);
+}
+
+void WorkspaceTree::MarkReached(int node) {
+  if (nodes_[node].reached == generation_) return;
+  nodes_[node].reached = generation_;
+  ++reached_count_;
+}
+
 void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
   std::vector<int> parents;
   std::vector<Box> boxes;
   for (int node : nodes) {
-    if (nodes_[node].child[0] >= 0) continue;
+    if (nodes_[node].child[0] >= 0) {
+      MarkReached(nodes_[node].child[0]);
+      MarkReached(nodes_[node].child[1]);
+      continue;
+    }
     if (!Splittable(node)) throw std::logic_error("WorkspaceTree::Expand: cell at the floor");
     auto [a, b] = Halves(node);
     parents.push_back(node);
@@ -363,6 +380,7 @@ void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
       child.cell = std::move(cells[2 * p + side]);
       nodes_.push_back(std::move(child));
       nodes_[parents[p]].child[side] = static_cast<int>(nodes_.size()) - 1;
+      MarkReached(nodes_[parents[p]].child[side]);
     }
   }
 }

@@ -115,6 +115,11 @@ class WorkspaceTree {
   // threads; the tree is the same for any thread count.
   void Expand(const std::vector<int>& nodes, int threads);
   int evaluated_cells() const { return static_cast<int>(nodes_.size()); }
+  // The cells reached since the last ResetReached (the root, and the children of every node
+  // expanded, whether evaluated then or before): what a verification on a fresh tree would have
+  // evaluated, for a tree that verifications share (VerifySession).
+  void ResetReached();
+  int reached_cells() const { return reached_count_; }
 
   // Double values on a grid of the q-box (for estimates, never for bounds).
   struct Sample {
@@ -132,7 +137,9 @@ class WorkspaceTree {
     CellEnclosure cell;
     int depth = 0;
     int child[2] = {-1, -1};
+    int reached = -1;  // the generation of ResetReached that last reached it
   };
+  void MarkReached(int node);
   struct Box {
     Eigen::VectorXd lo, hi;
   };
@@ -158,6 +165,7 @@ class WorkspaceTree {
   Eigen::VectorXd dq_max_;             // the model's velocity limits (Influence)
   double mass_scale_ = 0.0, mdot_scale_ = 0.0;  // the root's max |M_ij|, max sum_k dq_max_k |dM_ij/dq_k|
   std::unique_ptr<DynamicsEvaluator> evaluator_;
+  int generation_ = 0, reached_count_ = 0;
   std::vector<std::unique_ptr<DynamicsEvaluator>> clones_;  // Expand's threads 2..
   std::deque<Node> nodes_;  // deque: stable references on growth
   std::vector<Sample> samples_;

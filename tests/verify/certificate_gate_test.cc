@@ -11,6 +11,8 @@
 #include "observer/io/input_error.h"
 #include "observer/ndo.h"
 #include "tests/testing/test_certificates.h"
+#include "verify/report_json.h"
+#include "verify/verify_certificate.h"
 
 namespace wg2 {
 namespace {
@@ -44,6 +46,39 @@ TEST(CertificateGate, AcceptsTheDesignedCertificateAndConfiguresAnObserver) {
   Ndo2 ndo(*gate.gains);
   EXPECT_DOUBLE_EQ(ndo.time_step(), 1e-3);
   EXPECT_TRUE(gate.gains->Y() == testing::DesignedWg2Certificate().Y);
+}
+
+// The report without its time, as JSON (every figure to the bit): what a verification proves.
+std::string ReportWithoutSeconds(const VerifyReport& report) {
+  VerifyReport timeless = report;
+  timeless.seconds = 0.0;
+  return VerifyReportToJson(timeless);
+}
+
+// Verifications in a session share verify's workspace tree, and each reports what it would alone
+// (hypotheses, reasons, figures and the cells it reached), whatever the session verified before: a
+// certificate with other gains on the same workspace (its cells are reused), or one on another
+// q-box (the tree is replaced).
+TEST(CertificateGate, ASessionReportsWhatEachVerificationWouldAlone) {
+  const RobotModel& model = BuiltinWg2Model();
+  const Certificate designed = testing::DesignedWg2Certificate();
+  Certificate slower = designed;  // a smaller rate claimed: other thresholds, the same tree
+  slower.alpha *= 0.5;
+  Certificate smaller = designed;  // another q-box
+  smaller.q_max[1] = 0.5 * (designed.q_min[1] + designed.q_max[1]);
+  const std::string alone = ReportWithoutSeconds(VerifyCertificate(model, designed));
+  const std::string slower_alone = ReportWithoutSeconds(VerifyCertificate(model, slower));
+  const std::string smaller_alone = ReportWithoutSeconds(VerifyCertificate(model, smaller));
+  ASSERT_NE(alone, slower_alone) << "the premise: the two claims are verified differently";
+
+  VerifySession session;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, slower, {}, &session)), slower_alone);
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, designed, {}, &session)), alone);
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, smaller, {}, &session)), smaller_alone);
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, designed, {}, &session)), alone);
+  const GateResult gate = GateCertificate(model, designed, {}, &session);
+  ASSERT_TRUE(gate.accepted()) << gate.Message();
+  EXPECT_EQ(ReportWithoutSeconds(*gate.report), alone);
 }
 
 TEST(CertificateGate, RefusesACertificateForAnotherModel) {
