@@ -65,3 +65,17 @@ wg2_add_fuzz_test(verify_certificate_parser_fuzz
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/certificate.dict
   SECONDS 15
   LABELS verify)
+
+# The PUMA 560's direct-form certificate (tests/verify/data/puma560-direct-gains.json, made by
+# wg2-design-gains; see the test's file comment) checked against KDL, and three mutations refused:
+# not a UNIT test, so that it runs in the Release build, and NOT_SANITIZED (about 10 s on 2 threads in
+# Release, far longer under the sanitizers).
+wg2_verify_gtest(verify_puma560_certificate_test
+  NOT_SANITIZED
+  SOURCES puma560_certificate_test.cc
+  LIBS wg2_verify_test_support)
+if(TARGET verify_puma560_certificate_test)  # not in the Asan build
+  target_compile_definitions(verify_puma560_certificate_test PRIVATE
+    WG2_PUMA560_YAML="${PROJECT_SOURCE_DIR}/examples/puma560/puma560.yaml"
+    WG2_PUMA560_DIRECT_GAINS_JSON="${CMAKE_CURRENT_SOURCE_DIR}/data/puma560-direct-gains.json")
+endif()
