@@ -73,6 +73,9 @@ constexpr int kCutSearchShares = 4;
 // whose true cap margin is below this share of the designed one, cap_margin inf lambda_min(W M W)
 // (the designed cap is violated there by the rest); smaller shortfalls are left to the margin.
 constexpr double kCapCutShare = 0.5;
+// A cutting-plane round's stage 1 starts on the segment from the last round's optimum to the interior
+// point, at the first of these fractions towards the interior that is inside every block (SolveRateStages).
+constexpr double kWarmStartSteps[] = {0.05, 0.1, 0.2, 0.4, 0.8};
 // Velocity vertices the direct form's SDP writes at a new sample (SolveGainSdp).
 constexpr int kVerticesPerSample = 4;
 // The summary names --form direct when verify proves this many times the card relaxation's alpha.
@@ -271,13 +274,30 @@ bool DesignOptions::IsValid(int dof, std::string* why) const {
   return true;
 }
 
-RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options) {
+RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options, const Eigen::VectorXd* warm) {
   RateStages out;
   const Scales s = ScalesOf(in);
   const auto [n, p] = SdpSizes(in);
   Sdp stage1 = RateSdp(in, s, -1.0);
   const Eigen::VectorXd interior = RateInterior(in, s);
   stage1.x0 = interior;
+  if (warm != nullptr && warm->size() == interior.size()) {
+    // The point nearest `warm` on its segment to the interior point that keeps every block at half
+    // or more of the interior point's room (F is affine: F(x0) = (1 - theta) F(warm) + theta F(interior)).
+    std::vector<double> room;
+    for (const LmiBlock& block : stage1.blocks) room.push_back(LambdaMin(block.Evaluate(interior)));
+    for (const double theta : kWarmStartSteps) {
+      const Eigen::VectorXd x0 = (1.0 - theta) * *warm + theta * interior;
+      bool inside = true;
+      for (std::size_t b = 0; b < stage1.blocks.size() && inside; ++b) {
+        inside = LambdaMin(stage1.blocks[b].Evaluate(x0)) >= 0.5 * theta * room[b];
+      }
+      if (inside) {
+        stage1.x0 = x0;
+        break;
+      }
+    }
+  }
   IpoptOptions stage_options = options;
   stage_options.label = "stage 1 (maximize alpha)";
   out.stage1 = SolveSdpWithIpopt(stage1, stage_options);
@@ -575,7 +595,9 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       };
     }
     if (options.objective == DesignObjective::kRate) {
-      result.rate = SolveRateStages(result.input, ipopt);
+      // The last round's stage-1 optimum: the same variables, feasible for all but the new cuts.
+      const Eigen::VectorXd warm = result.rate.stage1.ok ? result.rate.stage1.x : Eigen::VectorXd();
+      result.rate = SolveRateStages(result.input, ipopt, warm.size() > 0 ? &warm : nullptr);
       result.iterations += result.rate.stage1.iterations + result.rate.stage2.iterations;
       // The status of the stage that ended the solve: stage 2 runs only after stage 1 succeeded.
       const bool in_stage2 = result.rate.stage1.ok;
@@ -704,8 +726,12 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
     }
     result.cap_violation_upper = cap.upper;
     if (options.progress) {
-      std::fprintf(stderr, "[sdp] round %d: %zu samples, %s, %d cuts\n", round, result.samples.size(),
-                   result.status.c_str(), added);
+      const double ipopt_seconds = options.objective == DesignObjective::kRate
+                                       ? result.rate.stage1.seconds +
+                                             (result.rate.alpha_floor < 0.0 ? 0.0 : result.rate.stage2.seconds)
+                                       : result.paper.solution.seconds;
+      std::fprintf(stderr, "[sdp] round %d: %zu samples, %s, %d cuts; Ipopt %.1f s, %.1f s since the SDP began\n",
+                   round, result.samples.size(), result.status.c_str(), added, ipopt_seconds, SecondsSince(start));
     }
     // None left (or only states already sampled: the solver's own tolerance): the back-off takes it,
     // and needs the violation's bound to the search tolerance, which a cut search stops short of

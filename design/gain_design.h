@@ -115,7 +115,10 @@ struct RateStages {
   Eigen::MatrixXd Y;          // stage-2 optimum [kg*m^2/s]
   bool ok = false;
 };
-RateStages SolveRateStages(const GainSdpInput& input, const IpoptOptions& options);
+// `warm`: the stage-1 point of an earlier solve on fewer samples (a cutting-plane round's), which
+// stage 1 starts near.
+RateStages SolveRateStages(const GainSdpInput& input, const IpoptOptions& options,
+                           const Eigen::VectorXd* warm = nullptr);
 
 // The paper (feasp-like) objective.
 struct PaperStage {

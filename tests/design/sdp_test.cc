@@ -66,9 +66,10 @@ INSTANTIATE_TEST_SUITE_P(OmegaMax, Wg2Stages, ::testing::Values(10.0, 20.0, 60.0
 TEST(OtherModelStages, IpoptMatchesCsdpOnAGrid) {
   struct Case {
     RobotModel model;
-    double omega;  // above zeta / (2 m_min): 28.9 rad/s and 60.7 rad/s
+    double omega;      // above zeta / (2 m_min): 28.9 rad/s and 60.7 rad/s
+    bool caps_bind;    // the sampled caps, not zeta and M_* alone, set stage 1's optimum
   };
-  for (const Case& c : {Case{testing::ThreeDofPrismaticArm(), 40.0}, Case{testing::FastHeavyArm(), 100.0}}) {
+  for (const Case& c : {Case{testing::ThreeDofPrismaticArm(), 40.0, true}, Case{testing::FastHeavyArm(), 100.0, false}}) {
     const RobotModel& model = c.model;
     const int n = model.dof();
     const std::vector<int> dependent = DependentCoordinates(model);
@@ -99,6 +100,17 @@ TEST(OtherModelStages, IpoptMatchesCsdpOnAGrid) {
     }
     in.M_samples = MassAt(model, grid);
     ExpectStagesAgreeWithCsdp(in, SolveRateStages(in, IpoptOptions{}), model.name);
+    // A cutting-plane round's solve, started near the optimum on fewer samples (a corner of the
+    // grid alone, whose optimum the rest cuts off), reaches the same optimum.
+    GainSdpInput fewer = in;
+    fewer.M_samples.resize(1);
+    const RateStages earlier = SolveRateStages(fewer, IpoptOptions{});
+    ASSERT_TRUE(earlier.stage1.ok) << model.name;
+    const RateStages warm = SolveRateStages(in, IpoptOptions{}, &earlier.stage1.x);
+    if (c.caps_bind) {
+      EXPECT_GT(earlier.alpha_star, warm.alpha_star * (1.0 + 1e-6)) << model.name << ": the premise, a cut optimum";
+    }
+    ExpectStagesAgreeWithCsdp(in, warm, model.name + "_warm");
   }
 }
 
