@@ -73,8 +73,10 @@ constexpr int kCutSearchShares = 4;
 // whose true cap margin is below this share of the designed one, cap_margin inf lambda_min(W M W)
 // (the designed cap is violated there by the rest); smaller shortfalls are left to the margin.
 constexpr double kCapCutShare = 0.5;
-// A cutting-plane round's stage 1 starts on the segment from the last round's optimum to the interior
-// point, at the first of these fractions towards the interior that is inside every block (SolveRateStages).
+// A cutting-plane round's stage 1 (direct form) starts on the segment from the last round's optimum to
+// the interior point, at the first of these fractions towards the interior that is inside every block
+// (SolveRateStages). Ipopt's path is sensitive to it: on the PUMA 560 the last round took 0.5 s from
+// 5%, 25 s from 10% (the exact Hessian stalled in a restoration phase), about 13 s from 30%.
 constexpr double kWarmStartSteps[] = {0.05, 0.1, 0.2, 0.4, 0.8};
 // Velocity vertices the direct form's SDP writes at a new sample (SolveGainSdp).
 constexpr int kVerticesPerSample = 4;
@@ -595,8 +597,11 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       };
     }
     if (options.objective == DesignObjective::kRate) {
-      // The last round's stage-1 optimum: the same variables, feasible for all but the new cuts.
-      const Eigen::VectorXd warm = result.rate.stage1.ok ? result.rate.stage1.x : Eigen::VectorXd();
+      // The direct form starts near the last round's stage-1 optimum (the same variables, feasible for
+      // all but the new cuts): its SDP has a block per sample and velocity vertex, which Ipopt took 2 to
+      // 13 s a round to solve from the interior point on the PUMA 560 and 0.5 to 1.3 s from there. The
+      // card's few blocks solve fastest from the interior point (WG2: 110 ms against 138 ms warm).
+      const Eigen::VectorXd warm = direct && result.rate.stage1.ok ? result.rate.stage1.x : Eigen::VectorXd();
       result.rate = SolveRateStages(result.input, ipopt, warm.size() > 0 ? &warm : nullptr);
       result.iterations += result.rate.stage1.iterations + result.rate.stage2.iterations;
       // The status of the stage that ended the solve: stage 2 runs only after stage 1 succeeded.

@@ -27,7 +27,7 @@ wg2_add_gtest(design_puma_bounds_test
   NOT_SANITIZED
   SOURCES puma_bounds_test.cc
   LIBS wg2_testing wg2_design)
-# The PUMA 560 designed in the direct form and gated (about 95 s on 2 threads in Release).
+# The PUMA 560 designed in the direct form and gated (about 80 s on 2 threads in Release).
 wg2_add_gtest(design_puma_design_test
   NOT_SANITIZED
   SOURCES puma_design_test.cc

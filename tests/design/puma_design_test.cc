@@ -2,7 +2,7 @@
 // form and gated, as `wg2-design-gains --model examples/puma560/puma560.yaml --form direct
 // --cap-margin 0.1 --tol 0.01` does (issue 16): certified, accepted by the gate (verify's proof of
 // every hypothesis), its bounds within 1% of what is attained, verify's figures inside its claims,
-// and a rate the card form cannot reach. About 95 s on 2 threads in Release (docs/design.md 3c), so
+// and a rate the card form cannot reach. About 80 s on 2 threads in Release (docs/design.md 3c), so
 // NOT_SANITIZED; tests/verify/puma560_certificate_test.cc checks a stored certificate of this
 // design against KDL and its mutations.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kRatio = 1.01;  // the issue's target: certified / attained
 constexpr int kThreads = 2;
-// Bounds on the run, not its expected time (design about 47 s, the gate's verifications 45 s).
+// Bounds on the run, not its expected time (design about 32 s, the gate's verifications 48 s).
 constexpr double kDesignBudgetSeconds = 150.0;
 constexpr double kVerifyBudgetSeconds = 150.0;
 
