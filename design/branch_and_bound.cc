@@ -91,7 +91,8 @@ void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, 
   // family lie well below the largest: on the PUMA 560's zeta they cost most of a box's time.
   std::vector<std::size_t> order(members);
   for (std::size_t l = 0; l < members; ++l) order[l] = l;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return value[x] > value[y]; });
+  auto key = [&](std::size_t l) { return std::isfinite(value[l]) ? value[l] : -kInf; };  // a NaN sorts last
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key(x) > key(y); });
   double upper = -kInf;
   for (const std::size_t l : order) {
     const IntervalMatrix& a = centred[l];
@@ -130,7 +131,7 @@ void BoundNode(MatrixFamily& family, const std::vector<int>& split, Node* node, 
       }
       bound = std::min(bound, vertex_max);
     }
-    upper = std::max(upper, bound);
+    upper = std::max(upper, std::isnan(bound) ? kInf : bound);  // NaN proves nothing
   }
   centre->q = c;
   node->upper = upper;

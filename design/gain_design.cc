@@ -284,8 +284,9 @@ RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options, 
   const Eigen::VectorXd interior = RateInterior(in, s);
   stage1.x0 = interior;
   if (warm != nullptr && warm->size() == interior.size()) {
-    // The point nearest `warm` on its segment to the interior point that keeps every block at half
-    // or more of the interior point's room (F is affine: F(x0) = (1 - theta) F(warm) + theta F(interior)).
+    // The point nearest `warm` on its segment to the interior point (x0 = (1 - theta) warm + theta
+    // interior) that keeps every block's lambda_min at theta / 2 of the interior point's or more (F is
+    // affine: F(x0) = (1 - theta) F(warm) + theta F(interior)).
     std::vector<double> room;
     for (const LmiBlock& block : stage1.blocks) room.push_back(LambdaMin(block.Evaluate(interior)));
     for (const double theta : kWarmStartSteps) {
@@ -296,6 +297,7 @@ RateStages SolveRateStages(const GainSdpInput& in, const IpoptOptions& options, 
       }
       if (inside) {
         stage1.x0 = x0;
+        out.warm_started = true;
         break;
       }
     }
@@ -694,6 +696,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
                                ? SampledDirectRate(model, bounds, result.Y, result.samples) *
                                      (1.0 - kDirectRateBackoffs[kDirectProvenFirst])
                                : 0.0;
+      bool decay_proof_undecided = false;
       if (alpha > 0.0) {
         decay_options = ViolationSearchOptions("decay", y_scale, ShareOf(options, start, kCutSearchShares),
                                                kCapProofTol, ViolationSearch::kProof);
@@ -705,9 +708,11 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
         } else if (cuts_at(decay, decay_options.refute_above)) {
           add_cut(decay.argmax, mdot.count() == 0 ? -1 : decay.argmax_member);
         }
+        decay_proof_undecided = decay.stop == BoundStop::kBudget;
       }
       result.decay_violation_upper = decay.upper;
-      result.cuts_undecided = added == 0 && (cap.stop == BoundStop::kBudget || decay.stop == BoundStop::kBudget);
+      // Undecided: a proof that ran out of its share (a one-box screen always stops so).
+      result.cuts_undecided = added == 0 && (cap.stop == BoundStop::kBudget || decay_proof_undecided);
     } else {
       // A cut search that cannot decide within its share (a violation below the cut threshold that
       // the bounds cannot resolve) adds no cut: the certification's back-off takes what is left.
@@ -834,9 +839,10 @@ void FinishCertification(const RobotModel& model, const WorkspaceBounds& bounds,
 // Gamma = 2 alpha X^T M_lo X with M_lo = (1 - kDirectGammaMargin) m_min I <= M(q), so that
 // X^T (Y + Y^T - dM/dt) X >= 2 alpha X^T M(q) X >= Gamma: eq 8.
 // A proof the SDP's last round made for this Y (GainSdpResult::decay_proof, with a designed cap
-// margin) is taken as the attempt at kDirectRateBackoffs[kDirectProvenFirst]; the smaller back-offs
-// after it then get the boxes that proof took (at least kMinRefinementBoxes) each, so that one that
-// cannot close costs no more than the proof did (PUMA 560: 14 s, where a time share was 20 s).
+// margin) is taken as the attempt at kDirectRateBackoffs[kDirectProvenFirst]; the smallest back-off
+// is then tried with kMinRefinementBoxes, and those below the handed one down from it with the boxes
+// that proof took (at least kMinRefinementBoxes) each, so that one that cannot close costs no more
+// than the proof did (PUMA 560: 7 s, where a time share was 20 s).
 void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const GainSdpResult& sdp,
                        const DesignOptions& options, GainCertification* cert) {
   const Clock::time_point start = Clock::now();
@@ -855,7 +861,6 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   double alpha = sampled;                // the last one tried
   Eigen::VectorXd worst;                 // the state that lowered alpha last
   double worst_rate = kInf;              // the gains' rate there (double)
-  int first = 0;                         // the first attempt
   long max_boxes = BranchAndBoundOptions{}.max_boxes;
   const bool handed = sdp.decay_proof.alpha > 0.0 && Y == sdp.Y &&
                       sdp.decay_proof.alpha == sampled * (1.0 - kDirectRateBackoffs[kDirectProvenFirst]);
@@ -863,16 +868,19 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
     proven = true;
     alpha = best = sdp.decay_proof.alpha;
     cert->decay_margin = sdp.decay_proof.margin;
-    first = kDirectProvenFirst + 1;
+    cert->decay_proof_taken = true;
     max_boxes = std::max(sdp.decay_proof.boxes, kMinRefinementBoxes);
   }
-  for (int attempt = first; attempt < kDirectRateAttempts; ++attempt) {
+  for (int attempt = 0; attempt < kDirectRateAttempts; ++attempt) {
+    if (handed && attempt == kDirectProvenFirst) continue;  // the SDP's proof
     alpha = std::min(sampled, worst_rate) * (1.0 - kDirectRateBackoffs[attempt]);
     if (!(alpha > best)) break;  // nothing to gain (or alpha <= 0)
     BranchAndBoundOptions search =
         ViolationSearchOptions("decay", y_scale, ShareOf(options, start, kDirectRateAttempts - attempt),
                                kCapProofTol, ViolationSearch::kProof);
-    search.max_boxes = max_boxes;
+    // After a handed proof the smallest back-off gets kMinRefinementBoxes: it proves at once where
+    // the condition has room between the samples, or not at all (PUMA 560: 0.6 s to find out).
+    search.max_boxes = handed && attempt == 0 ? kMinRefinementBoxes : max_boxes;
     const BranchAndBoundResult decay = SearchDecayViolation(model, bounds, Y, alpha, search);
     if (decay.stop == BoundStop::kProved) {
       proven = true;
@@ -881,6 +889,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
       if (attempt == 0) break;  // the smallest back-off: nothing to refine
       continue;
     }
+    if (handed && attempt == 0) continue;  // down from the handed proof's back-off
     if (proven) break;  // a smaller back-off than the one proven does not close: keep that
     worst = decay.argmax;
     worst_rate = std::min(worst_rate, DirectRateAt(mass, mdot, Y, worst, bounds.dependent));

@@ -108,6 +108,7 @@ struct GainSdpInput {
 // 2Y - dM/dt(q_s, v_l) - 2 alpha M(q_s) >= 0 for every sample and vertex).
 struct RateStages {
   SdpSolution stage1, stage2;
+  bool warm_started = false;  // stage 1 started near the `warm` point given (SolveRateStages)
   double alpha_star = 0.0;    // stage-1 optimum [1/s]
   double alpha_floor = 0.0;   // kStage2AlphaFraction * alpha_star [1/s]
   double alpha = 0.0;         // alpha at the stage-2 optimum [1/s]
@@ -182,6 +183,9 @@ struct GainCertification {
   double cap_margin = 0.0;           // certified lower bound of inf_q lambda_min(W M W - Y)
   // Direct form: certified lower bound of inf lambda_min(Y + Y^T - dM/dt - 2 alpha M) [kg*m^2/s].
   double decay_margin = 0.0;
+  // Direct form: the SDP's last-round proof of the decay condition (GainSdpResult::decay_proof) was
+  // taken as the first proven rate.
+  bool decay_proof_taken = false;
   LmiCheck lmi;
   // The stated range of eig(Y M(q)^-1): LEigenvalueRange's extremes, widened in the direct form
   // (CertifyGains); the extremes themselves, attained at states, in L_attained_*.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <queue>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/LU>
@@ -206,7 +207,8 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     }
     double lower = kInf;
     for (const auto& [estimate, v] : order) {
-      lower = std::min(lower, objective.LowerBound(cell, vertices[v], lower));
+      const double bound = objective.LowerBound(cell, vertices[v], lower);
+      lower = std::min(lower, std::isnan(bound) ? -kInf : bound);  // NaN proves nothing
     }
     return lower;
   };
@@ -226,15 +228,19 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   int splits_since_check = 0;
   double gap_at_check = kInf;
 
-  using Entry = std::pair<double, int>;  // (lower bound, node), smallest first
+  // (lower bound, the cell's order in the tree, node), smallest first: ties go by the order the cells
+  // were reached in, a fresh tree's node index, so that a tree shared by verifications
+  // (VerifySession) splits the same cells.
+  using Entry = std::tuple<double, int, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  open.push({settle(WorkspaceTree::kRoot, cell_lower(WorkspaceTree::kRoot), -kInf), WorkspaceTree::kRoot});
+  auto entry = [&](double lower, int node) { return Entry{lower, tree->order(node), node}; };
+  open.push(entry(settle(WorkspaceTree::kRoot, cell_lower(WorkspaceTree::kRoot), -kInf), WorkspaceTree::kRoot));
   std::vector<Entry> parents;
   std::vector<int> parent_nodes, children;
   std::vector<double> lowers;
   double last_round_seconds = 0.0;
   while (true) {
-    const auto [lower, node] = open.top();
+    const auto [lower, order, node] = open.top();
     result.lower = lower;
     bool decided = true, all_refuted = !options.thresholds.empty();
     for (double t : options.thresholds) {
@@ -270,9 +276,9 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     parents.clear();
     parent_nodes.clear();
     while (static_cast<int>(parents.size()) < kBatchCells && !open.empty() &&
-           tree->Splittable(open.top().second)) {
+           tree->Splittable(std::get<2>(open.top()))) {
       parents.push_back(open.top());
-      parent_nodes.push_back(open.top().second);
+      parent_nodes.push_back(std::get<2>(open.top()));
       open.pop();
     }
     // One thread while rounds are short (observer/parallel_for.h); results do not depend on it.
@@ -291,7 +297,7 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     last_round_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
     for (std::size_t k = 0; k < children.size(); ++k) {
-      open.push({settle(children[k], lowers[k], parents[k / 2].first), children[k]});
+      open.push(entry(settle(children[k], lowers[k], std::get<0>(parents[k / 2])), children[k]));
     }
   }
   if (best_vertex >= 0) {

@@ -345,18 +345,14 @@ void WorkspaceTree::ResetReached() {
 void WorkspaceTree::MarkReached(int node) {
   if (nodes_[node].reached == generation_) return;
   nodes_[node].reached = generation_;
-  ++reached_count_;
+  nodes_[node].order = reached_count_++;
 }
 
 void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
   std::vector<int> parents;
   std::vector<Box> boxes;
   for (int node : nodes) {
-    if (nodes_[node].child[0] >= 0) {
-      MarkReached(nodes_[node].child[0]);
-      MarkReached(nodes_[node].child[1]);
-      continue;
-    }
+    if (nodes_[node].child[0] >= 0) continue;
     if (!Splittable(node)) throw std::logic_error("WorkspaceTree::Expand: cell at the floor");
     auto [a, b] = Halves(node);
     parents.push_back(node);
@@ -380,8 +376,13 @@ void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
       child.cell = std::move(cells[2 * p + side]);
       nodes_.push_back(std::move(child));
       nodes_[parents[p]].child[side] = static_cast<int>(nodes_.size()) - 1;
-      MarkReached(nodes_[parents[p]].child[side]);
     }
+  }
+  // The children reached in `nodes` order, cached or new: a fresh tree would have created those not
+  // reached yet in that order, so their places are its indices.
+  for (int node : nodes) {
+    MarkReached(nodes_[node].child[0]);
+    MarkReached(nodes_[node].child[1]);
   }
 }
 

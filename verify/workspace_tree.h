@@ -120,6 +120,9 @@ class WorkspaceTree {
   // evaluated, for a tree that verifications share (VerifySession).
   void ResetReached();
   int reached_cells() const { return reached_count_; }
+  // The cell's place in the order the cells were reached since ResetReached: its index in a fresh
+  // tree, for searches to break ties by (so that a shared tree gives a fresh tree's results).
+  int order(int node) const { return nodes_[node].order; }
 
   // Double values on a grid of the q-box (for estimates, never for bounds).
   struct Sample {
@@ -138,6 +141,7 @@ class WorkspaceTree {
     int depth = 0;
     int child[2] = {-1, -1};
     int reached = -1;  // the generation of ResetReached that last reached it
+    int order = -1;    // its place among the cells reached in that generation
   };
   void MarkReached(int node);
   struct Box {

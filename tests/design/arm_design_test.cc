@@ -108,6 +108,7 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
   EXPECT_NEAR(proof.alpha, 0.9 * sampled, 1e-9 * sampled);
   EXPECT_GT(proof.margin, 0.0);
   EXPECT_GT(proof.boxes, 0);
+  EXPECT_TRUE(m.result.certification.decay_proof_taken);
   EXPECT_GE(m.result.certification.alpha, proof.alpha);
   EXPECT_LE(m.result.certification.alpha, sampled);
 }

@@ -107,6 +107,7 @@ TEST(OtherModelStages, IpoptMatchesCsdpOnAGrid) {
     const RateStages earlier = SolveRateStages(fewer, IpoptOptions{});
     ASSERT_TRUE(earlier.stage1.ok) << model.name;
     const RateStages warm = SolveRateStages(in, IpoptOptions{}, &earlier.stage1.x);
+    EXPECT_TRUE(warm.warm_started) << model.name << ": stage 1 started near the earlier optimum";
     if (c.caps_bind) {
       EXPECT_GT(earlier.alpha_star, warm.alpha_star * (1.0 + 1e-6)) << model.name << ": the premise, a cut optimum";
     }

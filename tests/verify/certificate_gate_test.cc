@@ -11,6 +11,7 @@
 #include "observer/io/input_error.h"
 #include "observer/ndo.h"
 #include "tests/testing/test_certificates.h"
+#include "tests/testing/test_models.h"
 #include "verify/report_json.h"
 #include "verify/verify_certificate.h"
 
@@ -59,26 +60,42 @@ std::string ReportWithoutSeconds(const VerifyReport& report) {
 // (hypotheses, reasons, figures and the cells it reached), whatever the session verified before: a
 // certificate with other gains on the same workspace (its cells are reused), or one on another
 // q-box (the tree is replaced).
+// The same on `model` for `cert` (whose last joint's range is halved for "another q-box"); a cell's
+// place in the order cells were reached, not its index in the shared tree, breaks a search's ties.
+void ExpectSessionReportsAsAlone(const RobotModel& model, const Certificate& cert) {
+  Certificate slower = cert;  // a smaller rate claimed: other thresholds, the same tree
+  slower.alpha *= 0.5;
+  Certificate smaller = cert;  // another q-box
+  const int last = cert.dof() - 1;
+  smaller.q_max[last] = 0.5 * (cert.q_min[last] + cert.q_max[last]);
+  const std::string alone = ReportWithoutSeconds(VerifyCertificate(model, cert));
+  const std::string slower_alone = ReportWithoutSeconds(VerifyCertificate(model, slower));
+  const std::string smaller_alone = ReportWithoutSeconds(VerifyCertificate(model, smaller));
+  ASSERT_NE(alone, slower_alone) << model.name << ": the premise, the two claims are verified differently";
+
+  VerifySession session;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, slower, {}, &session)), slower_alone) << model.name;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, cert, {}, &session)), alone) << model.name;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, smaller, {}, &session)), smaller_alone) << model.name;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, cert, {}, &session)), alone) << model.name;
+}
+
 TEST(CertificateGate, ASessionReportsWhatEachVerificationWouldAlone) {
   const RobotModel& model = BuiltinWg2Model();
   const Certificate designed = testing::DesignedWg2Certificate();
-  Certificate slower = designed;  // a smaller rate claimed: other thresholds, the same tree
-  slower.alpha *= 0.5;
-  Certificate smaller = designed;  // another q-box
-  smaller.q_max[1] = 0.5 * (designed.q_min[1] + designed.q_max[1]);
-  const std::string alone = ReportWithoutSeconds(VerifyCertificate(model, designed));
-  const std::string slower_alone = ReportWithoutSeconds(VerifyCertificate(model, slower));
-  const std::string smaller_alone = ReportWithoutSeconds(VerifyCertificate(model, smaller));
-  ASSERT_NE(alone, slower_alone) << "the premise: the two claims are verified differently";
-
+  ExpectSessionReportsAsAlone(model, designed);
   VerifySession session;
-  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, slower, {}, &session)), slower_alone);
-  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, designed, {}, &session)), alone);
-  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, smaller, {}, &session)), smaller_alone);
-  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, designed, {}, &session)), alone);
+  Certificate slower = designed;
+  slower.alpha *= 0.5;
+  ASSERT_TRUE(GateCertificate(model, slower, {}, &session).report.has_value());
   const GateResult gate = GateCertificate(model, designed, {}, &session);
   ASSERT_TRUE(gate.accepted()) << gate.Message();
-  EXPECT_EQ(ReportWithoutSeconds(*gate.report), alone);
+  EXPECT_EQ(ReportWithoutSeconds(*gate.report), ReportWithoutSeconds(VerifyCertificate(model, designed)));
+  // Three joints, two of them split: ties between cells reach the batch boundary.
+  testing::TestCertificateOptions options;
+  options.grid = 41;
+  const RobotModel arm = testing::Puma560ArmExample();
+  ExpectSessionReportsAsAlone(arm, testing::BuildTestCertificate(arm, options));
 }
 
 TEST(CertificateGate, RefusesACertificateForAnotherModel) {
