@@ -495,12 +495,10 @@ double DirectRateAt(MassMatrixDouble& mass, MdotFamily& mdot, const Eigen::Matri
 }
 
 // The smallest DirectRateAt over the samples: where the certification's alpha starts.
-double SampledDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const Eigen::MatrixXd& Y,
-                         const std::vector<Eigen::VectorXd>& samples) {
-  MassMatrixDouble mass(model);
-  MdotFamily mdot(model, bounds.dependent);
+double SampledDirectRate(MassMatrixDouble& mass, MdotFamily& mdot, const Eigen::MatrixXd& Y,
+                         const std::vector<Eigen::VectorXd>& samples, const std::vector<int>& dependent) {
   double rate = kInf;
-  for (const Eigen::VectorXd& q : samples) rate = std::min(rate, DirectRateAt(mass, mdot, Y, q, bounds.dependent));
+  for (const Eigen::VectorXd& q : samples) rate = std::min(rate, DirectRateAt(mass, mdot, Y, q, dependent));
   return rate;
 }
 
@@ -693,7 +691,7 @@ GainSdpResult SolveGainSdp(const RobotModel& model, const WorkspaceBounds& bound
       // backed off by kDirectRateBackoffs[kDirectProvenFirst], on the whole workspace. A state where
       // it fails is a cut (the samples miss a rate that far below theirs); the proof is handed on.
       const double alpha = added == 0 && cap.stop == BoundStop::kProved
-                               ? SampledDirectRate(model, bounds, result.Y, result.samples) *
+                               ? SampledDirectRate(mass, mdot, result.Y, result.samples, bounds.dependent) *
                                      (1.0 - kDirectRateBackoffs[kDirectProvenFirst])
                                : 0.0;
       bool decay_proof_undecided = false;
@@ -855,7 +853,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   const double y_scale = sdp.input.omega.maxCoeff() * LambdaMax(bounds.M_star);
   MdotFamily mdot(model, bounds.dependent);
   MassMatrixDouble mass(model);
-  const double sampled = SampledDirectRate(model, bounds, Y, sdp.samples);  // the smallest over the samples
+  const double sampled = SampledDirectRate(mass, mdot, Y, sdp.samples, bounds.dependent);  // the smallest over the samples
   bool proven = false;
   double best = 0.0;                     // the largest alpha proven
   double alpha = sampled;                // the last one tried

@@ -114,7 +114,6 @@ class WorkspaceTree {
   // Children() of every node in `nodes` not yet expanded, the cells evaluated on up to `threads`
   // threads; the tree is the same for any thread count.
   void Expand(const std::vector<int>& nodes, int threads);
-  int evaluated_cells() const { return static_cast<int>(nodes_.size()); }
   // The cells reached since the last ResetReached (the root, and the children of every node
   // expanded, whether evaluated then or before): what a verification on a fresh tree would have
   // evaluated, for a tree that verifications share (VerifySession).
