@@ -208,6 +208,8 @@ class ModelReader {
               {"format", "urdf"});
     CheckFormat(root);
     std::filesystem::path urdf_path = Text(root["urdf"], "urdf");
+    // An empty path would be opened as the wrapper's own directory, and its error would name no file.
+    if (urdf_path.empty()) Fail(root["urdf"], "urdf", "must name the URDF file (it is empty)");
     if (urdf_path.is_relative()) urdf_path = std::filesystem::path(source_).parent_path() / urdf_path;
     UrdfChainSelection selection;
     if (root["base"]) selection.base = Text(root["base"], "base");

@@ -360,6 +360,15 @@ TEST_F(UrdfWrapper, RefusesAtTheWrappersLineWhatTheWrapperGave) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("arm.yaml:3: tip: no link 'nowhere'"), std::string::npos) << e.what();
   }
+  // Found by the fuzz run: an empty path named no file (it was opened as the wrapper's directory).
+  try {
+    LoadRobotModelFile(Write("format: wg2-robot-model/1\nurdf: \"\"\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("arm.yaml:2: urdf: must name the URDF file (it is empty)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // examples/ur5e/ur5e.urdf against KDL from urdfdom, and against UR's DH table typed in here (DH rows,

@@ -1,0 +1,2 @@
+format: wg2-robot-model/1
+urdf: ""
