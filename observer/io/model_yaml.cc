@@ -335,6 +335,8 @@ class ModelReader {
     if (!node.IsScalar()) Fail(node, field, "must be a text value");
     Record(node, field);
     if (!IsValidUtf8(node.Scalar())) Fail(node, field, "not valid UTF-8");
+    // A NUL would cut a name or a path short wherever it is used as a C string (open(2), messages).
+    if (node.Scalar().find('\0') != std::string::npos) Fail(node, field, "contains a NUL character");
     return node.Scalar();
   }
 

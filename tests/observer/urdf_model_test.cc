@@ -369,6 +369,13 @@ TEST_F(UrdfWrapper, RefusesAtTheWrappersLineWhatTheWrapperGave) {
               std::string::npos)
         << e.what();
   }
+  try {  // also from the fuzz run: a NUL cut the path short where open(2) and the message read it
+    LoadRobotModelFile(Write(std::string("format: wg2-robot-model/1\nurdf: \"robots/arm.urdf") + '\0' + "x\"\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("arm.yaml:2: urdf: contains a NUL character"), std::string::npos)
+        << e.what();
+  }
 }
 
 // examples/ur5e/ur5e.urdf against KDL from urdfdom, and against UR's DH table typed in here (DH rows,
