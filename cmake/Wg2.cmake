@@ -118,9 +118,14 @@ endfunction()
 # that the parser's branches are instrumented for libFuzzer's coverage feedback (a library of the
 # ordinary build is not), and links only LIBS (external libraries). FOLDERS: the source folders the
 # sources include from. The run starts from a copy of CORPUS (the source tree is never written),
-# with DICT when given, for SECONDS seconds, and fails on any crash, leak, timeout or sanitizer report.
+# with DICT when given, for RUNS inputs from a fixed seed, and fails on any crash, leak, timeout or
+# sanitizer report. A count, not a time, so that a slower machine runs as many inputs (a timed run
+# reached further on CI than here once, and found an input this machine's had not). The runs are
+# close to, not exactly, the same: the coverage of the same inputs varies by a few edges between
+# processes, which steers the mutations. Longer campaigns, with other seeds, are for finding inputs
+# (README.md, "Tests and CI").
 function(wg2_add_fuzz_test name)
-  cmake_parse_arguments(ARG "" "CORPUS;DICT;SECONDS;MAX_LEN" "SOURCES;LIBS;FOLDERS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "CORPUS;DICT;RUNS;MAX_LEN" "SOURCES;LIBS;FOLDERS;LABELS" ${ARGN})
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_BUILD_TYPE STREQUAL "Asan")
     return()
   endif()
@@ -140,7 +145,7 @@ function(wg2_add_fuzz_test name)
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND}
              -DFUZZER=$<TARGET_FILE:${name}> -DNAME=${name} -DCORPUS=${ARG_CORPUS} -DDICT=${ARG_DICT}
-             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-run -DSECONDS=${ARG_SECONDS}
+             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-run -DRUNS=${ARG_RUNS}
              -DMAX_LEN=${ARG_MAX_LEN}
              -P ${PROJECT_SOURCE_DIR}/tests/testing/run_fuzz.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "fuzz;${ARG_LABELS}" TIMEOUT 300)

@@ -97,6 +97,6 @@ wg2_add_fuzz_test(drivers_udp_datagram_fuzz
   FOLDERS drivers
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/datagram_corpus
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/datagram.dict
-  SECONDS 10
+  RUNS 4000000
   MAX_LEN 512
   LABELS drivers)

@@ -45,7 +45,7 @@ wg2_add_fuzz_test(observer_model_yaml_fuzz
   FOLDERS observer
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/model_corpus
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/model.dict
-  SECONDS 15
+  RUNS 40000
   LABELS observer)
 wg2_add_fuzz_test(observer_urdf_fuzz
   SOURCES
@@ -59,7 +59,7 @@ wg2_add_fuzz_test(observer_urdf_fuzz
   FOLDERS observer
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/urdf_corpus
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/urdf.dict
-  SECONDS 10
+  RUNS 60000
   LABELS observer)
 wg2_add_fuzz_test(observer_log_reader_fuzz
   SOURCES
@@ -73,5 +73,5 @@ wg2_add_fuzz_test(observer_log_reader_fuzz
   FOLDERS observer
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/log_corpus
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/log.dict
-  SECONDS 15
+  RUNS 500000
   LABELS observer)

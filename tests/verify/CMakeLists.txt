@@ -63,7 +63,7 @@ wg2_add_fuzz_test(verify_certificate_parser_fuzz
   FOLDERS observer
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/certificate.dict
-  SECONDS 15
+  RUNS 160000
   LABELS verify)
 
 # The PUMA 560's direct-form certificate (tests/verify/data/puma560-direct-gains.json, made by
