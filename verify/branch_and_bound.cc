@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <queue>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -24,6 +25,29 @@ MassValues MidpointValues(const MassEnclosure& mass) {
   values.dM.resize(mass.dM.size());
   for (size_t k = 0; k < mass.dM.size(); ++k) values.dM[k] = Midpoint(mass.dM[k]);
   return values;
+}
+
+// Appends values to an objective's key, to the bit (-0.0 and 0.0 differ: the keys are then only
+// unequal, never wrongly equal).
+void AppendKey(std::string* key, double x) { key->append(reinterpret_cast<const char*>(&x), sizeof x); }
+void AppendKey(std::string* key, Eigen::Index x) { key->append(reinterpret_cast<const char*>(&x), sizeof x); }
+void AppendKey(std::string* key, const Interval& x) {
+  AppendKey(key, x.lower());
+  AppendKey(key, x.upper());
+}
+template <typename Scalar>
+void AppendKey(std::string* key, const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& a) {
+  AppendKey(key, a.rows());
+  AppendKey(key, a.cols());
+  for (Eigen::Index j = 0; j < a.cols(); ++j) {
+    for (Eigen::Index i = 0; i < a.rows(); ++i) AppendKey(key, a(i, j));
+  }
+}
+void AppendKey(std::string* key, const AffineMatrixFunction& f) {
+  AppendKey(key, f.constant);
+  AppendKey(key, f.mass_coefficient);
+  AppendKey(key, IntervalMatrix(f.weights));
+  AppendKey(key, f.mdot_coefficient);
 }
 
 }  // namespace
@@ -68,6 +92,14 @@ double AffineObjective::Scale(const MassValues& mass, const Eigen::VectorXd& v) 
   const EigenEstimate hi = GeneralizedLambdaMinEstimate(-a, b_.At(mass, v));
   if (!lo.ok || !hi.ok) return 0.0;
   return std::max(std::fabs(lo.value), std::fabs(hi.value));
+}
+
+std::string AffineObjective::Key() const {
+  std::string key = "affine";
+  AppendKey(&key, a_);
+  AppendKey(&key, static_cast<Eigen::Index>(b_is_identity_));
+  if (!b_is_identity_) AppendKey(&key, b_);
+  return key;
 }
 
 // ---- DiscreteObjective ----
@@ -153,6 +185,18 @@ StateBound DiscreteObjective::UpperBoundAt(const MassEnclosure& mass, const Eige
   return bound;
 }
 
+std::string DiscreteObjective::Key() const {
+  std::string key = "discrete";
+  AppendKey(&key, Y_);
+  AppendKey(&key, h_);
+  AppendKey(&key, Eigen::MatrixXd(dq_max_));
+  for (const std::vector<IntervalMatrix>& slopes : root_slopes_) {
+    for (const IntervalMatrix& slope : slopes) AppendKey(&key, slope);
+  }
+  for (int b : branch_) AppendKey(&key, static_cast<Eigen::Index>(b));
+  return key;
+}
+
 // ---- Search ----
 
 std::vector<Eigen::VectorXd> VelocityVertices(const Eigen::VectorXd& dq_max, bool uses_velocity,
@@ -187,37 +231,56 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   };
   for (const WorkspaceTree::Sample& s : tree->samples()) consider(s.q, s.mass);
 
+  // A cell's bound and its centre's estimate, computed or (the same objective, searched before on
+  // this tree) reused: both are functions of the objective and the cell.
+  std::string key = objective.Key();
+  for (const Eigen::VectorXd& v : vertices) AppendKey(&key, Eigen::MatrixXd(v));
+  std::vector<WorkspaceTree::CellBound>& known = tree->BoundsFor(key);
   // The cell's own bound: thread-safe (the objective and the cell are read only).
-  auto cell_lower = [&](int node) {
+  auto cell_bound = [&](int node) {
     const CellEnclosure& cell = tree->cell(node);
-    // The vertices lowest estimate at the centre first, each bound refined only while it is below
+    WorkspaceTree::CellBound bound;
+    bound.known = true;
+    bound.estimate = kInf;
+    // The vertices, lowest estimate at the centre first, each bound refined only while it is below
     // the lowest so far (Objective::LowerBound's `enough`): the same cell bound as refining every
     // one, where most vertices lie well above the lowest (PUMA 560: most of a cell's time).
+    const MassValues centre = MidpointValues(cell.at_centre);
     std::vector<std::pair<double, std::size_t>> order;
-    if (vertices.size() > 1) {
-      const MassValues centre = MidpointValues(cell.at_centre);
-      for (std::size_t v = 0; v < vertices.size(); ++v) {
-        const EigenEstimate e = objective.Estimate(centre, vertices[v]);
-        order.push_back({e.ok && std::isfinite(e.value) ? e.value : -kInf, v});
+    for (std::size_t v = 0; v < vertices.size(); ++v) {
+      const EigenEstimate e = objective.Estimate(centre, vertices[v]);
+      const bool finite = e.ok && std::isfinite(e.value);
+      order.push_back({finite ? e.value : -kInf, v});
+      if (finite && e.value < bound.estimate) {
+        bound.estimate = e.value;
+        bound.vertex = static_cast<int>(v);
       }
-      std::stable_sort(order.begin(), order.end(),
-                       [](const auto& x, const auto& y) { return x.first < y.first; });
-    } else {
-      order.push_back({0.0, 0});
     }
-    double lower = kInf;
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    bound.lower = kInf;
     for (const auto& [estimate, v] : order) {
-      const double bound = objective.LowerBound(cell, vertices[v], lower);
-      lower = std::min(lower, std::isnan(bound) ? -kInf : bound);  // NaN proves nothing
+      const double lower = objective.LowerBound(cell, vertices[v], bound.lower);
+      bound.lower = std::min(bound.lower, std::isnan(lower) ? -kInf : lower);  // NaN proves nothing
     }
-    return lower;
+    return bound;
   };
   // The bookkeeping of a bounded cell, in order; a cell inherits its parent's bound (a subset).
-  auto settle = [&](int node, double lower, double parent_lower) {
-    const CellEnclosure& cell = tree->cell(node);
-    consider(cell.centre, MidpointValues(cell.at_centre));
+  auto settle = [&](int node, const WorkspaceTree::CellBound& bound, double parent_lower) {
+    if (bound.vertex >= 0 && bound.estimate < result.estimate) {
+      result.estimate = bound.estimate;
+      result.argmin_q = tree->cell(node).centre;
+      best_vertex = bound.vertex;
+    }
     ++result.cells;
-    return std::max(lower, parent_lower);
+    return std::max(bound.lower, parent_lower);
+  };
+  auto root_bound = [&] {
+    if (!known[WorkspaceTree::kRoot].known) {
+      known[WorkspaceTree::kRoot] = cell_bound(WorkspaceTree::kRoot);
+      tree->CountComputedBounds(1);
+    }
+    return known[WorkspaceTree::kRoot];
   };
 
   double scale = 0.0;
@@ -234,10 +297,9 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   using Entry = std::tuple<double, int, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   auto entry = [&](double lower, int node) { return Entry{lower, tree->order(node), node}; };
-  open.push(entry(settle(WorkspaceTree::kRoot, cell_lower(WorkspaceTree::kRoot), -kInf), WorkspaceTree::kRoot));
+  open.push(entry(settle(WorkspaceTree::kRoot, root_bound(), -kInf), WorkspaceTree::kRoot));
   std::vector<Entry> parents;
-  std::vector<int> parent_nodes, children;
-  std::vector<double> lowers;
+  std::vector<int> parent_nodes, children, unknown;
   double last_round_seconds = 0.0;
   while (true) {
     const auto [lower, order, node] = open.top();
@@ -291,13 +353,18 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
       children.push_back(a);
       children.push_back(b);
     }
-    lowers.assign(children.size(), -kInf);
-    ParallelFor(static_cast<int>(children.size()), threads,
-                [&](int, int k) { lowers[k] = cell_lower(children[k]); });
+    known.resize(tree->node_count());
+    unknown.clear();
+    for (int child : children) {
+      if (!known[child].known) unknown.push_back(child);
+    }
+    ParallelFor(static_cast<int>(unknown.size()), threads,
+                [&](int, int k) { known[unknown[k]] = cell_bound(unknown[k]); });
+    tree->CountComputedBounds(static_cast<int>(unknown.size()));
     last_round_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
     for (std::size_t k = 0; k < children.size(); ++k) {
-      open.push(entry(settle(children[k], lowers[k], std::get<0>(parents[k / 2])), children[k]));
+      open.push(entry(settle(children[k], known[children[k]], std::get<0>(parents[k / 2])), children[k]));
     }
   }
   if (best_vertex >= 0) {

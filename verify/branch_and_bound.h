@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,9 @@ class Objective {
   // The size of f's values near a point, for gaps: |f| there (the estimate's magnitude), unless an
   // objective knows a better one.
   virtual double Scale(const MassValues& mass, const Eigen::VectorXd& v) const;
+  // The objective's data to the bit, as bytes: objectives with equal keys are the same function, so
+  // a search may reuse the cell bounds another computed on the same tree (WorkspaceTree::BoundsFor).
+  virtual std::string Key() const = 0;
 };
 
 // f = lambda_min(A(q, v), B(q)) with A, B affine in M and dM/dt (B = I when `b` is unset).
@@ -62,6 +66,7 @@ class AffineObjective final : public Objective {
   StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
   // The largest |eigenvalue| of the pencil (A, B): f itself can be far smaller than A and B.
   double Scale(const MassValues& mass, const Eigen::VectorXd& v) const override;
+  std::string Key() const override;
 
  private:
   AffineMatrixFunction a_, b_;
@@ -87,6 +92,7 @@ class DiscreteObjective final : public Objective {
   double LowerBound(const CellEnclosure& cell, const Eigen::VectorXd& v, double enough) const override;
   EigenEstimate Estimate(const MassValues& mass, const Eigen::VectorXd& v) const override;
   StateBound UpperBoundAt(const MassEnclosure& mass, const Eigen::VectorXd& v) const override;
+  std::string Key() const override;
 
  private:
   // The terms of A beyond the zeroth order in h: h/2 (Y^T M^-1 Y - Y^T M^-1 D - D M^-1 Y) -

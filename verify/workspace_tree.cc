@@ -386,6 +386,12 @@ void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
   }
 }
 
+std::vector<WorkspaceTree::CellBound>& WorkspaceTree::BoundsFor(const std::string& key) {
+  std::vector<CellBound>& bounds = bounds_[key];
+  bounds.resize(nodes_.size());
+  return bounds;
+}
+
 Eigen::VectorXd WorkspaceTree::WithStillJointsFixed(const Eigen::VectorXd& q) const {
   Eigen::VectorXd p = q;
   for (int j : still_) p(j) = nodes_[kRoot].cell.lo(j);

@@ -34,7 +34,9 @@
 #define WG2_VERIFY_WORKSPACE_TREE_H_
 
 #include <deque>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -123,6 +125,28 @@ class WorkspaceTree {
   // tree, for searches to break ties by (so that a shared tree gives a fresh tree's results).
   int order(int node) const { return nodes_[node].order; }
 
+  // What a search (branch_and_bound.h) computed for one cell and one objective: its lower bound
+  // over the velocity vertices, and the lowest double estimate at the cell's centre with its vertex
+  // (-1: none finite). Both are functions of the objective and the cell alone, so the tree keeps
+  // them per objective (`key`: the objective's exact data and its vertices) for any later search of
+  // the same objective on it: in the gated design the second verification, of the certificate
+  // restated with the first's figures, searches the same objectives (claims are thresholds, not
+  // part of an objective), and recomputed 17 s of the PUMA 560's 31.
+  struct CellBound {
+    double lower = 0.0;
+    double estimate = 0.0;
+    int vertex = -1;
+    bool known = false;
+  };
+  // The bounds kept for `key`, indexed by node (known == false: not computed yet), sized to the
+  // nodes there are now; the vector is the tree's, at the same address for the tree's life (a search
+  // resizes it to node_count() after each expansion).
+  std::vector<CellBound>& BoundsFor(const std::string& key);
+  int node_count() const { return static_cast<int>(nodes_.size()); }
+  // Cell bounds computed rather than reused, over the tree's life (for tests).
+  long long cell_bounds_computed() const { return cell_bounds_computed_; }
+  void CountComputedBounds(int count) { cell_bounds_computed_ += count; }
+
   // Double values on a grid of the q-box (for estimates, never for bounds).
   struct Sample {
     Eigen::VectorXd q;
@@ -172,6 +196,8 @@ class WorkspaceTree {
   std::vector<std::unique_ptr<DynamicsEvaluator>> clones_;  // Expand's threads 2..
   std::deque<Node> nodes_;  // deque: stable references on growth
   std::vector<Sample> samples_;
+  std::map<std::string, std::vector<CellBound>> bounds_;  // BoundsFor
+  long long cell_bounds_computed_ = 0;
 };
 
 }  // namespace wg2::verify

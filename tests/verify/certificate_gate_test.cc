@@ -14,6 +14,7 @@
 #include "tests/testing/test_models.h"
 #include "verify/report_json.h"
 #include "verify/verify_certificate.h"
+#include "verify/workspace_tree.h"
 
 namespace wg2 {
 namespace {
@@ -78,6 +79,15 @@ void ExpectSessionReportsAsAlone(const RobotModel& model, const Certificate& cer
   EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, cert, {}, &session)), alone) << model.name;
   EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, smaller, {}, &session)), smaller_alone) << model.name;
   EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, cert, {}, &session)), alone) << model.name;
+  // Once more: its searches are of the same objectives on the same tree, so every cell bound is one
+  // computed before (WorkspaceTree::BoundsFor), and the report is still what it is alone.
+  verify::WorkspaceTree& tree =
+      session.TreeFor(model, Eigen::Map<const Eigen::VectorXd>(cert.q_min.data(), cert.dof()),
+                      Eigen::Map<const Eigen::VectorXd>(cert.q_max.data(), cert.dof()));
+  const long long computed = tree.cell_bounds_computed();
+  ASSERT_GT(computed, 0) << model.name;
+  EXPECT_EQ(ReportWithoutSeconds(VerifyCertificate(model, cert, {}, &session)), alone) << model.name;
+  EXPECT_EQ(tree.cell_bounds_computed(), computed) << model.name;
 }
 
 TEST(CertificateGate, ASessionReportsWhatEachVerificationWouldAlone) {
