@@ -58,8 +58,12 @@ constexpr int kDirectRateAttempts = 6;
 // as many boxes as that proof took, and at least this many.
 constexpr int kDirectProvenFirst = 1;
 constexpr long kMinRefinementBoxes = 256;
-// The direct form's stated range of eig(L), widened by this on either side (CertifyGains).
-constexpr double kDirectLRangeMargin = 0.05;
+// The direct form's stated range of eig(L), widened by these below and above (CertifyGains). verify
+// proves the stated max through lambda_min(M, Y) over the workspace, a pencil whose bound closes
+// slowly: on the PUMA 560, 5% of room took 12591 cells (7 s of verify's 29), 10% 0.8 s; the min
+// side is cheap.
+constexpr double kDirectLRangeMarginBelow = 0.05;
+constexpr double kDirectLRangeMarginAbove = 0.1;
 static_assert(sizeof(kDirectRateBackoffs) / sizeof(kDirectRateBackoffs[0]) == kDirectRateAttempts);
 // The cap search: find the worst q within a factor 2 (a cut need not be the worst point; a
 // tighter search costs many boxes in 2-D valleys), near 0 to this scale.
@@ -840,7 +844,8 @@ void FinishCertification(const RobotModel& model, const WorkspaceBounds& bounds,
 // margin) is taken as the attempt at kDirectRateBackoffs[kDirectProvenFirst]; the smallest back-off
 // is then tried with kMinRefinementBoxes, and those below the handed one down from it with the boxes
 // that proof took (at least kMinRefinementBoxes) each, so that one that cannot close costs no more
-// than the proof did (PUMA 560: 7 s, where a time share was 20 s).
+// than the proof did (PUMA 560: 7 s, where a time share was 20 s); with
+// DesignOptions::rate_restated_by_verify only the smallest.
 void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, const GainSdpResult& sdp,
                        const DesignOptions& options, GainCertification* cert) {
   const Clock::time_point start = Clock::now();
@@ -871,6 +876,7 @@ void CertifyDirectRate(const RobotModel& model, const WorkspaceBounds& bounds, c
   }
   for (int attempt = 0; attempt < kDirectRateAttempts; ++attempt) {
     if (handed && attempt == kDirectProvenFirst) continue;  // the SDP's proof
+    if (handed && attempt > kDirectProvenFirst && options.rate_restated_by_verify) break;
     alpha = std::min(sampled, worst_rate) * (1.0 - kDirectRateBackoffs[attempt]);
     if (!(alpha > best)) break;  // nothing to gain (or alpha <= 0)
     BranchAndBoundOptions search =
@@ -1001,11 +1007,10 @@ GainCertification CertifyGains(const RobotModel& model, const WorkspaceBounds& b
       // The stated range of eig(L) is a claim verify proves to kLRangeTolerance (1e-6), and the
       // local search's extremes are attained values: over a 4-D q-box verify does not resolve them
       // that closely in minutes (the PUMA 560: lambda_max(L) bracketed to 2% after 85 s). So the
-      // direct form states the range widened by kDirectLRangeMargin, inside the proven cap when
-      // the caps are uniform (eig(L) <= omega_max there); with it, verify proves the PUMA 560's
-      // certificate in 50 s.
-      cert.L_eigenvalue_min *= 1.0 - kDirectLRangeMargin;
-      cert.L_eigenvalue_max *= 1.0 + kDirectLRangeMargin;
+      // direct form states the range widened by kDirectLRangeMarginBelow and ..Above, inside the
+      // proven cap when the caps are uniform (eig(L) <= omega_max there).
+      cert.L_eigenvalue_min *= 1.0 - kDirectLRangeMarginBelow;
+      cert.L_eigenvalue_max *= 1.0 + kDirectLRangeMarginAbove;
       if (omega.maxCoeff() == omega.minCoeff()) cert.L_eigenvalue_max = std::min(cert.L_eigenvalue_max, omega(0));
     }
     cert.seconds = SecondsSince(start);

@@ -86,6 +86,13 @@ struct DesignOptions {
   // stage 2 pushes Y against it, a flat landscape that no branch-and-bound proves below 0 without a
   // margin (docs/design.md 3c); the margin costs about as much of alpha.
   double cap_margin = 0.0;
+  // Set by DesignAndGate (design/gated_design.h), whose certificate states the rate verify proves
+  // when it is the larger. With the decay proof the SDP's last round hands on, the direct form's
+  // certification then tries only the smallest back-off (which proves at once where the condition
+  // has room between the samples) and not the ones between it and the handed proof, which close
+  // rarely: on the PUMA 560 the 1e-2 attempt ran 3075 boxes (7 s) without closing, and the
+  // restatement gives 7.45 1/s against the design's 7.13.
+  bool rate_restated_by_verify = false;
   IpoptOptions ipopt;
   // False when a value is unusable, with "option: reason" in *why (the Ceres habit).
   bool IsValid(int dof, std::string* why = nullptr) const;

@@ -8,7 +8,9 @@ namespace wg2 {
 GatedDesign DesignAndGate(const RobotModel& model, const DesignOptions& options,
                           const VerifyOptions& verify_options) {
   GatedDesign design;
-  design.result = DesignGains(model, options);
+  DesignOptions design_options = options;
+  design_options.rate_restated_by_verify = true;
+  design.result = DesignGains(model, design_options);
   DesignResult& result = design.result;
   if (result.status != DesignStatus::kCertified) return design;
   // Both verifications below share verify's workspace tree (VerifySession): the second evaluates
