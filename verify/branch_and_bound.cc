@@ -343,6 +343,10 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
       parent_nodes.push_back(std::get<2>(open.top()));
       open.pop();
     }
+    if (!tree->Fits(parent_nodes)) {
+      result.tree_full = true;
+      break;
+    }
     // One thread while rounds are short (observer/parallel_for.h); results do not depend on it.
     const auto round_start = std::chrono::steady_clock::now();
     const int threads = last_round_seconds < kMinParallelRoundSeconds ? 1 : options.threads;

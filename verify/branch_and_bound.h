@@ -138,6 +138,7 @@ struct SearchResult {
   Eigen::VectorXd argmin_q, argmin_dq;                      // the state `upper` is about
   int cells = 0;                // cells whose bound was computed
   bool budget_exhausted = false;
+  bool tree_full = false;       // the cells to split would pass WorkspaceTree::max_cells
   bool at_floor = false;        // the lowest cell could not be split further
   bool stagnated = false;       // stopped refining the gap (see SearchOptions)
 };

@@ -133,11 +133,15 @@ void Undecide(HypothesisResult* h, std::string reason) {
 std::string SearchNote(const SearchResult& r) {
   std::string s = std::to_string(r.cells) + " cells";
   if (r.budget_exhausted) s += ", time budget exhausted";
+  if (r.tree_full) {
+    s += ", the workspace tree is full (" + std::to_string(r.cells) + " cells reached, at most about " +
+         FormatNumber(verify::WorkspaceTree::kMaxCellBytes / (1024.0 * 1024 * 1024)) + " GiB of enclosures)";
+  }
   if (r.at_floor || r.stagnated) s += ", gap at the enclosures' resolution";
   return s;
 }
 
-bool Incomplete(const SearchResult& r) { return r.budget_exhausted || r.at_floor; }
+bool Incomplete(const SearchResult& r) { return r.budget_exhausted || r.tree_full || r.at_floor; }
 
 [[noreturn]] void Bad(const std::string& field, const std::string& reason) {
   throw InputError("certificate", 0, field, reason);

@@ -194,6 +194,9 @@ WorkspaceTree::WorkspaceTree(const RobotModel& model, const Eigen::VectorXd& q_m
     if (!(i == n_ - 1 && last_independent)) branch_.push_back(i);
   }
   min_width_ = kMinRelativeWidth * (q_max - q_min);
+  const double b = static_cast<double>(branch_.size());
+  const double cell_bytes = (2.0 * n_ + 2.0 + b + b * n_) * n_ * n_ * sizeof(Interval);
+  max_cells_ = static_cast<int>(std::min(kMaxCellBytes / cell_bytes, 1e9));
   // The joints not branched on at the middle of their range, as points (file comment).
   Eigen::VectorXd lo = q_min, hi = q_max;
   for (int i = 0; i < n_; ++i) {
@@ -384,6 +387,14 @@ void WorkspaceTree::Expand(const std::vector<int>& nodes, int threads) {
     MarkReached(nodes_[node].child[0]);
     MarkReached(nodes_[node].child[1]);
   }
+}
+
+bool WorkspaceTree::Fits(const std::vector<int>& nodes) const {
+  long long cells = static_cast<long long>(nodes_.size());
+  for (int node : nodes) {
+    if (nodes_[node].child[0] < 0) cells += 2;
+  }
+  return cells <= max_cells_;
 }
 
 std::vector<WorkspaceTree::CellBound>& WorkspaceTree::BoundsFor(const std::string& key) {

@@ -116,6 +116,16 @@ class WorkspaceTree {
   // Children() of every node in `nodes` not yet expanded, the cells evaluated on up to `threads`
   // threads; the tree is the same for any thread count.
   void Expand(const std::vector<int>& nodes, int threads);
+  // The tree keeps every cell for its life (the searches of a verification, and of a session, reuse
+  // them): (2n + 2 + b + b n) n x n interval matrices each, b the joints branched on (PUMA 560:
+  // 24 KB). Its cells are bounded so that they take at most about kMaxCellBytes (170,000 cells of
+  // the PUMA 560, ten times what its certificate's proof takes): a search that would need more
+  // stops, undecided, as at its time budget (SearchResult::tree_full).
+  static constexpr double kMaxCellBytes = 4.0 * 1024 * 1024 * 1024;
+  int max_cells() const { return max_cells_; }
+  void set_max_cells(int cells) { max_cells_ = cells; }  // a smaller bound (tests)
+  // Whether Expand(nodes) stays within max_cells().
+  bool Fits(const std::vector<int>& nodes) const;
   // The cells reached since the last ResetReached (the root, and the children of every node
   // expanded, whether evaluated then or before): what a verification on a fresh tree would have
   // evaluated, for a tree that verifications share (VerifySession).
@@ -193,6 +203,7 @@ class WorkspaceTree {
   double mass_scale_ = 0.0, mdot_scale_ = 0.0;  // the root's max |M_ij|, max sum_k dq_max_k |dM_ij/dq_k|
   std::unique_ptr<DynamicsEvaluator> evaluator_;
   int generation_ = 0, reached_count_ = 0;
+  int max_cells_ = 0;
   std::vector<std::unique_ptr<DynamicsEvaluator>> clones_;  // Expand's threads 2..
   std::deque<Node> nodes_;  // deque: stable references on growth
   std::vector<Sample> samples_;

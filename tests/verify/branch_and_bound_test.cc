@@ -135,6 +135,33 @@ TEST(BranchAndBound, AnExhaustedBudgetStillGivesAValidBound) {
   EXPECT_LE(r.lower, SampledMinLambdaM(c));
 }
 
+// The tree's cells are bounded (WorkspaceTree::max_cells): a search that would pass the bound stops
+// there, as at its time budget, with a valid bound and the tree within it.
+TEST(BranchAndBound, AFullTreeStopsTheSearchWithAValidBound) {
+  const Case c = Wg2Case();
+  AffineMatrixFunction m;
+  m.mass_coefficient = 1.0;
+  SearchOptions options;
+  options.rel_gap = 0.0;
+  options.scale_gap = 0.0;
+  WorkspaceTree tree(c.model, c.lo, c.hi);
+  EXPECT_GT(tree.max_cells(), 100000) << "WG2's cells are small: about 4 GiB of them";
+  tree.set_max_cells(40);
+  const SearchResult r = Minimize(&tree, AffineObjective(m, true), c.dq_max, options);
+  EXPECT_TRUE(r.tree_full);
+  EXPECT_FALSE(r.budget_exhausted);
+  EXPECT_LE(tree.node_count(), 40);
+  EXPECT_GT(tree.node_count(), 40 - 2 * kBatchCells) << "the bound, not something else, stopped it";
+  EXPECT_LE(r.lower, SampledMinLambdaM(c));
+  // Without the bound the same search goes on (to its resolution floor at this zero gap).
+  WorkspaceTree unbounded(c.model, c.lo, c.hi);
+  options.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  const SearchResult longer = Minimize(&unbounded, AffineObjective(m, true), c.dq_max, options);
+  EXPECT_FALSE(longer.tree_full);
+  EXPECT_GT(unbounded.node_count(), 40);
+  EXPECT_GE(longer.lower, r.lower);
+}
+
 TEST(BranchAndBound, WorksForThreeJointsWithAPrismaticOne) {
   const Case c = WorkspaceOf(testing::ThreeDofPrismaticArm());
   const RobotModel& model = c.model;
