@@ -231,6 +231,12 @@ CommandOption CommandLine::AddNumber(const std::string& name, T& value, const st
   option->type_name(CLI::detail::type_name<T>());
   option->type_size(CLI::detail::type_count_min<T>::value, CLI::detail::type_count<T>::value);
   option->expected(CLI::detail::expected_count<T>::value);
+  if constexpr (!std::is_arithmetic_v<T>) {
+    // A list is one text per occurrence ("0,0"), split by ParseList. CLI11's own list forms ("0 0",
+    // "[0,,0]") drop empty elements, so that "[0,,0]" read as two values; without them "[0,,0]"
+    // reaches ParseList whole, which refuses it.
+    option->allow_extra_args(false);
+  }
   option->run_callback_for_default();
   rules->option = option->get_name();
   return CommandOption(option, rules);

@@ -69,6 +69,8 @@ TEST(CommandLine, RefusesEveryMalformedOrOutOfRangeValueNamingTheOptionAndTheEle
       {{"--q", "0,nan"}, "--q: element 2 of '0,nan': 'nan' is not a decimal number"},
       {{"--q", "1e400,0"}, "--q: element 1 of '1e400,0': '1e400' is beyond the range of a double"},
       {{"--q", ""}, "--q: empty, not a number"},
+      // CLI11's bracket form would drop the empty element (two values); it reaches the list's parser.
+      {{"--q", "[0,,0]"}, "--q: element 1 of '[0,,0]': '[0' is not a decimal number"},
       {{"--budget", "nan"}, "--budget: 'nan' is not a decimal number"},
       {{"--budget", "-inf"}, "--budget: '-inf' is not a decimal number"},
       {{"--budget", "0"}, "--budget: must be > 0, got 0"},
