@@ -1102,12 +1102,28 @@ CapMassMinimum CertifyCapMassMinimum(const RobotModel& model, const Eigen::Vecto
   return cap;
 }
 
-// The smallest caps that would work, from the certified bounds.
-std::string NeededText(const DesignResult& result, bool uniform) {
+// The smallest caps that would work, from the certified bounds: the threshold of the cap against
+// the card's Y > zeta/2 I, which decides feasibility when that is what blocks (InfeasibleMessage).
+// Where the SDP or the certification failed instead (`after_failure`) it is only necessary, and
+// when the given caps are above it, it is not what failed (the card form on the PUMA 560 at 20
+// rad/s: it needs above 9.82, and its cap back-off left no alpha > 0).
+std::string NeededText(const DesignResult& result, bool uniform, bool after_failure = false) {
   const WorkspaceBounds& b = result.bounds;
   std::ostringstream m;
   m.precision(6);
   const double s = result.omega_scale_needed;
+  if (after_failure && s < 1.0) {
+    if (uniform) {
+      m << "the card's LMI needs omega_max above " << s * result.omega(0) << " rad/s (zeta / (2 m_min) = "
+        << b.zeta.upper << " / (2 * " << b.m_min << ")), and " << result.omega(0)
+        << " rad/s is: that is not what failed";
+    } else {
+      m << "the card's LMI needs the caps above the given ones scaled by " << s
+        << " (zeta / (2 inf lambda_min(W M W)) = " << b.zeta.upper << " / (2 * " << result.cap_mass_min
+        << ")), and they are: that is not what failed";
+    }
+    return m.str();
+  }
   if (uniform) {
     m << "smallest omega_max that would work: above " << s * result.omega(0)
       << " rad/s (= zeta / (2 m_min) = " << b.zeta.upper << " / (2 * " << b.m_min
@@ -1290,7 +1306,7 @@ DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) 
   if (!result.sdp.ok) {
     result.status = DesignStatus::kNotCertifiable;
     result.message = "not certifiable: " + result.sdp.message +
-                     (options.form == DesignForm::kCard ? "; " + NeededText(result, uniform) : std::string());
+                     (options.form == DesignForm::kCard ? "; " + NeededText(result, uniform, true) : std::string());
     result.seconds_total = SecondsSince(start);
     return result;
   }
@@ -1304,7 +1320,7 @@ DesignResult DesignGains(const RobotModel& model, const DesignOptions& options) 
   if (!g.certified) {
     result.status = DesignStatus::kNotCertifiable;
     result.message = "not certifiable: " + g.message +
-                     (options.form == DesignForm::kCard ? "; " + NeededText(result, uniform) : std::string());
+                     (options.form == DesignForm::kCard ? "; " + NeededText(result, uniform, true) : std::string());
     if (options.form == DesignForm::kCard) {
       result.message += "; or --form direct, which needs neither zeta I nor M_* (docs/design.md, section 3b)";
     }
