@@ -89,6 +89,10 @@ TEST(ArmDesign, DirectFormOfThePumaArmIsAcceptedAndAtLeastTheCardsRelaxation) {
   EXPECT_LE(m.result.certificate.L_eigenvalue_max, 20.0);
   EXPECT_NEAR(m.result.certificate.L_eigenvalue_min, 0.95 * m.result.certification.L_attained_min,
               1e-12 * m.result.certification.L_attained_min);
+  // 10% of room above (verify's proof of the maximum is the costly one), inside the uniform cap.
+  EXPECT_NEAR(m.result.certificate.L_eigenvalue_max,
+              std::min(1.1 * m.result.certification.L_attained_max, 20.0),
+              1e-12 * m.result.certification.L_attained_max);
   EXPECT_LT(m.result.certificate.alpha, c.alpha);
   EXPECT_GT(m.result.certificate.alpha, 0.8 * c.alpha);
   // The last round proved the decay condition at 0.9 times the samples' rate (the smallest of
