@@ -91,7 +91,7 @@ struct DesignOptions {
   // certification then tries only the smallest back-off (which proves at once where the condition
   // has room between the samples) and not the ones between it and the handed proof, which close
   // rarely: on the PUMA 560 the 1e-2 attempt ran 3075 boxes (7 s) without closing, and the
-  // restatement gives 7.45 1/s against the design's 7.13.
+  // restatement gives 7.80 1/s against the design's 7.13.
   bool rate_restated_by_verify = false;
   IpoptOptions ipopt;
   // False when a value is unusable, with "option: reason" in *why (the Ceres habit).

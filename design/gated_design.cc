@@ -19,23 +19,30 @@ GatedDesign DesignAndGate(const RobotModel& model, const DesignOptions& options,
   design.gate = GateCertificate(model, result.certificate, verify_options, &session);
   if (!design.gate.accepted()) return design;
 
-  const VerifyFigures& proven = design.gate.report->figures;
-  Certificate restated = result.certificate;
-  const double alpha_direct = (1.0 - kRestatedMargin) * proven.alpha_direct;
-  if (alpha_direct > restated.alpha) restated.alpha = alpha_direct;
-  const double bound = (1.0 + kRestatedMargin) * proven.ultimate_bound_per_kappa;
-  if (std::isfinite(bound) && bound > 0.0 && bound < restated.ultimate_bound_per_kappa) {
-    restated.ultimate_bound_per_kappa = bound;
+  // Restated while verify's figures improve: its search for alpha refines until the claim is
+  // decided and then until its gap stops shrinking, so a higher claim gets a higher proven figure
+  // (PUMA 560: the design's 7.13 gave alpha >= 7.47, the restated 7.45 gave 7.82). With the
+  // session's cell bounds each further verification costs only the cells it adds.
+  for (int round = 0; round < kMaxRestatements; ++round) {
+    const VerifyFigures& proven = design.gate.report->figures;
+    const double gain = round == 0 ? 0.0 : kRestatementGain;  // the design's own figures: any gain
+    Certificate restated = result.certificate;
+    const double alpha_direct = (1.0 - kRestatedMargin) * proven.alpha_direct;
+    if (alpha_direct > (1.0 + gain) * restated.alpha) restated.alpha = alpha_direct;
+    const double bound = (1.0 + kRestatedMargin) * proven.ultimate_bound_per_kappa;
+    if (std::isfinite(bound) && bound > 0.0 && bound < (1.0 - gain) * restated.ultimate_bound_per_kappa) {
+      restated.ultimate_bound_per_kappa = bound;
+    }
+    if (restated.alpha == result.certificate.alpha &&
+        restated.ultimate_bound_per_kappa == result.certificate.ultimate_bound_per_kappa) {
+      break;
+    }
+    GateResult again = GateCertificate(model, restated, verify_options, &session);
+    if (!again.accepted()) break;  // the last certificate accepted is kept
+    result.figures_from_verify = true;
+    result.certificate = std::move(restated);
+    design.gate = std::move(again);
   }
-  if (restated.alpha == result.certificate.alpha &&
-      restated.ultimate_bound_per_kappa == result.certificate.ultimate_bound_per_kappa) {
-    return design;
-  }
-  GateResult again = GateCertificate(model, restated, verify_options, &session);
-  if (!again.accepted()) return design;  // the design's own figures, accepted above
-  result.figures_from_verify = true;
-  result.certificate = std::move(restated);
-  design.gate = std::move(again);
   return design;
 }
 

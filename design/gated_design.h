@@ -12,8 +12,9 @@
 //   ultimate bound  sqrt(P_max / P_min) / alpha, P the eigenvalues of X^T M(q) X over the workspace:
 //                   the design's own enclosure of P through cond(X) and the range of M is 30 times
 //                   looser for WG2 (8.35 s against 0.269 s); the certificate states verify's.
-// The restated certificate is gated again (it is what gets written); should the gate refuse it, the
-// certificate the design made, already accepted, is kept.
+// The restated certificate is gated again (it is what gets written), and restated again from that
+// verification's figures while they improve on it by more than kRestatementGain, at most
+// kMaxRestatements times in all; should the gate refuse one, the last certificate accepted is kept.
 #ifndef WG2_DESIGN_GATED_DESIGN_H_
 #define WG2_DESIGN_GATED_DESIGN_H_
 
@@ -27,6 +28,9 @@ namespace wg2 {
 // Relative back-off of a restated figure from verify's bound (alpha down, the ultimate bound up),
 // so that the second verification, whose searches stop at a relative gap of 1e-3, proves it again.
 inline constexpr double kRestatedMargin = 2e-3;
+// A figure is restated when verify's improves on the certificate's by more than this (relative).
+inline constexpr double kRestatementGain = 1e-2;
+inline constexpr int kMaxRestatements = 3;
 
 struct GatedDesign {
   DesignResult result;  // result.certificate: the certificate to write (when accepted)

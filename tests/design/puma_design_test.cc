@@ -2,7 +2,7 @@
 // form and gated, as `wg2-design-gains --model examples/puma560/puma560.yaml --form direct
 // --cap-margin 0.1 --tol 0.01` does (issue 16): certified, accepted by the gate (verify's proof of
 // every hypothesis), its bounds within 1% of what is attained, verify's figures inside its claims,
-// and a rate the card form cannot reach. About 80 s on 2 threads in Release (docs/design.md 3c), so
+// and a rate the card form cannot reach. About 55 s on 2 threads in Release (docs/design.md 3c), so
 // NOT_SANITIZED; tests/verify/puma560_certificate_test.cc checks a stored certificate of this
 // design against KDL and its mutations.
 #include <gtest/gtest.h>
@@ -67,6 +67,12 @@ TEST(Puma560Design, DirectFormIsCertifiedAcceptedAndBeyondTheCardForm) {
   EXPECT_LE(f.L_max_upper, 20.0 * (1.0 + kLRangeTolerance));
   EXPECT_LE(f.ultimate_bound_per_kappa, c.ultimate_bound_per_kappa);
   EXPECT_GE(f.discrete_alpha, (1.0 - kDiscretizationTolerance) * std::min(c.alpha, f.alpha_direct));
+  // The stated rate is verify's, restated until its figure settles (gated_design.h): within
+  // kRestatementGain of what the last verification proved, and above the design's own. A single
+  // restatement stated 7.45 where this proves 7.87.
+  EXPECT_TRUE(r.figures_from_verify);
+  EXPECT_GT(c.alpha, r.certification.alpha);
+  EXPECT_LE((1.0 - kRestatedMargin) * f.alpha_direct, (1.0 + kRestatementGain) * c.alpha);
 
   // The card form's rate for these bounds and caps is at most its SDP's optimum on the first round's
   // samples (a certified card Y satisfies every sampled constraint, and more samples only lower it);
