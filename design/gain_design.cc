@@ -1114,13 +1114,13 @@ std::string NeededText(const DesignResult& result, bool uniform, bool after_fail
   const double s = result.omega_scale_needed;
   if (after_failure && s < 1.0) {
     if (uniform) {
-      m << "the card's LMI needs omega_max above " << s * result.omega(0) << " rad/s (zeta / (2 m_min) = "
-        << b.zeta.upper << " / (2 * " << b.m_min << ")), and " << result.omega(0)
-        << " rad/s is: that is not what failed";
+      m << "the card's LMI needs omega_max above zeta / (2 inf lambda_min M), at most " << s * result.omega(0)
+        << " rad/s (" << b.zeta.upper << " / (2 * " << b.m_min << ")), and " << result.omega(0)
+        << " rad/s is above that: it is not what failed";
     } else {
-      m << "the card's LMI needs the caps above the given ones scaled by " << s
-        << " (zeta / (2 inf lambda_min(W M W)) = " << b.zeta.upper << " / (2 * " << result.cap_mass_min
-        << ")), and they are: that is not what failed";
+      m << "the card's LMI needs the caps scaled by more than zeta / (2 inf lambda_min(W M W)), at most " << s
+        << " (" << b.zeta.upper << " / (2 * " << result.cap_mass_min
+        << ")), and the given ones are above that: it is not what failed";
     }
     return m.str();
   }

@@ -13,8 +13,8 @@ GatedDesign DesignAndGate(const RobotModel& model, const DesignOptions& options,
   design.result = DesignGains(model, design_options);
   DesignResult& result = design.result;
   if (result.status != DesignStatus::kCertified) return design;
-  // Both verifications below share verify's workspace tree (VerifySession): the second evaluates
-  // only the cells the first did not reach.
+  // The verifications below share verify's workspace tree (VerifySession): each later one evaluates
+  // only the cells the earlier ones did not reach, and reuses their cell bounds.
   VerifySession session;
   design.gate = GateCertificate(model, result.certificate, verify_options, &session);
   if (!design.gate.accepted()) return design;

@@ -345,6 +345,7 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     }
     if (!tree->Fits(parent_nodes)) {
       result.tree_full = true;
+      result.tree_cells = tree->node_count();
       break;
     }
     // One thread while rounds are short (observer/parallel_for.h); results do not depend on it.

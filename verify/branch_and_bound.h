@@ -136,9 +136,10 @@ struct SearchResult {
   double estimate = std::numeric_limits<double>::infinity();  // f at the argmin (double)
   double upper = std::numeric_limits<double>::infinity();   // f(argmin state) <= upper (rigorous)
   Eigen::VectorXd argmin_q, argmin_dq;                      // the state `upper` is about
-  int cells = 0;                // cells whose bound was computed
+  int cells = 0;                // cells settled (their bound computed, or reused from the tree)
   bool budget_exhausted = false;
   bool tree_full = false;       // the cells to split would pass WorkspaceTree::max_cells
+  int tree_cells = 0;           // the tree's cells then
   bool at_floor = false;        // the lowest cell could not be split further
   bool stagnated = false;       // stopped refining the gap (see SearchOptions)
 };

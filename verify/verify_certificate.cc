@@ -134,7 +134,7 @@ std::string SearchNote(const SearchResult& r) {
   std::string s = std::to_string(r.cells) + " cells";
   if (r.budget_exhausted) s += ", time budget exhausted";
   if (r.tree_full) {
-    s += ", the workspace tree is full (" + std::to_string(r.cells) + " cells reached, at most about " +
+    s += ", the workspace tree is full (" + std::to_string(r.tree_cells) + " cells, about " +
          FormatNumber(verify::WorkspaceTree::kMaxCellBytes / (1024.0 * 1024 * 1024)) + " GiB of enclosures)";
   }
   if (r.at_floor || r.stagnated) s += ", gap at the enclosures' resolution";
@@ -677,7 +677,7 @@ Eq8Stage CheckEq8(const Context& ctx, verify::WorkspaceTree* tree) {
           "lambda_min(X + X^T - X^T dM/dt X - Gamma) >= " + FormatNumber(margin) + " on the workspace (" +
               figures + "; sigma_max(Y)^2 <= " + FormatNumber(y_hi) + ")");
   } else {
-    Undecide(&h, "no proof within the budget; " + figures);
+    Undecide(&h, "no proof within the budget (time, or the tree's cells: see the search note); " + figures);
   }
   return s;
 }

@@ -120,7 +120,9 @@ class WorkspaceTree {
   // them): (2n + 2 + b + b n) n x n interval matrices each, b the joints branched on (PUMA 560:
   // 24 KB). Its cells are bounded so that they take at most about kMaxCellBytes (170,000 cells of
   // the PUMA 560, ten times what its certificate's proof takes): a search that would need more
-  // stops, undecided, as at its time budget (SearchResult::tree_full).
+  // stops, undecided, as at its time budget (SearchResult::tree_full). The bound counts every cell
+  // of the tree, so in a VerifySession a verification can stop where it would not on a fresh tree
+  // (never unsoundly: only ever undecided).
   static constexpr double kMaxCellBytes = 4.0 * 1024 * 1024 * 1024;
   int max_cells() const { return max_cells_; }
   void set_max_cells(int cells) { max_cells_ = cells; }  // a smaller bound (tests)

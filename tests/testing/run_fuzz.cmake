@@ -1,7 +1,8 @@
 # ctest driver of a libFuzzer target (wg2_add_fuzz_test, cmake/Wg2.cmake):
 #   cmake -DFUZZER=<binary> -DNAME=<name> -DCORPUS=<seed dir> [-DDICT=<dictionary>] -DWORK_DIR=<dir>
 #         -DRUNS=<inputs> -DMAX_LEN=<bytes> -P run_fuzz.cmake
-# Runs libFuzzer on RUNS inputs, from seed 4, from a copy of the seed corpus (the source tree is never
+# Runs libFuzzer on RUNS inputs (or for 240 s, under ctest's 300 s timeout, on a machine 20 times
+# slower than ours), from seed 4, from a copy of the seed corpus (the source tree is never
 # written), with the dictionary of the format's keys when given. Fails on any crash, leak, timeout,
 # out-of-memory or sanitizer report, showing the end of the run's output, and prints the run's
 # executions and coverage.
@@ -23,7 +24,7 @@ endif()
 
 execute_process(
   COMMAND ${FUZZER} ${corpus}
-          -runs=${RUNS} -seed=4 -reload=0 -max_len=${MAX_LEN} -timeout=10 -rss_limit_mb=2048
+          -runs=${RUNS} -max_total_time=240 -seed=4 -reload=0 -max_len=${MAX_LEN} -timeout=10 -rss_limit_mb=2048
           ${dict_option} -print_final_stats=1
   WORKING_DIRECTORY ${WORK_DIR}
   RESULT_VARIABLE fuzz_result OUTPUT_VARIABLE fuzz_output ERROR_VARIABLE fuzz_output)
