@@ -275,12 +275,17 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
     ++result.cells;
     return std::max(bound.lower, parent_lower);
   };
-  auto root_bound = [&] {
-    if (!known[WorkspaceTree::kRoot].known) {
-      known[WorkspaceTree::kRoot] = cell_bound(WorkspaceTree::kRoot);
-      tree->CountComputedBounds(1);
+  // The bounds of `nodes` not known yet, on up to `threads` threads (each writes its own entries).
+  std::vector<int> unknown;
+  auto bound_all = [&](const std::vector<int>& nodes, int threads) {
+    known.resize(tree->node_count());
+    unknown.clear();
+    for (int node : nodes) {
+      if (!known[node].known) unknown.push_back(node);
     }
-    return known[WorkspaceTree::kRoot];
+    ParallelFor(static_cast<int>(unknown.size()), threads,
+                [&](int, int k) { known[unknown[k]] = cell_bound(unknown[k]); });
+    tree->CountComputedBounds(static_cast<int>(unknown.size()));
   };
 
   double scale = 0.0;
@@ -297,9 +302,10 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
   using Entry = std::tuple<double, int, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   auto entry = [&](double lower, int node) { return Entry{lower, tree->order(node), node}; };
-  open.push(entry(settle(WorkspaceTree::kRoot, root_bound(), -kInf), WorkspaceTree::kRoot));
+  bound_all({WorkspaceTree::kRoot}, 1);
+  open.push(entry(settle(WorkspaceTree::kRoot, known[WorkspaceTree::kRoot], -kInf), WorkspaceTree::kRoot));
   std::vector<Entry> parents;
-  std::vector<int> parent_nodes, children, unknown;
+  std::vector<int> parent_nodes, children;
   double last_round_seconds = 0.0;
   while (true) {
     const auto [lower, order, node] = open.top();
@@ -358,14 +364,7 @@ SearchResult Minimize(WorkspaceTree* tree, const Objective& objective,
       children.push_back(a);
       children.push_back(b);
     }
-    known.resize(tree->node_count());
-    unknown.clear();
-    for (int child : children) {
-      if (!known[child].known) unknown.push_back(child);
-    }
-    ParallelFor(static_cast<int>(unknown.size()), threads,
-                [&](int, int k) { known[unknown[k]] = cell_bound(unknown[k]); });
-    tree->CountComputedBounds(static_cast<int>(unknown.size()));
+    bound_all(children, threads);
     last_round_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
     for (std::size_t k = 0; k < children.size(); ++k) {

@@ -8,6 +8,8 @@
 #include <random>
 #include <regex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -338,43 +340,25 @@ joints:
 }
 
 TEST_F(UrdfWrapper, RefusesAtTheWrappersLineWhatTheWrapperGave) {
-  try {
-    LoadRobotModelFile(Write("format: wg2-robot-model/1\nurdf: robots/arm.urdf\njoints:\n  elbow:\n    velocity_limit: -2\n"));
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm.yaml:5: joints.elbow.velocity_limit: must be positive"),
-              std::string::npos)
-        << e.what();
-  }
-  try {
-    LoadRobotModelFile(Write("format: wg2-robot-model/1\nurdf: robots/arm.urdf\njoints:\n  knee: {armature: 1}\n"));
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no moving joint 'knee' in the chain (shoulder, elbow, slide, wrist)"),
-              std::string::npos)
-        << e.what();
-  }
-  try {
-    LoadRobotModelFile(Write("format: wg2-robot-model/1\nurdf: robots/arm.urdf\ntip: nowhere\n"));
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm.yaml:3: tip: no link 'nowhere'"), std::string::npos) << e.what();
-  }
-  // Found by the fuzz run: an empty path named no file (it was opened as the wrapper's directory).
-  try {
-    LoadRobotModelFile(Write("format: wg2-robot-model/1\nurdf: \"\"\n"));
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm.yaml:2: urdf: must name the URDF file (it is empty)"),
-              std::string::npos)
-        << e.what();
-  }
-  try {  // also from the fuzz run: a NUL cut the path short where open(2) and the message read it
-    LoadRobotModelFile(Write(std::string("format: wg2-robot-model/1\nurdf: \"robots/arm.urdf") + '\0' + "x\"\n"));
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm.yaml:2: urdf: contains a NUL character"), std::string::npos)
-        << e.what();
+  const std::string head = "format: wg2-robot-model/1\n";
+  const std::vector<std::pair<std::string, std::string>> refusals = {  // wrapper text, message part
+      {head + "urdf: robots/arm.urdf\njoints:\n  elbow:\n    velocity_limit: -2\n",
+       "arm.yaml:5: joints.elbow.velocity_limit: must be positive"},
+      {head + "urdf: robots/arm.urdf\njoints:\n  knee: {armature: 1}\n",
+       "no moving joint 'knee' in the chain (shoulder, elbow, slide, wrist)"},
+      {head + "urdf: robots/arm.urdf\ntip: nowhere\n", "arm.yaml:3: tip: no link 'nowhere'"},
+      // Found by the fuzz run: an empty path named no file (it was opened as the wrapper's directory).
+      {head + "urdf: \"\"\n", "arm.yaml:2: urdf: must name the URDF file (it is empty)"},
+      // Also from the fuzz run: a NUL cut the path short where open(2) and the message read it.
+      {head + "urdf: \"robots/arm.urdf" + '\0' + "x\"\n", "arm.yaml:2: urdf: contains a NUL character"},
+  };
+  for (const auto& [text, message] : refusals) {
+    try {
+      LoadRobotModelFile(Write(text));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
 }
 
